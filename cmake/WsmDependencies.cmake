@@ -1,0 +1,44 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Finds wsm's Debian-packaged dependencies. A missing one stops configure with the apt package
+# that provides it (scripts/install-deps installs all of them). Nothing is ever downloaded.
+
+macro(wsm_require found_var package)
+  if(NOT ${found_var})
+    message(FATAL_ERROR
+      "wsm: ${ARGN} not found. Install it with:  sudo apt-get install ${package}"
+      "  (or run scripts/install-deps, which installs every package wsm needs)")
+  endif()
+endmacro()
+
+macro(wsm_find_dependencies)
+  find_package(Eigen3 3.3 QUIET NO_MODULE)
+  wsm_require(Eigen3_FOUND libeigen3-dev "Eigen 3")
+
+  # Debian's liblzf-dev ships a CMake config with the imported target liblzf::liblzf.
+  find_package(liblzf QUIET)
+  wsm_require(liblzf_FOUND liblzf-dev "liblzf")
+
+  find_package(assimp QUIET)
+  wsm_require(assimp_FOUND libassimp-dev "Assimp")
+
+  find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs)
+  wsm_require(OpenCV_FOUND libopencv-dev "OpenCV 4 (core, imgproc, imgcodecs)")
+
+  find_package(nlohmann_json 3 QUIET)
+  wsm_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
+
+  if(WSM_BUILD_CLI)
+    find_package(CLI11 QUIET)
+    wsm_require(CLI11_FOUND libcli11-dev "CLI11")
+    find_package(spdlog QUIET)
+    wsm_require(spdlog_FOUND libspdlog-dev "spdlog")
+  endif()
+  if(WSM_BUILD_TESTS)
+    find_package(GTest QUIET)
+    wsm_require(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")
+  endif()
+  if(WSM_BUILD_BENCHMARKS)
+    find_package(benchmark QUIET)
+    wsm_require(benchmark_FOUND libbenchmark-dev "Google Benchmark")
+  endif()
+endmacro()

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include "wsm/core/cloud.h"
+#include "wsm/core/export.h"
+#include "wsm/core/image.h"
+#include "wsm/core/pinhole_camera.h"
+
+namespace wsm::core {
+
+/// Metric depth (metres along +z) from raw sensor units: z = raw × `metres_per_unit`
+/// (0.001 for millimetre PNGs, 1/5000 for TUM). A raw 0 becomes NaN (no measurement).
+/// Throws std::invalid_argument when `metres_per_unit` is not finite and > 0.
+[[nodiscard]] WSM_CORE_EXPORT ImageF32 depth_from_raw(const ImageU16& raw,
+                                                      double metres_per_unit);
+
+/// Organized cloud (width × height of the depth image) in the camera frame from metric depth:
+/// each pixel back-projected through `camera`; NaN, ≤ 0, or outside [near_m, far_m] depths give
+/// invalid (NaN) points.
+/// Throws std::invalid_argument when the depth image is not one channel or its size differs
+/// from the camera's.
+[[nodiscard]] WSM_CORE_EXPORT Cloud cloud_from_depth(const ImageF32& depth,
+                                                     const PinholeCamera& camera);
+
+/// As `cloud_from_depth`, with per-point colours from an RGB image registered to the depth
+/// image (same size). Throws std::invalid_argument when `color` is not 3-channel or its size
+/// differs from the depth image's.
+[[nodiscard]] WSM_CORE_EXPORT Cloud cloud_from_rgbd(const ImageF32& depth, const ImageU8& color,
+                                                    const PinholeCamera& camera);
+
+}  // namespace wsm::core

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <vector>
+
+#include "wsm/core/export.h"
+
+namespace wsm::core {
+
+/// Where a plane's measured points lie on it (filled by the planes module): the 2D oriented
+/// bounding box of the inliers (seed 001 §III) and their convex hull, both in the plane.
+struct PlaneBounds {
+  /// Frame of the box: origin at the box centre, z along the plane normal.
+  Eigen::Isometry3d T_frame_box = Eigen::Isometry3d::Identity();
+  /// Half extents of the box along its x and y axes, metres.
+  Eigen::Vector2d half_extents_m = Eigen::Vector2d::Zero();
+  /// Convex hull of the inliers, counter-clockwise about the normal, in the plane's frame.
+  std::vector<Eigen::Vector3d> hull;
+};
+
+/// An infinite plane n·x + d = 0 with unit normal n, plus optional bounds.
+struct WSM_CORE_EXPORT Plane {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  double offset = 0.0;  ///< d, metres
+  PlaneBounds bounds;
+  bool has_bounds = false;
+
+  /// The plane through `point` with normal `normal` (normalised here). Throws
+  /// std::invalid_argument when the normal is zero or anything is not finite.
+  [[nodiscard]] static Plane from_point_normal(const Eigen::Vector3d& point,
+                                               const Eigen::Vector3d& normal);
+
+  /// Signed distance of `p` from the plane, positive on the side the normal points to.
+  [[nodiscard]] double signed_distance(const Eigen::Vector3d& p) const {
+    return normal.dot(p) + offset;
+  }
+
+  /// Orthogonal projection of `p` onto the plane.
+  [[nodiscard]] Eigen::Vector3d project(const Eigen::Vector3d& p) const {
+    return p - signed_distance(p) * normal;
+  }
+
+  /// The same plane with its normal turned to face `viewpoint` (so that the viewpoint has a
+  /// positive signed distance); resolves the sign ambiguity of fitted planes.
+  [[nodiscard]] Plane oriented_towards(const Eigen::Vector3d& viewpoint) const;
+};
+
+}  // namespace wsm::core

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsm/core/cloud.h"
+
+#include <limits>
+#include <stdexcept>
+
+#include "wsm/core/format.h"
+
+namespace wsm::core {
+
+Cloud Cloud::unorganized(std::size_t n) {
+  Cloud cloud;
+  cloud.positions.assign(n, Eigen::Vector3f::Zero());
+  cloud.width = n;
+  cloud.height = 1;
+  return cloud;
+}
+
+Cloud Cloud::organized(std::size_t width, std::size_t height) {
+  Cloud cloud;
+  cloud.positions.assign(width * height,
+                         Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  cloud.width = width;
+  cloud.height = height;
+  return cloud;
+}
+
+std::size_t Cloud::count_finite() const {
+  std::size_t n = 0;
+  for (const auto& p : positions) n += p.allFinite() ? 1 : 0;
+  return n;
+}
+
+Bounds3 compute_bounds(const std::vector<Eigen::Vector3f>& points) {
+  Bounds3 b;
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::infinity());
+  Eigen::Vector3f hi = -lo;
+  for (const auto& p : points) {
+    if (!p.allFinite()) continue;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+    b.valid = true;
+  }
+  if (b.valid) {
+    b.min = lo.cast<double>();
+    b.max = hi.cast<double>();
+  }
+  return b;
+}
+
+std::vector<std::string> Cloud::field_names() const {
+  std::vector<std::string> names{"x", "y", "z"};
+  if (has_colors()) names.emplace_back("rgb");
+  if (has_normals()) names.insert(names.end(), {"normal_x", "normal_y", "normal_z"});
+  if (has_intensities()) names.emplace_back("intensity");
+  return names;
+}
+
+void Cloud::check_consistent(const char* where) const {
+  const std::size_t n = positions.size();
+  auto check = [&](std::size_t len, const char* name) {
+    if (len != 0 && len != n) {
+      throw std::invalid_argument(
+          format_message(where, name, " has ", len, " entries but the cloud has ", n, " points"));
+    }
+  };
+  check(colors.size(), "colors");
+  check(normals.size(), "normals");
+  check(intensities.size(), "intensities");
+  if (height == 0 || width * height != n) {
+    throw std::invalid_argument(format_message(where, "width*height=", width, "*", height,
+                                               " does not match the ", n, " points"));
+  }
+}
+
+}  // namespace wsm::core

@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsm/core/depth_to_cloud.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "wsm/core/format.h"
+
+namespace wsm::core {
+
+ImageF32 depth_from_raw(const ImageU16& raw, double metres_per_unit) {
+  if (!(std::isfinite(metres_per_unit) && metres_per_unit > 0)) {
+    throw std::invalid_argument(format_message("wsm::core::depth_from_raw", "metres_per_unit=",
+                                               metres_per_unit, " must be finite and > 0"));
+  }
+  if (raw.channels != 1) {
+    throw std::invalid_argument(format_message("wsm::core::depth_from_raw", "raw has ",
+                                               raw.channels, " channels, expected 1"));
+  }
+  ImageF32 depth(raw.width, raw.height, 1);
+  const auto scale = static_cast<float>(metres_per_unit);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < raw.data.size(); ++i) {
+    depth.data[i] = raw.data[i] == 0 ? nan : static_cast<float>(raw.data[i]) * scale;
+  }
+  return depth;
+}
+
+namespace {
+
+void check_depth(const char* where, const ImageF32& depth, const PinholeCamera& camera) {
+  camera.validate(where);
+  if (depth.channels != 1) {
+    throw std::invalid_argument(
+        format_message(where, "depth has ", depth.channels, " channels, expected 1"));
+  }
+  if (depth.width != camera.width || depth.height != camera.height) {
+    throw std::invalid_argument(format_message(where, "depth is ", depth.width, "x", depth.height,
+                                               " but the camera is ", camera.width, "x",
+                                               camera.height));
+  }
+}
+
+// Back-projection with the per-column and per-row factors precomputed, so the inner loop is
+// two multiplies per point: x = (u - cx)/fx · z, y = (v - cy)/fy · z.
+Cloud back_project(const ImageF32& depth, const PinholeCamera& camera) {
+  const auto w = static_cast<std::size_t>(depth.width);
+  const auto h = static_cast<std::size_t>(depth.height);
+  Cloud cloud;
+  cloud.width = w;
+  cloud.height = h;
+  cloud.positions.resize(w * h);
+  std::vector<float> kx(w);
+  for (std::size_t u = 0; u < w; ++u) kx[u] = static_cast<float>((double(u) - camera.cx) / camera.fx);
+  const auto z_min = static_cast<float>(camera.near_m);
+  const auto z_max = static_cast<float>(camera.far_m);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t v = 0; v < h; ++v) {
+    const auto ky = static_cast<float>((double(v) - camera.cy) / camera.fy);
+    const float* row = depth.data.data() + v * w;
+    Eigen::Vector3f* out = cloud.positions.data() + v * w;
+    for (std::size_t u = 0; u < w; ++u) {
+      const float z = row[u];
+      // The comparison is false for NaN, so NaN depth also lands in the invalid branch.
+      out[u] = (z >= z_min && z <= z_max) ? Eigen::Vector3f(kx[u] * z, ky * z, z)
+                                          : Eigen::Vector3f(nan, nan, nan);
+    }
+  }
+  return cloud;
+}
+
+}  // namespace
+
+Cloud cloud_from_depth(const ImageF32& depth, const PinholeCamera& camera) {
+  check_depth("wsm::core::cloud_from_depth", depth, camera);
+  return back_project(depth, camera);
+}
+
+Cloud cloud_from_rgbd(const ImageF32& depth, const ImageU8& color, const PinholeCamera& camera) {
+  constexpr const char* where = "wsm::core::cloud_from_rgbd";
+  check_depth(where, depth, camera);
+  if (color.channels != 3 || color.width != depth.width || color.height != depth.height) {
+    throw std::invalid_argument(format_message(where, "color is ", color.width, "x", color.height,
+                                               "x", color.channels, " but depth is ", depth.width,
+                                               "x", depth.height, " (expected RGB, same size)"));
+  }
+  Cloud cloud = back_project(depth, camera);
+  cloud.colors.resize(cloud.positions.size());
+  const std::uint8_t* px = color.data.data();
+  for (std::size_t i = 0; i < cloud.colors.size(); ++i, px += 3) {
+    cloud.colors[i] = Rgb8{px[0], px[1], px[2]};
+  }
+  return cloud;
+}
+
+}  // namespace wsm::core
