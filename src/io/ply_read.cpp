@@ -364,7 +364,10 @@ core::Mesh read_ply_mesh(const std::filesystem::path& path) {
 }
 
 core::Cloud read_ply_cloud(const std::filesystem::path& path) {
-  PlyData d = parse_ply(read_file(path), path.string());
+  return ply_to_cloud(parse_ply(read_file(path), path.string()));
+}
+
+core::Cloud ply_to_cloud(PlyData d) {
   core::Cloud c;
   c.width = d.mesh.vertices.size();
   c.height = 1;

@@ -33,6 +33,10 @@ struct PlyData {
 /// the content, and face indices outside the vertex list.
 [[nodiscard]] WSM_IO_EXPORT PlyData parse_ply(std::string_view content, const std::string& source);
 
+/// The vertices of decoded PLY data as an unorganized cloud (normals, colours, intensities
+/// kept; faces and texture coordinates dropped).
+[[nodiscard]] WSM_IO_EXPORT core::Cloud ply_to_cloud(PlyData data);
+
 /// The mesh of a PLY file (see parse_ply). Throws FileError naming the file.
 [[nodiscard]] WSM_IO_EXPORT core::Mesh read_ply_mesh(const std::filesystem::path& path);
 

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// The subcommands of the wsm tool. Each registers its options on the CLI11 app and runs when
+// chosen; they only parse, load, call the library and print.
+
+#include <CLI/CLI.hpp>
+
+namespace wsm::cli {
+
+/// Options every subcommand shares.
+struct GlobalOptions {
+  bool json = false;
+  bool quiet = false;
+  int verbosity = 0;
+};
+
+void add_info_command(CLI::App& app, const GlobalOptions& global);
+void add_convert_command(CLI::App& app, const GlobalOptions& global);
+
+}  // namespace wsm::cli

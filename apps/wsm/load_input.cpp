@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "load_input.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+
+#include "wsm/core/depth_to_cloud.h"
+#include "wsm/io/file_access.h"
+#include "wsm/io/file_error.h"
+#include "wsm/io/image_io.h"
+#include "wsm/io/intrinsics.h"
+#include "wsm/io/mesh_io.h"
+#include "wsm/io/pcd.h"
+#include "wsm/io/ply.h"
+
+namespace fs = std::filesystem;
+
+namespace wsm::cli {
+
+void RgbdOptions::add_to(CLI::App& cmd) {
+  cmd.add_option("--depth", depth, "Depth image of an RGB-D pair (16-bit PNG or float TIFF)");
+  cmd.add_option("--color", color, "Colour image registered to --depth (optional)");
+  cmd.add_option("--intrinsics", intrinsics,
+                 "Camera intrinsics of --depth: JSON, camera_info YAML, PCL XML or 3x3 text");
+  cmd.add_option("--depth-scale", depth_scale,
+                 "Metres per raw unit of a 16-bit depth image (0.001 = mm, 0.0002 = TUM)")
+      ->check(CLI::PositiveNumber);
+  cmd.add_option("--scale", scale, "Multiply all positions by this (0.001 for models in mm, e.g. BOP)")
+      ->check(CLI::PositiveNumber);
+}
+
+core::Cloud frame_to_cloud(const io::Frame& frame) {
+  if (!frame.cloud.empty()) return frame.cloud;
+  if (frame.depth.empty() || !frame.camera) {
+    throw std::invalid_argument("frame " + frame.name + " has no depth image with intrinsics");
+  }
+  if (frame.color.channels == 3 && frame.color.width == frame.depth.width &&
+      frame.color.height == frame.depth.height) {
+    return core::cloud_from_rgbd(frame.depth, frame.color, *frame.camera);
+  }
+  return core::cloud_from_depth(frame.depth, *frame.camera);
+}
+
+namespace {
+
+void apply_scale(LoadedInput& in, double scale) {
+  if (scale == 1.0) return;
+  const auto s = static_cast<float>(scale);
+  for (auto& p : in.cloud.positions) p *= s;
+  in.mesh.scale(s);
+}
+
+}  // namespace
+
+LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd) {
+  LoadedInput in;
+  if (rgbd.given()) {
+    if (rgbd.intrinsics.empty()) {
+      throw std::invalid_argument("--depth needs --intrinsics K (a camera file) to back-project it");
+    }
+    io::Frame f;
+    f.name = fs::path(rgbd.depth).stem().string();
+    f.depth = io::read_depth_image(rgbd.depth, {.metres_per_unit = rgbd.depth_scale});
+    f.camera = io::read_intrinsics(rgbd.intrinsics, {f.depth.width, f.depth.height}).camera;
+    if (f.camera->width != f.depth.width || f.camera->height != f.depth.height) {
+      throw io::FileError(rgbd.intrinsics, "is for " + std::to_string(f.camera->width) + "x" +
+                                               std::to_string(f.camera->height) + " images but " +
+                                               rgbd.depth + " is " + std::to_string(f.depth.width) +
+                                               "x" + std::to_string(f.depth.height));
+    }
+    if (!rgbd.color.empty()) {
+      f.color = io::read_image(rgbd.color);
+      if (f.color.channels != 3 || f.color.width != f.depth.width || f.color.height != f.depth.height) {
+        throw io::FileError(rgbd.color, "must be an RGB image of the depth image's size");
+      }
+    }
+    in.kind = InputKind::rgbd;
+    in.format = "rgbd";
+    in.cloud = frame_to_cloud(f);
+    apply_scale(in, rgbd.scale);
+    return in;
+  }
+  if (path.empty()) throw std::invalid_argument("name an INPUT file or folder, or --depth D --intrinsics K");
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) {
+    in.kind = InputKind::dataset;
+    in.dataset = io::open_dataset(path);
+    in.format = std::string(io::to_string(in.dataset->kind()));
+    if (in.dataset->size() > 0) {
+      in.first_frame = in.dataset->read(0);
+      const io::Frame& f = in.first_frame;
+      if (!f.cloud.empty() || (!f.depth.empty() && f.camera)) in.cloud = frame_to_cloud(f);
+    }
+    apply_scale(in, rgbd.scale);
+    return in;
+  }
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".pcd") {
+    in.format = "pcd";
+    in.cloud = io::read_pcd(path);
+  } else if (ext == ".ply") {
+    in.format = "ply";
+    io::PlyData ply = io::parse_ply(io::read_file(path), path);
+    if (ply.mesh.triangles.empty()) {
+      in.cloud = io::ply_to_cloud(std::move(ply));
+    } else {
+      in.kind = InputKind::mesh;
+      in.mesh = std::move(ply.mesh);
+    }
+  } else if (ext == ".obj" || ext == ".stl" || ext == ".dae" || ext == ".gltf" || ext == ".glb" ||
+             ext == ".off" || ext == ".fbx" || ext == ".3ds") {
+    in.kind = InputKind::mesh;
+    in.format = ext.substr(1);
+    in.mesh = io::load_mesh(path);
+  } else {
+    throw io::FileError(path, "has an extension wsm does not read (use .pcd, .ply, a mesh such as "
+                              ".obj/.stl/.dae/.gltf, a dataset folder, or --depth/--intrinsics)");
+  }
+  apply_scale(in, rgbd.scale);
+  return in;
+}
+
+}  // namespace wsm::cli

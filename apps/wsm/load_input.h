@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// Loads what a command line names: a cloud file, a mesh, an RGB-D pair or a dataset folder.
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "wsm/core/cloud.h"
+#include "wsm/core/mesh.h"
+#include "wsm/io/dataset.h"
+
+namespace wsm::cli {
+
+/// The options that name an RGB-D pair instead of a file.
+struct RgbdOptions {
+  std::string depth;
+  std::string color;
+  std::string intrinsics;
+  double depth_scale = 0.001;
+  double scale = 1.0;  ///< multiplies positions (0.001 for models in millimetres)
+  void add_to(CLI::App& cmd);
+  [[nodiscard]] bool given() const { return !depth.empty(); }
+};
+
+enum class InputKind { cloud, mesh, rgbd, dataset };
+
+struct LoadedInput {
+  InputKind kind = InputKind::cloud;
+  std::string format;  ///< "pcd", "ply", "obj", "rgbd", "7scenes", ...
+  core::Cloud cloud;   ///< cloud, rgbd, or the first frame of a dataset as a cloud
+  core::Mesh mesh;     ///< mesh inputs
+  std::unique_ptr<io::DatasetReader> dataset;
+  io::Frame first_frame;  ///< datasets: frame 0 (its cloud is in `cloud` when it has depth)
+};
+
+/// Loads `path` (or the RGB-D pair when `rgbd.given()`). Throws io::FileError or
+/// std::invalid_argument with a message for the user.
+[[nodiscard]] LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd);
+
+/// An organized cloud from a dataset frame (its cloud, or its depth + colour + camera).
+[[nodiscard]] core::Cloud frame_to_cloud(const io::Frame& frame);
+
+}  // namespace wsm::cli

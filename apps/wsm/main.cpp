@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The wsm command: parses the command line, dispatches to a subcommand, and turns errors into
+// one clear line and an exit status (0 ok, 1 failed, 2 bad usage).
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <stdexcept>
+
+#include "commands.h"
+#include "wsm/io/file_error.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"wsm: a real-time model of a robot's tabletop workspace, and how to reach into it"};
+  app.set_version_flag("--version", std::string("wsm ") + WSM_VERSION);
+  app.require_subcommand(1);
+  wsm::cli::GlobalOptions global;
+  app.add_flag("--json", global.json, "Print results as JSON on stdout");
+  app.add_flag("-q,--quiet", global.quiet, "Print nothing but errors");
+  app.add_flag("-v,--verbose", global.verbosity, "More log output on stderr (repeat for more)");
+  app.fallthrough();  // --json etc. may also follow the subcommand
+  wsm::cli::add_info_command(app, global);
+  wsm::cli::add_convert_command(app, global);
+
+  auto logger = spdlog::stderr_color_mt("wsm");
+  spdlog::set_default_logger(logger);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const wsm::io::FileError& e) {
+    std::fprintf(stderr, "wsm: error: %s\n", e.what());
+    return 1;
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "wsm: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "wsm: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
