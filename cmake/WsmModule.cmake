@@ -8,8 +8,9 @@ function(wsm_set_warnings target)
     target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                              -Wno-sign-conversion)
     if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-      # GCC 12 reports false -Wrestrict positives inside std::string at -O2/-O3 (GCC bug 105329).
-      target_compile_options(${target} PRIVATE -Wno-restrict)
+      # GCC 12 reports false positives inside the standard library at -O2/-O3: -Wrestrict in
+      # std::string (GCC bug 105329) and -Wstringop-overflow in std::vector growth (106199).
+      target_compile_options(${target} PRIVATE -Wno-restrict -Wno-stringop-overflow)
     endif()
     if(WSM_WERROR)
       target_compile_options(${target} PRIVATE -Werror)

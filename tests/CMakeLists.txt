@@ -1,0 +1,44 @@
+# SPDX-License-Identifier: BSD-3-Clause
+include(GoogleTest)
+
+# The shared data lives beside the checkout (../shared/data); tests that need it skip when it
+# is absent. WSM_DATA_DIR in the environment overrides this at run time.
+get_filename_component(WSM_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+function(wsm_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE WSM_TEST_DATA_DIR="${WSM_TEST_DATA_DIR}")
+  wsm_set_warnings(${name})
+  # Error-path tests call [[nodiscard]] functions only to see them throw.
+  target_compile_options(${name} PRIVATE -Wno-unused-result)
+  wsm_set_sanitizers(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+wsm_add_test(test_core
+  SOURCES core/test_cloud.cpp core/test_camera_pose_plane.cpp core/test_mesh.cpp
+          core/test_stage_timer.cpp core/test_depth_to_cloud.cpp
+  LIBS wsm::core)
+
+wsm_add_test(test_io
+  SOURCES io/test_pcd.cpp io/test_ply.cpp io/test_mesh_io.cpp io/test_image_io.cpp
+          io/test_intrinsics.cpp io/test_dataset.cpp io/test_file_access.cpp
+  LIBS wsm::io)
+
+if(WSM_BUILD_CLI)
+  # The issue's example: the PCL mug scene is 640 x 480 with 209280 finite points.
+  set(mug "${WSM_TEST_DATA_DIR}/pcl_table_scenes/table_scene_mug_stereo_textured.pcd")
+  add_test(NAME cli_info_mug_scene
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" info \"$1\" --json"
+            $<TARGET_FILE:wsm> ${mug})
+  set_tests_properties(cli_info_mug_scene PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "\"finite_points\": 209280,.*\"height\": 480,.*\"width\": 640")
+  add_test(NAME cli_missing_file_fails COMMAND wsm info does-not-exist.pcd)
+  set_tests_properties(cli_missing_file_fails PROPERTIES
+    PASS_REGULAR_EXPRESSION "wsm: error: does-not-exist.pcd: cannot open")
+  add_test(NAME cli_help COMMAND wsm info --help)
+  set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--intrinsics")
+endif()

@@ -1,0 +1,123 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <cmath>
+#include <numbers>
+
+#include "support/test_support.h"
+#include "wsm/core/pinhole_camera.h"
+#include "wsm/core/plane.h"
+#include "wsm/core/pose.h"
+
+namespace wsm::core {
+namespace {
+
+const PinholeCamera kCam{525, 530, 319.5, 239.5, 640, 480};
+
+TEST(PinholeCamera, ProjectInvertsBackProject) {
+  for (double u : {0.0, 100.25, 639.0}) {
+    for (double v : {0.0, 240.5, 479.0}) {
+      const Eigen::Vector3d p = kCam.back_project(u, v, 1.7);
+      EXPECT_DOUBLE_EQ(p.z(), 1.7);
+      const auto uv = kCam.project(p);
+      ASSERT_TRUE(uv);
+      EXPECT_NEAR(uv->x(), u, 1e-9);
+      EXPECT_NEAR(uv->y(), v, 1e-9);
+    }
+  }
+}
+
+TEST(PinholeCamera, PrincipalPointIsOnTheAxis) {
+  // (cx, cy) back-projects onto the optical axis: x = y = 0.
+  const Eigen::Vector3d p = kCam.back_project(kCam.cx, kCam.cy, 2.0);
+  EXPECT_EQ(p, Eigen::Vector3d(0, 0, 2));
+}
+
+TEST(PinholeCamera, PointsBehindOrNotFiniteDoNotProject) {
+  EXPECT_FALSE(kCam.project({0, 0, -1}));
+  EXPECT_FALSE(kCam.project({0, 0, 0}));
+  EXPECT_FALSE(kCam.project({std::nan(""), 0, 1}));
+}
+
+TEST(PinholeCamera, ValidateNamesTheBadValue) {
+  PinholeCamera c = kCam;
+  EXPECT_NO_THROW(c.validate("t"));
+  c.fx = 0;
+  EXPECT_THROW_WITH(c.validate("t"), std::invalid_argument, "fx=0");
+  c = kCam;
+  c.cy = std::nan("");
+  EXPECT_THROW_WITH(c.validate("t"), std::invalid_argument, "cy=");
+  c = kCam;
+  c.far_m = c.near_m;
+  EXPECT_THROW_WITH(c.validate("t"), std::invalid_argument, "far_m");
+  c = kCam;
+  c.width = 0;
+  EXPECT_THROW_WITH(c.validate("t"), std::invalid_argument, "width=0");
+}
+
+TEST(PinholeCamera, HalfResolutionKeepsRays) {
+  // A pixel centre u of the full image lies at (u + 0.5) / 2 - 0.5 in the half image; both
+  // must see the same ray.
+  const PinholeCamera h = kCam.scaled(0.5);
+  EXPECT_EQ(h.width, 320);
+  EXPECT_EQ(h.height, 240);
+  const Eigen::Vector3d full = kCam.back_project(100, 50, 1.0);
+  const Eigen::Vector3d half = h.back_project((100 + 0.5) / 2 - 0.5, (50 + 0.5) / 2 - 0.5, 1.0);
+  EXPECT_NEAR((full - half).norm(), 0, 1e-12);
+  EXPECT_THROW(kCam.scaled(0), std::invalid_argument);
+}
+
+TEST(Pose, QuaternionAndMatrixAgree) {
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()));
+  const Pose a = make_pose(Eigen::Vector3d(1, 2, 3), q);
+  const Pose b = make_pose(q.toRotationMatrix(), Eigen::Vector3d(1, 2, 3));
+  EXPECT_LT(rotation_error_rad(a, b), 1e-9);
+  EXPECT_LT(translation_error_m(a, b), 1e-12);
+  EXPECT_TRUE(is_rigid(a));
+}
+
+TEST(Pose, RotationErrorIsTheRelativeAngle) {
+  const Pose a = Pose::Identity();
+  Pose b = Pose::Identity();
+  b.linear() = Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  EXPECT_NEAR(rotation_error_rad(a, b), std::numbers::pi / 2, 1e-12);
+  b.linear() = Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  EXPECT_NEAR(rotation_error_rad(a, b), std::numbers::pi, 1e-7);
+}
+
+TEST(Pose, NamingRuleComposes) {
+  // T_a_c = T_a_b * T_b_c maps a point of c into a.
+  Pose T_a_b = make_pose(Eigen::Vector3d(1, 0, 0), Eigen::Quaterniond::Identity());
+  Pose T_b_c = make_pose(Eigen::Vector3d(0, 2, 0), Eigen::Quaterniond::Identity());
+  EXPECT_EQ((T_a_b * T_b_c) * Eigen::Vector3d(0, 0, 3), Eigen::Vector3d(1, 2, 3));
+}
+
+TEST(Pose, NearRotationsAreOrthonormalisedAndOthersRejected) {
+  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
+  r(0, 1) = 1e-4;  // a few digits of precision, as in dataset files
+  EXPECT_TRUE(is_rigid(make_pose(r, Eigen::Vector3d::Zero()), 1e-12));
+  EXPECT_THROW(make_pose(Eigen::Matrix3d::Zero().eval(), Eigen::Vector3d::Zero()), std::invalid_argument);
+  EXPECT_THROW(make_pose(Eigen::Vector3d::Zero(), Eigen::Quaterniond(0, 0, 0, 0)), std::invalid_argument);
+  Pose bad = Pose::Identity();
+  bad.linear() *= 2;
+  EXPECT_FALSE(is_rigid(bad));
+}
+
+TEST(Plane, SignedDistanceAndProjection) {
+  // The plane z = 0.75 with normal +z: n = (0,0,1), d = -0.75.
+  const Plane p = Plane::from_point_normal({3, -2, 0.75}, {0, 0, 5});
+  EXPECT_EQ(p.normal, Eigen::Vector3d::UnitZ());
+  EXPECT_DOUBLE_EQ(p.offset, -0.75);
+  EXPECT_DOUBLE_EQ(p.signed_distance({0, 0, 1}), 0.25);
+  EXPECT_DOUBLE_EQ(p.signed_distance({9, 9, 0}), -0.75);
+  EXPECT_EQ(p.project({1, 2, 5}), Eigen::Vector3d(1, 2, 0.75));
+  const Plane flipped = p.oriented_towards({0, 0, -10});
+  EXPECT_EQ(flipped.normal, -Eigen::Vector3d::UnitZ());
+  EXPECT_GT(flipped.signed_distance({0, 0, -10}), 0);
+}
+
+TEST(Plane, DegenerateNormalIsRejected) {
+  EXPECT_THROW_WITH(Plane::from_point_normal({0, 0, 0}, {0, 0, 0}), std::invalid_argument, "normal");
+  EXPECT_THROW(Plane::from_point_normal({std::nan(""), 0, 0}, {0, 0, 1}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wsm::core

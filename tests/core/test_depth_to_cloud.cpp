@@ -1,0 +1,70 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <cmath>
+
+#include "support/test_support.h"
+#include "wsm/core/depth_to_cloud.h"
+
+namespace wsm::core {
+namespace {
+
+const PinholeCamera kCam{500, 500, 3.5, 2.5, 8, 6};
+
+TEST(DepthToCloud, FrontoParallelPlaneBackProjectsAnalytically) {
+  // Every pixel at z = 2 m: x = (u - cx)/fx · 2, y = (v - cy)/fy · 2.
+  const ImageF32 depth(8, 6, 1, 2.0f);
+  const Cloud c = cloud_from_depth(depth, kCam);
+  ASSERT_EQ(c.width, 8u);
+  ASSERT_EQ(c.height, 6u);
+  EXPECT_EQ(c.count_finite(), 48u);
+  const Eigen::Vector3f p = c.positions[c.index(7, 0)];
+  EXPECT_FLOAT_EQ(p.x(), (7 - 3.5f) / 500 * 2);
+  EXPECT_FLOAT_EQ(p.y(), (0 - 2.5f) / 500 * 2);
+  EXPECT_FLOAT_EQ(p.z(), 2.0f);
+}
+
+TEST(DepthToCloud, InvalidDepthsStayInPlaceAsNaN) {
+  ImageF32 depth(8, 6, 1, 1.0f);
+  depth.at(1, 1) = std::nanf("");
+  depth.at(2, 1) = 0.0f;
+  depth.at(3, 1) = -1.0f;
+  depth.at(4, 1) = 100.0f;  // beyond far_m = 20
+  depth.at(5, 1) = 0.01f;   // nearer than near_m = 0.05
+  const Cloud c = cloud_from_depth(depth, kCam);
+  EXPECT_EQ(c.size(), 48u);
+  EXPECT_EQ(c.count_finite(), 43u);
+  for (int u = 1; u <= 5; ++u) EXPECT_FALSE(c.is_finite(c.index(u, 1))) << u;
+}
+
+TEST(DepthToCloud, RawMillimetresAndZeroAsMissing) {
+  ImageU16 raw(2, 1, 1);
+  raw.data = {0, 1500};
+  const ImageF32 d = depth_from_raw(raw, 0.001);
+  EXPECT_TRUE(std::isnan(d.data[0]));
+  EXPECT_FLOAT_EQ(d.data[1], 1.5f);
+  EXPECT_THROW_WITH(depth_from_raw(raw, 0), std::invalid_argument, "metres_per_unit=0");
+}
+
+TEST(DepthToCloud, ColorsFollowPixels) {
+  ImageF32 depth(8, 6, 1, 1.0f);
+  ImageU8 color(8, 6, 3);
+  color.at(6, 4, 0) = 10;
+  color.at(6, 4, 1) = 20;
+  color.at(6, 4, 2) = 30;
+  const Cloud c = cloud_from_rgbd(depth, color, kCam);
+  ASSERT_TRUE(c.has_colors());
+  EXPECT_EQ(c.colors[c.index(6, 4)], (Rgb8{10, 20, 30}));
+}
+
+TEST(DepthToCloud, SizeAndChannelMismatchesAreRejected) {
+  EXPECT_THROW_WITH(cloud_from_depth(ImageF32(4, 6, 1), kCam), std::invalid_argument, "depth is 4x6");
+  EXPECT_THROW(cloud_from_depth(ImageF32(8, 6, 2), kCam), std::invalid_argument);
+  EXPECT_THROW(cloud_from_rgbd(ImageF32(8, 6, 1), ImageU8(8, 6, 1), kCam), std::invalid_argument);
+  PinholeCamera bad = kCam;
+  bad.fx = -1;
+  EXPECT_THROW(cloud_from_depth(ImageF32(8, 6, 1), bad), std::invalid_argument);
+  // An empty camera and image: the camera is invalid, so this is an error, not an empty cloud.
+  EXPECT_THROW(cloud_from_depth(ImageF32(), PinholeCamera{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wsm::core

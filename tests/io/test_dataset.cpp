@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include <cmath>
+
+#include "support/test_support.h"
+#include "wsm/io/dataset.h"
+#include "wsm/io/file_access.h"
+#include "wsm/io/file_error.h"
+
+namespace wsm::io {
+namespace {
+
+TEST(Dataset, PoseMatrixParsing) {
+  const core::Pose p = parse_pose_matrix("1 0 0 0.5\n0 1 0 -1\n0 0 1 2\n0 0 0 1\n", "p.txt");
+  EXPECT_EQ(p.translation(), Eigen::Vector3d(0.5, -1, 2));
+  EXPECT_THROW_WITH(parse_pose_matrix("1 0 0 0\n0 1 0 0\n0 0 1 0\n", "p.txt"), FileError, "needs 16 numbers");
+  EXPECT_THROW_WITH(parse_pose_matrix("1 0 0 0 0 1 0 0 0 0 1 0 0 0 1 1", "p.txt"), FileError, "last row");
+  EXPECT_THROW_WITH(parse_pose_matrix("2 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1", "p.txt"), FileError, "not a rotation");
+  EXPECT_THROW_WITH(parse_pose_matrix("nan 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1", "p.txt"), FileError, "finite");
+}
+
+TEST(Dataset, UnknownOrMissingFolders) {
+  test::ScratchDir dir;
+  EXPECT_THROW_WITH(open_dataset(dir.path()), FileError, "is not a known dataset layout");
+  EXPECT_THROW_WITH(open_dataset(dir / "absent"), FileError, "is not a folder");
+  write_file_atomic(dir / "scene_camera.json", "{ broken");
+  std::filesystem::create_directories(dir / "rgb");
+  EXPECT_THROW_WITH(open_dataset(dir.path()), FileError, "not valid JSON");
+}
+
+TEST(DatasetData, SevenScenesFramesCarryTheirGroundTruthPose) {
+  WSM_REQUIRE_DATA(folder, "sevenscenes_redkitchen");
+  const auto ds = open_dataset(folder);
+  EXPECT_EQ(ds->kind(), DatasetKind::seven_scenes);
+  ASSERT_EQ(ds->size(), 100u);
+  const Frame f = ds->read(0);
+  EXPECT_EQ(f.name, "frame-000000");
+  ASSERT_TRUE(f.camera && f.T_world_camera);
+  EXPECT_DOUBLE_EQ(f.camera->fx, 585);
+  // frame-000000.pose.txt: first row 0.9093129 0.2726223 -0.3142243 -0.3404563. The file's
+  // rotation is orthonormal only to about 1e-4, and the reader makes it exactly orthonormal.
+  EXPECT_NEAR(f.T_world_camera->matrix()(0, 0), 0.9093129, 1e-4);
+  EXPECT_NEAR(f.T_world_camera->translation().x(), -0.3404563, 1e-7);
+  EXPECT_EQ(f.color.width, 640);
+  EXPECT_EQ(f.depth.width, 640);
+  EXPECT_THROW(ds->read(100), std::out_of_range);
+}
+
+TEST(DatasetData, TumPairs) {
+  WSM_REQUIRE_DATA(folder, "tum_desk_rgbd_pair");
+  const auto ds = open_dataset(folder);
+  EXPECT_EQ(ds->kind(), DatasetKind::tum_pairs);
+  ASSERT_EQ(ds->size(), 2u);
+  const Frame f = ds->read(1);
+  EXPECT_EQ(f.name, "2");
+  EXPECT_DOUBLE_EQ(f.camera->fx, 520.9);
+  EXPECT_EQ(f.color.channels, 3);
+}
+
+TEST(DatasetData, BopSceneGroundTruthObjectPoses) {
+  WSM_REQUIRE_DATA(folder, "bop_lmo_scene2/test/000002");
+  const auto ds = open_dataset(folder);
+  EXPECT_EQ(ds->kind(), DatasetKind::bop_scene);
+  EXPECT_EQ(ds->size(), 20u);  // the 20 images present of the 200 in scene_gt.json
+  const Frame f = ds->read(0);
+  EXPECT_EQ(f.name, "000003");
+  ASSERT_EQ(f.objects.size(), 8u);
+  // scene_gt.json, image 3, object 1: cam_t_m2c = [161.68945982, -113.74032768, 1112.83112737] mm.
+  EXPECT_EQ(f.objects[0].object_id, 1);
+  EXPECT_NEAR(f.objects[0].T_camera_object.translation().x(), 0.16168945982, 1e-9);
+  EXPECT_NEAR(f.objects[0].T_camera_object.translation().z(), 1.11283112737, 1e-9);
+  EXPECT_NEAR(f.camera->fx, 572.4114, 1e-9);
+  // The object's centre projects inside the image.
+  const auto uv = f.camera->project(f.objects[0].T_camera_object.translation());
+  ASSERT_TRUE(uv);
+  EXPECT_TRUE(f.camera->contains(*uv));
+}
+
+TEST(DatasetData, BopModelsInfoInMetres) {
+  WSM_REQUIRE_DATA(path, "bop_lmo_scene2/models/models_info.json");
+  const auto models = read_bop_models_info(path);
+  ASSERT_EQ(models.size(), 8u);
+  EXPECT_EQ(models[0].object_id, 1);
+  EXPECT_NEAR(models[0].diameter_m, 0.102099, 1e-9);
+}
+
+TEST(DatasetData, PcdSequenceWithGrabberIntrinsics) {
+  WSM_REQUIRE_DATA(folder, "pcl_kinect_grabber_frames");
+  const auto ds = open_dataset(folder);
+  EXPECT_EQ(ds->kind(), DatasetKind::pcd_sequence);
+  ASSERT_EQ(ds->size(), 3u);
+  const Frame f = ds->read(2);
+  ASSERT_TRUE(f.camera);
+  EXPECT_DOUBLE_EQ(f.camera->fx, 525);
+  EXPECT_EQ(f.cloud.width, 640u);
+  // The grabber cloud is organized: its finite points project back onto their own pixels.
+  std::size_t checked = 0;
+  for (std::size_t v = 0; v < 480; v += 37) {
+    for (std::size_t u = 0; u < 640; u += 41) {
+      const Eigen::Vector3f p = f.cloud.positions[f.cloud.index(u, v)];
+      if (!p.allFinite()) continue;
+      const auto uv = f.camera->project(p.cast<double>());
+      ASSERT_TRUE(uv);
+      EXPECT_NEAR(uv->x(), double(u), 1.0);
+      EXPECT_NEAR(uv->y(), double(v), 1.0);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50u);
+}
+
+}  // namespace
+}  // namespace wsm::io
