@@ -1,0 +1,19 @@
+# SPDX-License-Identifier: BSD-3-Clause
+get_filename_component(WSM_BENCH_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_executable(bench_io io/bench_io.cpp)
+target_link_libraries(bench_io PRIVATE wsm::io benchmark::benchmark)
+target_compile_definitions(bench_io PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
+wsm_set_warnings(bench_io)
+
+# Side-by-side with PCL, built only when scripts/install-peers has installed it.
+find_package(PCL 1.13 QUIET COMPONENTS common io)
+if(PCL_FOUND)
+  add_executable(bench_io_vs_pcl io/bench_io.cpp io/bench_pcl_io.cpp)
+  target_link_libraries(bench_io_vs_pcl PRIVATE wsm::io benchmark::benchmark ${PCL_LIBRARIES})
+  target_include_directories(bench_io_vs_pcl SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(bench_io_vs_pcl PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}" ${PCL_DEFINITIONS})
+  message(STATUS "wsm: PCL ${PCL_VERSION} found: building bench_io_vs_pcl")
+else()
+  message(STATUS "wsm: PCL not installed (scripts/install-peers): no PCL comparison benchmark")
+endif()
