@@ -1,7 +1,10 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "load_input.h"
 
+#include <spdlog/spdlog.h>
+
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <stdexcept>
 
@@ -51,9 +54,22 @@ void apply_scale(LoadedInput& in, double scale) {
   in.mesh.scale(s);
 }
 
+LoadedInput load_input_untimed(const std::string& path, const RgbdOptions& rgbd);
+
 }  // namespace
 
 LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd) {
+  const auto start = std::chrono::steady_clock::now();
+  LoadedInput in = load_input_untimed(path, rgbd);
+  apply_scale(in, rgbd.scale);
+  const std::chrono::duration<double, std::milli> ms = std::chrono::steady_clock::now() - start;
+  spdlog::debug("loaded {} ({}) in {:.1f} ms", rgbd.given() ? rgbd.depth : path, in.format, ms.count());
+  return in;
+}
+
+namespace {
+
+LoadedInput load_input_untimed(const std::string& path, const RgbdOptions& rgbd) {
   LoadedInput in;
   if (rgbd.given()) {
     if (rgbd.intrinsics.empty()) {
@@ -78,7 +94,6 @@ LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd) {
     in.kind = InputKind::rgbd;
     in.format = "rgbd";
     in.cloud = frame_to_cloud(f);
-    apply_scale(in, rgbd.scale);
     return in;
   }
   if (path.empty()) throw std::invalid_argument("name an INPUT file or folder, or --depth D --intrinsics K");
@@ -92,7 +107,6 @@ LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd) {
       const io::Frame& f = in.first_frame;
       if (!f.cloud.empty() || (!f.depth.empty() && f.camera)) in.cloud = frame_to_cloud(f);
     }
-    apply_scale(in, rgbd.scale);
     return in;
   }
   std::string ext = fs::path(path).extension().string();
@@ -118,8 +132,9 @@ LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd) {
     throw io::FileError(path, "has an extension wsm does not read (use .pcd, .ply, a mesh such as "
                               ".obj/.stl/.dae/.gltf, a dataset folder, or --depth/--intrinsics)");
   }
-  apply_scale(in, rgbd.scale);
   return in;
 }
+
+}  // namespace
 
 }  // namespace wsm::cli

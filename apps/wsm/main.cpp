@@ -25,6 +25,14 @@ int main(int argc, char** argv) {
 
   auto logger = spdlog::stderr_color_mt("wsm");
   spdlog::set_default_logger(logger);
+  spdlog::set_pattern("wsm: %l: %v");
+  // Runs after the options are parsed and before the chosen subcommand runs.
+  app.parse_complete_callback([&global] {
+    spdlog::set_level(global.quiet            ? spdlog::level::err
+                      : global.verbosity >= 2 ? spdlog::level::trace
+                      : global.verbosity == 1 ? spdlog::level::debug
+                                              : spdlog::level::warn);
+  });
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
