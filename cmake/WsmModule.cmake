@@ -19,7 +19,13 @@ function(wsm_set_warnings target)
 endfunction()
 
 function(wsm_set_sanitizers target)
-  if(WSM_SANITIZE)
+  if(WSM_FUZZ)
+    # Coverage instrumentation for libFuzzer plus ASan/UBSan in the library code itself, so
+    # the fuzzers see (and check) the readers, not only their own entry points.
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link,address,undefined
+                                             -fno-omit-frame-pointer)
+    target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+  elseif(WSM_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                              -fno-sanitize-recover=all)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)

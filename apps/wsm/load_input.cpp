@@ -100,7 +100,13 @@ LoadedInput load_input_untimed(const std::string& path, const RgbdOptions& rgbd)
   std::error_code ec;
   if (fs::is_directory(path, ec)) {
     in.kind = InputKind::dataset;
-    in.dataset = io::open_dataset(path);
+    io::DatasetParams params;
+    if (!rgbd.intrinsics.empty()) {
+      // Readers size the camera to each frame's images; the fallback only fills a file
+      // without a size.
+      params.camera = io::read_intrinsics(rgbd.intrinsics, {640, 480}).camera;
+    }
+    in.dataset = io::open_dataset(path, params);
     in.format = std::string(io::to_string(in.dataset->kind()));
     if (in.dataset->size() > 0) {
       in.first_frame = in.dataset->read(0);

@@ -24,6 +24,7 @@ std::string_view to_string(DatasetKind kind) {
   switch (kind) {
     case DatasetKind::seven_scenes: return "7scenes";
     case DatasetKind::tum_pairs: return "tum_pairs";
+    case DatasetKind::tum_sequence: return "tum_sequence";
     case DatasetKind::bop_scene: return "bop_scene";
     case DatasetKind::pcd_sequence: return "pcd_sequence";
   }
@@ -108,6 +109,8 @@ class SevenScenesReader final : public DatasetReader {
       }
     }
     f.depth = read_depth_image(base.string() + ".depth.png", {.metres_per_unit = 0.001});
+    f.camera->width = f.depth.width;
+    f.camera->height = f.depth.height;
     // 7-Scenes marks missing depth as 65535 as well as 0.
     for (float& z : f.depth.data) if (z > 65.0f) z = std::numeric_limits<float>::quiet_NaN();
     const fs::path pose = base.string() + ".pose.txt";
@@ -144,6 +147,109 @@ class TumPairsReader final : public DatasetReader {
 
  private:
   std::vector<std::string> stems_;
+  core::PinholeCamera camera_;
+};
+
+// ---- TUM RGB-D benchmark layout (rgb.txt, depth.txt, optional groundtruth.txt) -------------
+
+// "timestamp value..." lines of a TUM list file; '#' lines are comments.
+std::vector<std::pair<double, std::vector<std::string>>> read_tum_list(const fs::path& path,
+                                                                       std::size_t values) {
+  std::vector<std::pair<double, std::vector<std::string>>> rows;
+  const std::string text = read_file(path, 1ULL << 28);
+  std::size_t pos = 0, line_no = 0;
+  while (pos < text.size()) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string::npos) eol = text.size();
+    const std::string_view line = trim(std::string_view(text).substr(pos, eol - pos));
+    pos = eol + 1;
+    ++line_no;
+    if (line.empty() || line.front() == '#') continue;
+    const auto tok = split_ws(line, values + 2);
+    double t = 0;
+    if (tok.size() != values + 1 || !parse_double(tok[0], t) || !std::isfinite(t)) {
+      throw FileError(path.string(), "line " + std::to_string(line_no) + " is not 'timestamp' + " +
+                                         std::to_string(values) + " values");
+    }
+    std::vector<std::string> v;
+    for (std::size_t k = 1; k < tok.size(); ++k) v.emplace_back(tok[k]);
+    rows.emplace_back(t, std::move(v));
+  }
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  return rows;
+}
+
+// Index of the row nearest in time to `t` within `max_dt` seconds, or -1.
+template <typename Rows>
+long nearest(const Rows& rows, double t, double max_dt) {
+  auto it = std::lower_bound(rows.begin(), rows.end(), t,
+                             [](const auto& row, double x) { return row.first < x; });
+  long best = -1;
+  double best_dt = max_dt;
+  for (auto c : {it, it == rows.begin() ? it : std::prev(it)}) {
+    if (c == rows.end()) continue;
+    const double dt = std::abs(c->first - t);
+    if (dt <= best_dt) {
+      best_dt = dt;
+      best = static_cast<long>(c - rows.begin());
+    }
+  }
+  return best;
+}
+
+class TumSequenceReader final : public DatasetReader {
+ public:
+  TumSequenceReader(fs::path folder, const DatasetParams& p)
+      : DatasetReader(std::move(folder)),
+        camera_(p.camera.value_or(core::PinholeCamera{525.0, 525.0, 319.5, 239.5, 640, 480})) {
+    // Each depth image is paired with the colour image (and ground-truth pose) nearest in time,
+    // within 20 ms, as the benchmark's associate.py does.
+    const auto depth = read_tum_list(this->folder() / "depth.txt", 1);
+    const auto rgb = read_tum_list(this->folder() / "rgb.txt", 1);
+    std::vector<std::pair<double, std::vector<std::string>>> gt;
+    if (fs::exists(this->folder() / "groundtruth.txt")) gt = read_tum_list(this->folder() / "groundtruth.txt", 7);
+    for (const auto& [t, d] : depth) {
+      const long c = nearest(rgb, t, 0.02);
+      if (c < 0) continue;
+      Entry e{t, d[0], rgb[c].second[0], std::nullopt};
+      if (const long g = nearest(gt, t, 0.02); g >= 0) {
+        double v[7];
+        for (int k = 0; k < 7; ++k) {
+          if (!parse_double(gt[g].second[k], v[k])) throw FileError((this->folder() / "groundtruth.txt").string(), "holds a non-number");
+        }
+        // tx ty tz qx qy qz qw: the pose of the colour camera in the world.
+        e.T_world_camera = core::make_pose(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Quaterniond(v[6], v[3], v[4], v[5]));
+      }
+      entries_.push_back(std::move(e));
+    }
+  }
+  DatasetKind kind() const override { return DatasetKind::tum_sequence; }
+  std::size_t size() const override { return entries_.size(); }
+  std::string frame_name(std::size_t i) const override {
+    check_index(i, size());
+    return fs::path(entries_[i].depth).stem().string();
+  }
+  Frame read(std::size_t i) const override {
+    check_index(i, size());
+    const Entry& e = entries_[i];
+    Frame f;
+    f.name = frame_name(i);
+    f.color = read_image(folder() / e.color);
+    f.depth = read_depth_image(folder() / e.depth, {.metres_per_unit = 1.0 / 5000.0});
+    f.camera = camera_;
+    f.camera->width = f.depth.width;
+    f.camera->height = f.depth.height;
+    f.T_world_camera = e.T_world_camera;
+    return f;
+  }
+
+ private:
+  struct Entry {
+    double time;
+    std::string depth, color;
+    std::optional<core::Pose> T_world_camera;
+  };
+  std::vector<Entry> entries_;
   core::PinholeCamera camera_;
 };
 
@@ -271,6 +377,9 @@ std::unique_ptr<DatasetReader> open_dataset(const fs::path& folder, const Datase
   if (fs::exists(folder / "scene_camera.json") && fs::is_directory(folder / "rgb")) {
     return std::make_unique<BopSceneReader>(folder, params);
   }
+  if (fs::exists(folder / "depth.txt") && fs::exists(folder / "rgb.txt")) {
+    return std::make_unique<TumSequenceReader>(folder, params);
+  }
   std::vector<std::string> seven, tum;
   std::vector<fs::path> pcds;
   for (const auto& f : list_files(folder)) {
@@ -288,7 +397,8 @@ std::unique_ptr<DatasetReader> open_dataset(const fs::path& folder, const Datase
   if (!tum.empty()) return std::make_unique<TumPairsReader>(folder, std::move(tum), params);
   if (!pcds.empty()) return std::make_unique<PcdSequenceReader>(folder, std::move(pcds), params);
   throw FileError(folder.string(),
-                  "is not a known dataset layout (7-Scenes frame-*.depth.png, TUM N.png + N_depth.png, "
+                  "is not a known dataset layout (7-Scenes frame-*.depth.png, TUM rgb.txt + depth.txt, "
+                  "TUM N.png + N_depth.png, "
                   "a BOP scene with scene_camera.json and rgb/, or a folder of .pcd files)");
 }
 

@@ -5,6 +5,7 @@
 #include "wsm/io/dataset.h"
 #include "wsm/io/file_access.h"
 #include "wsm/io/file_error.h"
+#include "wsm/io/image_io.h"
 
 namespace wsm::io {
 namespace {
@@ -25,6 +26,43 @@ TEST(Dataset, UnknownOrMissingFolders) {
   write_file_atomic(dir / "scene_camera.json", "{ broken");
   std::filesystem::create_directories(dir / "rgb");
   EXPECT_THROW_WITH(open_dataset(dir.path()), FileError, "not valid JSON");
+}
+
+TEST(Dataset, TumSequenceAssociatesByTimestamp) {
+  // Depth at t = 1, 2, 3 s; colour at 1.005 (5 ms off: paired), 2.03 (30 ms: no pair, frame
+  // dropped) and 2.999; ground truth at 0.999 (pose A) and 3.0 (pose B).
+  test::ScratchDir dir;
+  std::filesystem::create_directories(dir / "rgb");
+  std::filesystem::create_directories(dir / "depth");
+  core::ImageF32 depth(4, 3, 1, 1.0f);  // 1 m = raw 5000
+  for (const char* t : {"1.000000", "2.000000", "3.000000"}) {
+    write_depth_png(dir / (std::string("depth/") + t + ".png"), depth, 1.0 / 5000);
+  }
+  for (const char* t : {"1.005000", "2.030000", "2.999000"}) {
+    write_image(dir / (std::string("rgb/") + t + ".png"), core::ImageU8(4, 3, 3, 50));
+  }
+  write_file_atomic(dir / "depth.txt", "# depth maps\n1.000000 depth/1.000000.png\n2.000000 depth/2.000000.png\n"
+                                       "3.000000 depth/3.000000.png\n");
+  write_file_atomic(dir / "rgb.txt", "# color images\n1.005000 rgb/1.005000.png\n2.030000 rgb/2.030000.png\n"
+                                     "2.999000 rgb/2.999000.png\n");
+  write_file_atomic(dir / "groundtruth.txt", "# timestamp tx ty tz qx qy qz qw\n0.999 1 2 3 0 0 0 1\n"
+                                             "3.0 -1 0 0.5 0 0 0.7071068 0.7071068\n");
+  const auto ds = open_dataset(dir.path());
+  EXPECT_EQ(ds->kind(), DatasetKind::tum_sequence);
+  ASSERT_EQ(ds->size(), 2u);
+  const Frame a = ds->read(0);
+  const Frame b = ds->read(1);
+  EXPECT_EQ(a.name, "1.000000");
+  EXPECT_EQ(b.name, "3.000000");
+  EXPECT_FLOAT_EQ(a.depth.at(2, 1), 1.0f);
+  EXPECT_EQ(a.color.at(0, 0, 1), 50);
+  ASSERT_TRUE(a.T_world_camera && b.T_world_camera);
+  EXPECT_EQ(a.T_world_camera->translation(), Eigen::Vector3d(1, 2, 3));
+  // Pose B turns 90 degrees about z.
+  EXPECT_NEAR(b.T_world_camera->linear()(1, 0), 1.0, 1e-6);
+  EXPECT_EQ(a.camera->width, 4);
+  write_file_atomic(dir / "depth.txt", "1.0\n");
+  EXPECT_THROW_WITH(open_dataset(dir.path()), FileError, "line 1 is not 'timestamp' + 1 values");
 }
 
 TEST(DatasetData, SevenScenesFramesCarryTheirGroundTruthPose) {

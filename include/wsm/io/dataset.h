@@ -33,13 +33,14 @@ struct Frame {
   std::vector<GroundTruthObject> objects;      ///< ground-truth object poses, when known
 };
 
-enum class DatasetKind { seven_scenes, tum_pairs, bop_scene, pcd_sequence };
+enum class DatasetKind { seven_scenes, tum_sequence, tum_pairs, bop_scene, pcd_sequence };
 
 [[nodiscard]] WSM_IO_EXPORT std::string_view to_string(DatasetKind kind);
 
 struct DatasetParams {
-  /// Overrides the intrinsics of layouts that have none in the folder (TUM pairs default to
-  /// the TUM freiburg2 camera: fx 520.9, fy 521.0, cx 325.1, cy 249.7).
+  /// Overrides the intrinsics of layouts that have none in the folder. Defaults: TUM pairs,
+  /// the freiburg2 camera (fx 520.9, fy 521.0, cx 325.1, cy 249.7); TUM sequences, the
+  /// benchmark's recommended default for registered depth (fx = fy = 525, cx 319.5, cy 239.5).
   std::optional<core::PinholeCamera> camera;
 };
 
@@ -67,6 +68,8 @@ class WSM_IO_EXPORT DatasetReader {
 /// Recognises the layout of `folder` and opens it:
 /// - 7-Scenes: frame-XXXXXX.color.png|jpg, .depth.png (mm), .pose.txt (4×4 camera→world),
 ///   camera-intrinsics.txt (3×3) or the 7-Scenes default (fx = fy = 585, cx 320, cy 240);
+/// - TUM RGB-D benchmark sequence: rgb.txt + depth.txt (+ groundtruth.txt), each depth image
+///   paired with the colour image and pose nearest in time within 20 ms; depth/5000 m;
 /// - TUM pairs: N.png + N_depth.png (depth/5000 m);
 /// - BOP scene: scene_camera.json, scene_gt.json, rgb/ (and depth/ when present);
 /// - PCD sequence: *.pcd files in name order, intrinsics from a .xml of the same stem.
