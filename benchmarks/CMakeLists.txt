@@ -6,8 +6,13 @@ target_link_libraries(bench_io PRIVATE wsm::io benchmark::benchmark)
 target_compile_definitions(bench_io PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
 wsm_set_warnings(bench_io)
 
-# Side-by-side with PCL, built only when scripts/install-peers has installed it.
-find_package(PCL 1.13 QUIET COMPONENTS common io)
+# Side-by-side with PCL, built only when scripts/install-peers has installed it. PCL's config
+# pulls in VTK, whose MPI part needs the C language enabled.
+find_file(WSM_PCL_CONFIG PCLConfig.cmake PATH_SUFFIXES cmake/pcl lib/x86_64-linux-gnu/cmake/pcl)
+if(WSM_PCL_CONFIG)
+  enable_language(C)
+  find_package(PCL 1.13 QUIET COMPONENTS common io)
+endif()
 if(PCL_FOUND)
   add_executable(bench_io_vs_pcl io/bench_io.cpp io/bench_pcl_io.cpp)
   target_link_libraries(bench_io_vs_pcl PRIVATE wsm::io benchmark::benchmark ${PCL_LIBRARIES})

@@ -8,6 +8,7 @@
 #include <cerrno>
 #include <cstring>
 
+#include "io/scratch.h"
 #include "wsm/io/file_error.h"
 
 namespace wsm::io {
@@ -27,6 +28,12 @@ struct Fd {
 }  // namespace
 
 std::string read_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
+  std::string content;
+  read_file_into(path, content, max_bytes);
+  return content;
+}
+
+void read_file_into(const std::filesystem::path& path, std::string& content, std::uint64_t max_bytes) {
   const std::string name = path.string();
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw FileError(name, "is a folder, not a file");
@@ -40,7 +47,7 @@ std::string read_file(const std::filesystem::path& path, std::uint64_t max_bytes
     throw FileError(name, "is " + std::to_string(size) + " bytes, more than the limit of " +
                               std::to_string(max_bytes));
   }
-  std::string content(static_cast<std::size_t>(size), '\0');
+  content.resize(static_cast<std::size_t>(size));
   std::size_t done = 0;
   while (done < content.size()) {
     const ssize_t n = ::read(f.fd, content.data() + done, content.size() - done);
@@ -50,7 +57,6 @@ std::string read_file(const std::filesystem::path& path, std::uint64_t max_bytes
     done += static_cast<std::size_t>(n);
   }
   content.resize(done);
-  return content;
 }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "wsm/core/format.h"
+#include "io/scratch.h"
 #include "wsm/io/file_access.h"
 #include "wsm/io/file_error.h"
 
@@ -16,11 +17,13 @@ namespace wsm::io {
 
 namespace {
 
+// (A per-thread output Mat cannot be reused here: on a decoding failure OpenCV 4.6 leaves the
+// previous image in it and returns that, so a corrupt file would read as the last good one.)
 cv::Mat decode(std::string_view content, int flags, const std::string& source) {
+  cv::Mat img;
   if (content.empty()) throw FileError(source, "is empty, not an image");
   const cv::Mat buf(1, static_cast<int>(content.size()), CV_8UC1,
                     const_cast<char*>(content.data()));  // imdecode only reads the buffer
-  cv::Mat img;
   try {
     img = cv::imdecode(buf, flags);
   } catch (const cv::Exception& e) {
@@ -35,23 +38,25 @@ cv::Mat decode(std::string_view content, int flags, const std::string& source) {
 }  // namespace
 
 core::ImageU8 decode_image(std::string_view content, const std::string& source) {
-  cv::Mat img = decode(content, cv::IMREAD_ANYCOLOR, source);
+  const cv::Mat img = decode(content, cv::IMREAD_ANYCOLOR, source);
   if (img.depth() != CV_8U) {
     throw FileError(source, "is not an 8-bit image (depth images are read with read_depth_image)");
   }
-  int channels = img.channels();
-  if (channels == 4) cv::cvtColor(img, img, cv::COLOR_BGRA2RGB), channels = 3;
-  else if (channels == 3) cv::cvtColor(img, img, cv::COLOR_BGR2RGB);
-  else if (channels != 1) throw FileError(source, "has " + std::to_string(channels) + " channels");
-  core::ImageU8 out(img.cols, img.rows, channels);
-  for (int v = 0; v < img.rows; ++v) {
-    std::memcpy(&out.at(0, v), img.ptr<std::uint8_t>(v), static_cast<std::size_t>(img.cols) * channels);
+  const int channels = img.channels() == 1 ? 1 : 3;
+  if (img.channels() != 1 && img.channels() != 3 && img.channels() != 4) {
+    throw FileError(source, "has " + std::to_string(img.channels()) + " channels");
   }
+  core::ImageU8 out(img.cols, img.rows, channels);
+  // Convert straight into the output's buffer (OpenCV decodes BGR; wsm images are RGB).
+  cv::Mat dst(img.rows, img.cols, channels == 1 ? CV_8UC1 : CV_8UC3, out.data.data());
+  if (img.channels() == 4) cv::cvtColor(img, dst, cv::COLOR_BGRA2RGB);
+  else if (img.channels() == 3) cv::cvtColor(img, dst, cv::COLOR_BGR2RGB);
+  else img.copyTo(dst);
   return out;
 }
 
 core::ImageU8 read_image(const std::filesystem::path& path) {
-  return decode_image(read_file(path), path.string());
+  return with_file_bytes(path, [&](std::string_view b) { return decode_image(b, path.string()); });
 }
 
 void write_image(const std::filesystem::path& path, const core::ImageU8& image) {
@@ -105,7 +110,9 @@ core::ImageF32 decode_depth_image(std::string_view content, const std::string& s
 }
 
 core::ImageF32 read_depth_image(const std::filesystem::path& path, const DepthReadParams& params) {
-  return decode_depth_image(read_file(path), path.string(), params);
+  return with_file_bytes(path, [&](std::string_view b) {
+    return decode_depth_image(b, path.string(), params);
+  });
 }
 
 std::size_t write_depth_png(const std::filesystem::path& path, const core::ImageF32& depth,

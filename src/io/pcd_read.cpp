@@ -11,6 +11,7 @@
 #include <cstring>
 #include <limits>
 
+#include "io/scratch.h"
 #include "io/text_scan.h"
 #include "wsm/io/file_access.h"
 #include "wsm/io/file_error.h"
@@ -85,8 +86,8 @@ void extract_colors(const Column& c, std::size_t n, std::vector<core::Rgb8>& out
 }
 
 // Parses the ascii DATA section into the binary (point-major) layout.
-std::vector<unsigned char> ascii_to_binary(std::string_view data, const PcdHeader& h,
-                                           const std::string& source) {
+void ascii_to_binary(std::string_view data, const PcdHeader& h, const std::string& source,
+                     std::vector<unsigned char>& out) {
   // Each point needs at least 2 characters per element ("0 "): reject impossible counts before
   // allocating.
   std::size_t elements_per_point = 0;
@@ -95,7 +96,7 @@ std::vector<unsigned char> ascii_to_binary(std::string_view data, const PcdHeade
     throw FileError(source, "ascii DATA is too short for POINTS " + std::to_string(h.points) +
                                 " with " + std::to_string(elements_per_point) + " values each");
   }
-  std::vector<unsigned char> out(h.points * h.point_size);
+  out.resize(h.points * h.point_size);
   std::size_t pos = 0;
   for (std::size_t i = 0; i < h.points; ++i) {
     unsigned char* point = out.data() + i * h.point_size;
@@ -137,7 +138,6 @@ std::vector<unsigned char> ascii_to_binary(std::string_view data, const PcdHeade
   if (!next_token(data, pos).empty()) {
     throw FileError(source, "ascii DATA has more values than POINTS " + std::to_string(h.points));
   }
-  return out;
 }
 
 }  // namespace
@@ -152,12 +152,15 @@ core::Cloud parse_pcd(std::string_view content, const std::string& source) {
   }
   const std::uint64_t needed = static_cast<std::uint64_t>(n) * h.point_size;
 
-  std::vector<unsigned char> owned;  // decoded bytes for ascii and compressed data
+  // Decoded bytes for ascii and compressed data, in a per-thread buffer (see scratch.h).
+  thread_local std::vector<unsigned char> pool;
+  ScratchBytes scratch(pool);
+  std::vector<unsigned char>& owned = scratch.get();
   const unsigned char* bytes = nullptr;
   bool field_major = false;
   switch (h.encoding) {
     case PcdEncoding::ascii:
-      owned = ascii_to_binary(data, h, source);
+      ascii_to_binary(data, h, source, owned);
       bytes = owned.data();
       break;
     case PcdEncoding::binary:
@@ -267,7 +270,7 @@ core::Cloud parse_pcd(std::string_view content, const std::string& source) {
 }
 
 core::Cloud read_pcd(const std::filesystem::path& path) {
-  return parse_pcd(read_file(path), path.string());
+  return with_file_bytes(path, [&](std::string_view bytes) { return parse_pcd(bytes, path.string()); });
 }
 
 }  // namespace wsm::io

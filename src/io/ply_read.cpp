@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 
+#include "io/scratch.h"
 #include "io/text_scan.h"
 #include "wsm/io/file_access.h"
 #include "wsm/io/file_error.h"
@@ -360,11 +361,11 @@ PlyData parse_ply(std::string_view content, const std::string& source) {
 }
 
 core::Mesh read_ply_mesh(const std::filesystem::path& path) {
-  return parse_ply(read_file(path), path.string()).mesh;
+  return with_file_bytes(path, [&](std::string_view b) { return parse_ply(b, path.string()).mesh; });
 }
 
 core::Cloud read_ply_cloud(const std::filesystem::path& path) {
-  return ply_to_cloud(parse_ply(read_file(path), path.string()));
+  return with_file_bytes(path, [&](std::string_view b) { return ply_to_cloud(parse_ply(b, path.string())); });
 }
 
 core::Cloud ply_to_cloud(PlyData d) {
