@@ -25,8 +25,10 @@ wsm_add_test(test_core
 
 wsm_add_test(test_io
   SOURCES io/test_pcd.cpp io/test_ply.cpp io/test_mesh_io.cpp io/test_image_io.cpp
-          io/test_intrinsics.cpp io/test_dataset.cpp io/test_file_access.cpp
-  LIBS wsm::io)
+          io/test_intrinsics.cpp io/test_dataset.cpp io/test_file_access.cpp io/test_lzf_decode.cpp
+  LIBS wsm::io liblzf::liblzf)
+# White-box tests of the io module's private helpers (the LZF decoder).
+target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 if(WSM_BUILD_CLI)
   # The issue's example: the PCL mug scene is 640 x 480 with 209280 finite points.

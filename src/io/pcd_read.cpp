@@ -4,13 +4,12 @@
 //   binary:             data + i·point_size + f.offset + k·f.size         (point-major)
 //   binary_compressed:  data + f.offset·N + i·(f.size·f.count) + k·f.size (field-major)
 // so both are read by one strided column extractor; ascii is parsed into the binary layout.
-#include <lzf.h>
-
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
 
+#include "io/lzf_decode.h"
 #include "io/scratch.h"
 #include "io/text_scan.h"
 #include "wsm/io/file_access.h"
@@ -194,8 +193,8 @@ core::Cloud parse_pcd(std::string_view content, const std::string& source) {
       }
       owned.resize(unpacked);
       if (unpacked > 0) {
-        const unsigned int got =
-            lzf_decompress(data.data() + 8, packed, owned.data(), static_cast<unsigned>(unpacked));
+        const std::size_t got =
+            lzf_decode(reinterpret_cast<const std::uint8_t*>(data.data()) + 8, packed, owned.data(), unpacked);
         if (got != unpacked) {
           throw FileError(source, "binary_compressed DATA is corrupt (LZF decoded " +
                                       std::to_string(got) + " of " + std::to_string(unpacked) +
