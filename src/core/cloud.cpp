@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/check_length.h"
 #include "wsm/core/format.h"
 
 namespace wsm::core {
@@ -58,15 +59,9 @@ std::vector<std::string> Cloud::field_names() const {
 
 void Cloud::check_consistent(const char* where) const {
   const std::size_t n = positions.size();
-  auto check = [&](std::size_t len, const char* name) {
-    if (len != 0 && len != n) {
-      throw std::invalid_argument(
-          format_message(where, name, " has ", len, " entries but the cloud has ", n, " points"));
-    }
-  };
-  check(colors.size(), "colors");
-  check(normals.size(), "normals");
-  check(intensities.size(), "intensities");
+  check_attribute_length(where, "colors", colors.size(), n, "cloud's point");
+  check_attribute_length(where, "normals", normals.size(), n, "cloud's point");
+  check_attribute_length(where, "intensities", intensities.size(), n, "cloud's point");
   if (height == 0 || width * height != n) {
     throw std::invalid_argument(format_message(where, "width*height=", width, "*", height,
                                                " does not match the ", n, " points"));

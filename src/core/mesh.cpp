@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/check_length.h"
 #include "wsm/core/format.h"
 
 namespace wsm::core {
@@ -12,15 +13,9 @@ Bounds3 Mesh::bounds() const { return compute_bounds(vertices); }
 
 void Mesh::check_consistent(const char* where) const {
   const std::size_t n = vertices.size();
-  auto check = [&](std::size_t len, const char* name) {
-    if (len != 0 && len != n) {
-      throw std::invalid_argument(
-          format_message(where, name, " has ", len, " entries but the mesh has ", n, " vertices"));
-    }
-  };
-  check(normals.size(), "normals");
-  check(colors.size(), "colors");
-  check(uvs.size(), "uvs");
+  check_attribute_length(where, "normals", normals.size(), n, "mesh's vertex");
+  check_attribute_length(where, "colors", colors.size(), n, "mesh's vertex");
+  check_attribute_length(where, "uvs", uvs.size(), n, "mesh's vertex");
   for (std::size_t i = 0; i < n; ++i) {
     if (!vertices[i].allFinite()) {
       throw std::invalid_argument(format_message(where, "vertex ", i, " is not finite"));

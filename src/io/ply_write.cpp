@@ -16,33 +16,9 @@ class BodyWriter {
  public:
   BodyWriter(std::string& out, PlyFormat format) : out_(out), format_(format) {}
 
-  void f32(float v) {
-    if (format_ == PlyFormat::ascii) {
-      char buf[32];
-      const auto r = std::to_chars(buf, buf + sizeof buf, v);
-      text(buf, r.ptr);
-    } else {
-      raw(&v, 4);
-    }
-  }
-  void u8(std::uint8_t v) {
-    if (format_ == PlyFormat::ascii) {
-      char buf[8];
-      const auto r = std::to_chars(buf, buf + sizeof buf, unsigned(v));
-      text(buf, r.ptr);
-    } else {
-      raw(&v, 1);
-    }
-  }
-  void i32(std::int32_t v) {
-    if (format_ == PlyFormat::ascii) {
-      char buf[16];
-      const auto r = std::to_chars(buf, buf + sizeof buf, v);
-      text(buf, r.ptr);
-    } else {
-      raw(&v, 4);
-    }
-  }
+  void f32(float v) { value(v); }
+  void u8(std::uint8_t v) { value(v); }
+  void i32(std::int32_t v) { value(v); }
   void end_line() {
     if (format_ == PlyFormat::ascii) {
       out_ += '\n';
@@ -51,6 +27,17 @@ class BodyWriter {
   }
 
  private:
+  // One value: shortest round-trip text in ascii, raw bytes in the file's byte order otherwise.
+  template <typename T>
+  void value(T v) {
+    if (format_ != PlyFormat::ascii) {
+      raw(&v, sizeof v);
+      return;
+    }
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, +v);  // + prints uint8 as a number
+    text(buf, r.ptr);
+  }
   void text(const char* b, const char* e) {
     if (!first_) out_ += ' ';
     first_ = false;
