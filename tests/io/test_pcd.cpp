@@ -28,6 +28,8 @@ core::Cloud sample_cloud() {
   }
   c.positions[5] = Eigen::Vector3f::Constant(kNaN);
   c.positions[11] = Eigen::Vector3f::Constant(kNaN);
+  c.positions[7].y() = std::numeric_limits<float>::infinity();  // Inf survives every encoding
+  c.intensities[3] = -std::numeric_limits<float>::infinity();
   c.T_cloud_sensor.translation() = Eigen::Vector3d(1, 2, 3);
   return c;
 }
@@ -37,11 +39,14 @@ void expect_same(const core::Cloud& a, const core::Cloud& b) {
   EXPECT_EQ(a.width, b.width);
   EXPECT_EQ(a.height, b.height);
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a.is_finite(i)) {
-      EXPECT_FALSE(b.is_finite(i)) << i;
-      continue;
+    for (int k = 0; k < 3; ++k) {
+      const float x = a.positions[i][k], y = b.positions[i][k];
+      if (std::isnan(x)) {
+        EXPECT_TRUE(std::isnan(y)) << i;
+      } else {
+        EXPECT_EQ(x, y) << i;  // bit-exact: floats (and infinities) round-trip
+      }
     }
-    EXPECT_EQ(a.positions[i], b.positions[i]) << i;  // bit-exact: floats round-trip
   }
   EXPECT_EQ(a.colors, b.colors);
   EXPECT_EQ(a.normals, b.normals);
