@@ -11,7 +11,9 @@
 #include "commands.h"
 #include "wsm/io/file_error.h"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"wsm: a real-time model of a robot's tabletop workspace, and how to reach into it"};
   app.set_version_flag("--version", std::string("wsm ") + WSM_VERSION);
   app.require_subcommand(1);
@@ -48,4 +50,15 @@ int main(int argc, char** argv) {
     return 1;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {  // e.g. the logger could not be created
+    std::fprintf(stderr, "wsm: internal error: %s\n", e.what());
+    return 1;
+  }
 }

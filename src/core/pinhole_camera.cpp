@@ -27,7 +27,7 @@ std::optional<Eigen::Vector2d> PinholeCamera::project(const Eigen::Vector3d& p) 
   return Eigen::Vector2d(fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy);
 }
 
-Eigen::Matrix3d PinholeCamera::K() const {
+Eigen::Matrix3d PinholeCamera::intrinsic_matrix() const {
   Eigen::Matrix3d k;
   k << fx, 0, cx, 0, fy, cy, 0, 0, 1;
   return k;

@@ -13,7 +13,14 @@ namespace wsm::core {
 StageTimer::Scope::Scope(StageTimer& timer, std::string name)
     : timer_(&timer), name_(std::move(name)), start_(std::chrono::steady_clock::now()) {}
 
-StageTimer::Scope::~Scope() { stop(); }
+StageTimer::Scope::~Scope() {
+  try {
+    stop();
+  } catch (...) {
+    // A destructor must not throw; the only failure here is running out of memory while
+    // adding a new stage, and then the measurement is dropped.
+  }
+}
 
 void StageTimer::Scope::stop() {
   if (stopped_) return;

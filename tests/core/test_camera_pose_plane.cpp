@@ -25,6 +25,15 @@ TEST(PinholeCamera, ProjectInvertsBackProject) {
   }
 }
 
+TEST(PinholeCamera, IntrinsicMatrixProjectsLikeProject) {
+  const Eigen::Vector3d p(0.3, -0.2, 1.5);
+  const Eigen::Vector3d h = kCam.intrinsic_matrix() * p;
+  const auto uv = kCam.project(p);
+  ASSERT_TRUE(uv);
+  EXPECT_NEAR(h.x() / h.z(), uv->x(), 1e-12);
+  EXPECT_NEAR(h.y() / h.z(), uv->y(), 1e-12);
+}
+
 TEST(PinholeCamera, PrincipalPointIsOnTheAxis) {
   // (cx, cy) back-projects onto the optical axis: x = y = 0.
   const Eigen::Vector3d p = kCam.back_project(kCam.cx, kCam.cy, 2.0);

@@ -36,7 +36,7 @@ struct WSM_CORE_EXPORT PinholeCamera {
   }
 
   /// The 3×3 intrinsic matrix K.
-  [[nodiscard]] Eigen::Matrix3d K() const;
+  [[nodiscard]] Eigen::Matrix3d intrinsic_matrix() const;
 
   /// The same camera for an image scaled by `factor` (e.g. 0.5 for half resolution).
   [[nodiscard]] PinholeCamera scaled(double factor) const;
