@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // `wsm info`: what a file, an RGB-D pair or a dataset folder holds.
+#include <spdlog/spdlog.h>
+
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
 #include "load_input.h"
+#include "wsm/core/stage_timer.h"
 
 namespace wsm::cli {
 
@@ -112,10 +115,17 @@ void add_info_command(CLI::App& app, const GlobalOptions& global) {
       "  wsm info --depth d.png --color c.png --intrinsics camera.yaml\n"
       "  wsm info path/to/7scenes/redkitchen");
   cmd->callback([opt, &global] {
+    core::StageTimer timer;
+    auto load_stage = timer.scope("load");
     const LoadedInput in = load_input(opt->input, opt->rgbd);
-    const nlohmann::json j = describe(in, opt->rgbd.given() ? opt->rgbd.depth : opt->input);
+    load_stage.stop();
+    auto describe_stage = timer.scope("describe");
+    nlohmann::json j = describe(in, opt->rgbd.given() ? opt->rgbd.depth : opt->input);
+    describe_stage.stop();
+    for (const auto& r : timer.records()) j["timings_ms"][r.name] = r.seconds * 1e3;
     if (global.json) std::cout << j.dump(2) << '\n';
     else if (!global.quiet) print_text(j);
+    spdlog::debug("stage timings:\n{}", timer.table());
   });
 }
 
