@@ -28,6 +28,7 @@ wsm_find_dependencies()
 
 add_subdirectory(src/core)
 add_subdirectory(src/io)
+add_subdirectory(src/render)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

@@ -24,6 +24,10 @@ macro(wsm_find_dependencies)
   find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs)
   wsm_require(OpenCV_FOUND libopencv-dev "OpenCV 4 (core, imgproc, imgcodecs)")
 
+  find_package(OpenGL QUIET COMPONENTS OpenGL EGL)
+  wsm_require(OpenGL_EGL_FOUND "libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri"
+              "OpenGL + EGL (GLVND headers and Mesa's EGL driver)")
+
   find_package(nlohmann_json 3 QUIET)
   wsm_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
 

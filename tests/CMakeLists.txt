@@ -30,6 +30,14 @@ wsm_add_test(test_io
 # White-box tests of the io module's private helpers (the LZF decoder).
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
+wsm_add_test(test_render
+  SOURCES render/test_renderer.cpp core/test_mesh_primitives.cpp
+  LIBS wsm::render)
+# The renderer must work with no display and a bare environment, as CI runs it.
+add_test(NAME render_with_bare_environment
+  COMMAND env -i PATH=/usr/bin:/bin $<TARGET_FILE:test_render>
+          --gtest_filter=Renderer.FrontoParallelPlane*:Renderer.LinePass*)
+
 if(WSM_BUILD_CLI)
   # The issue's example: the PCL mug scene is 640 x 480 with 209280 finite points.
   set(mug "${WSM_TEST_DATA_DIR}/pcl_table_scenes/table_scene_mug_stereo_textured.pcd")

@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "wsm/core/cloud.h"
+#include "wsm/core/image.h"
+#include "wsm/core/mesh.h"
+#include "wsm/core/pose.h"
+#include "wsm/render/export.h"
+#include "wsm/render/view.h"
+
+namespace wsm::render {
+
+/// A mesh uploaded to a Renderer.
+using MeshId = std::uint32_t;
+
+/// One placed copy of an uploaded mesh. `label` identifies it in label images (0 is the
+/// background, so use labels > 0).
+struct Instance {
+  MeshId mesh = 0;
+  core::Pose T_world_object = core::Pose::Identity();
+  std::uint32_t label = 1;
+};
+
+struct RenderParams {
+  core::Rgb8 background{0, 0, 0};
+  /// Lambert shading with a light at the camera (|n·view|); off renders the albedo (vertex
+  /// colour or texture) unlit.
+  bool shading = false;
+};
+
+/// What one render produces, each width × height of the view, rows top to bottom.
+struct RenderResult {
+  core::ImageU8 color;                 ///< RGB
+  core::ImageF32 depth;                ///< metres along the camera's +z; NaN where nothing was hit
+  core::Image<std::uint32_t> labels;   ///< instance label of the nearest surface; 0 = background
+};
+
+struct VisibilityParams {
+  /// Also rasterize every triangle's edges as lines, for the occluders and the queried
+  /// targets: seed 000 §4.2's boundary offset, so that thin obstacles lying between pixel
+  /// centres still cover pixels.
+  bool line_pass = false;
+};
+
+/// Headless OpenGL 4.5 renderer (EGL surfaceless, or the EGL device platform). Owns one
+/// context. Not thread-safe: use each Renderer from one thread at a time; several Renderers
+/// may live in one process. Every error (no EGL display, no context, GL errors, shader
+/// compilation) throws std::runtime_error naming the EGL/GL error; bad arguments throw
+/// std::invalid_argument.
+class WSM_RENDER_EXPORT Renderer {
+ public:
+  Renderer();
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// "surfaceless" or "device" and the GL renderer string (e.g. "llvmpipe ...").
+  [[nodiscard]] std::string description() const;
+
+  /// Uploads a mesh (vertices, triangles, per-vertex colours or a texture). Throws
+  /// std::invalid_argument for an empty or inconsistent mesh.
+  [[nodiscard]] MeshId add_mesh(const core::Mesh& mesh);
+  /// Frees an uploaded mesh; its id is not reused. Unknown ids throw std::invalid_argument.
+  void remove_mesh(MeshId id);
+
+  /// Renders colour, metric depth and labels of `instances` seen from `view`.
+  [[nodiscard]] RenderResult render(const View& view, std::span<const Instance> instances,
+                                    const RenderParams& params = {});
+
+  /// Rasterizes the depth of `occluders` seen from `view` once, for the queries that follow
+  /// (seed 000 §4.1: render the environment, then count the target's visible pixels).
+  void set_occluders(const View& view, std::span<const Instance> occluders,
+                     const VisibilityParams& params = {});
+
+  /// Number of pixels of `target` not hidden by the occluders set last (n in seed 000 §4.1).
+  /// Each pixel counts once however many of the target's triangles cover it. Throws
+  /// std::logic_error when no occluders were set.
+  [[nodiscard]] std::uint64_t count_visible(const Instance& target);
+
+  /// Number of pixels `target` covers alone in the same view (m in seed 000 §4.1); m = n
+  /// means fully visible.
+  [[nodiscard]] std::uint64_t count_unoccluded(const Instance& target);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace wsm::render
