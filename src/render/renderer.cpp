@@ -284,15 +284,9 @@ RenderResult Renderer::render(const View& view, std::span<const Instance> instan
   RenderResult r;
   const int w = s.fb_width, h = s.fb_height;
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(w) * h * 4);
-  glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
   r.color = core::ImageU8(w, h, 3);
-  for (std::size_t i = 0, n = static_cast<std::size_t>(w) * h; i < n; ++i) {
-    r.color.data[3 * i + 0] = rgba[4 * i + 0];
-    r.color.data[3 * i + 1] = rgba[4 * i + 1];
-    r.color.data[3 * i + 2] = rgba[4 * i + 2];
-  }
+  glReadBuffer(GL_COLOR_ATTACHMENT0);
+  glReadPixels(0, 0, w, h, GL_RGB, GL_UNSIGNED_BYTE, r.color.data.data());
   r.depth = core::ImageF32(w, h, 1);
   glReadBuffer(GL_COLOR_ATTACHMENT1);
   glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, r.depth.data.data());
