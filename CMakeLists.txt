@@ -29,6 +29,7 @@ wsm_find_dependencies()
 add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/render)
+add_subdirectory(src/sim)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

@@ -33,6 +33,8 @@ target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 wsm_add_test(test_render
   SOURCES render/test_renderer.cpp core/test_mesh_primitives.cpp
   LIBS wsm::render)
+wsm_add_test(test_sim SOURCES sim/test_sim.cpp LIBS wsm::sim)
+
 # The renderer must work with no display and a bare environment, as CI runs it.
 add_test(NAME render_with_bare_environment
   COMMAND env -i PATH=/usr/bin:/bin $<TARGET_FILE:test_render>

@@ -24,6 +24,7 @@ int run(int argc, char** argv) {
   app.fallthrough();  // --json etc. may also follow the subcommand
   wsm::cli::add_info_command(app, global);
   wsm::cli::add_convert_command(app, global);
+  wsm::cli::add_sim_command(app, global);
 
   auto logger = spdlog::stderr_color_mt("wsm");
   spdlog::set_default_logger(logger);
@@ -40,6 +41,9 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const wsm::io::FileError& e) {
+    std::fprintf(stderr, "wsm: error: %s\n", e.what());
+    return 1;
+  } catch (const std::runtime_error& e) {  // e.g. no EGL display, objects that do not fit
     std::fprintf(stderr, "wsm: error: %s\n", e.what());
     return 1;
   } catch (const std::invalid_argument& e) {

@@ -1,0 +1,85 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `wsm sim`: a synthetic tabletop scene with ground truth, seen from K views.
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "commands.h"
+#include "wsm/core/stage_timer.h"
+#include "wsm/render/renderer.h"
+#include "wsm/sim/scene.h"
+#include "wsm/sim/scene_writer.h"
+#include "wsm/sim/sensors.h"
+
+namespace wsm::cli {
+
+void add_sim_command(CLI::App& app, const GlobalOptions& global) {
+  auto* cmd = app.add_subcommand("sim", "Generate a synthetic tabletop scene with ground truth and render its views");
+  struct Options {
+    std::string out;
+    std::uint64_t seed = 1;
+    int views = 5;
+    std::string sensor = "rgbd";
+    int objects = 3, clutter = 3;
+    bool noise_free = false;
+    double distance = 0.75;
+  };
+  auto opt = std::make_shared<Options>();
+  cmd->add_option("--out", opt->out, "Output folder (scene.json, view_XX/, models/)")->required();
+  cmd->add_option("--seed", opt->seed, "Seed: the same seed gives byte-identical output");
+  cmd->add_option("--views", opt->views, "Number of views around the target (seed 000 uses 5)")->check(CLI::Range(1, 100));
+  cmd->add_option("--sensor", opt->sensor, "rgbd | stereo | tof")->check(CLI::IsMember({"rgbd", "stereo", "tof"}));
+  cmd->add_option("--objects", opt->objects, "Known (textured, database) objects on the table")->check(CLI::Range(0, 50));
+  cmd->add_option("--clutter", opt->clutter, "Unknown clutter objects on the table")->check(CLI::Range(0, 50));
+  cmd->add_option("--distance", opt->distance, "Camera distance from the target, metres")->check(CLI::Range(0.2, 5.0));
+  cmd->add_flag("--noise-free", opt->noise_free, "Exact depth and colour (no sensor noise)");
+  cmd->footer("Example:\n  wsm sim --out /tmp/scene --seed 7 --views 5 --sensor rgbd\n  wsm info /tmp/scene");
+  cmd->callback([opt, &global] {
+    core::StageTimer timer;
+    auto generate = timer.scope("generate scene");
+    const sim::Scene scene = sim::generate_scene({.seed = opt->seed, .known_objects = opt->objects,
+                                                  .clutter_objects = opt->clutter});
+    generate.stop();
+    auto upload = timer.scope("renderer + upload");
+    render::Renderer renderer;
+    sim::SceneRenderer scene_renderer(renderer, scene);
+    upload.stop();
+    sim::SensorParams sensor;
+    sensor.kind = opt->sensor == "stereo" ? sim::SensorKind::stereo
+                  : opt->sensor == "tof"  ? sim::SensorKind::tof
+                                          : sim::SensorKind::rgbd;
+    sensor.noise = !opt->noise_free;
+    const core::PinholeCamera camera{525, 525, 319.5, 239.5, 640, 480, 0.1, 10.0};
+    const Eigen::Vector3d target = scene.objects.empty()
+                                       ? Eigen::Vector3d(0, 0, scene.table_height_m)
+                                       : Eigen::Vector3d(scene.target().T_world_object.translation());
+    // Views from the room side of the table (toward -y, away from the wall), 50 degrees up,
+    // spread over 120 degrees of azimuth.
+    const auto poses = sim::views_around(target + Eigen::Vector3d(0, 0, 0.05), opt->views, opt->distance,
+                                         50 * std::numbers::pi / 180, 120 * std::numbers::pi / 180,
+                                         target - Eigen::Vector3d(0, 1, 0));
+    sim::Random rng(opt->seed ^ 0x5eed5eedULL);
+    std::vector<sim::SensorFrame> frames;
+    auto render_stage = timer.scope("render views");
+    for (const auto& T : poses) frames.push_back(sim::simulate_view(scene_renderer, camera, T, sensor, rng));
+    render_stage.stop();
+    auto write = timer.scope("write files");
+    sim::write_sim_output(opt->out, scene, frames, sensor);
+    write.stop();
+    spdlog::debug("{}\n{}", renderer.description(), timer.table());
+    if (global.json) {
+      nlohmann::json j{{"out", opt->out}, {"seed", opt->seed}, {"views", frames.size()}, {"objects", scene.objects.size()},
+                       {"sensor", opt->sensor}, {"renderer", renderer.description()}};
+      for (const auto& r : timer.records()) j["timings_ms"][r.name] = r.seconds * 1e3;
+      std::cout << j.dump(2) << '\n';
+    } else if (!global.quiet) {
+      std::cout << "wrote " << opt->out << ": " << scene.objects.size() << " objects (target "
+                << (scene.objects.empty() ? std::string("none") : scene.target().model) << "), " << frames.size()
+                << " " << opt->sensor << " views\n" << timer.table();
+    }
+  });
+}
+
+}  // namespace wsm::cli

@@ -1,0 +1,228 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The simulator against its own ground truth in independent ways: planes from back-projected
+// depth, silhouettes from each object rendered alone, noise statistics against the model.
+#include <cmath>
+#include <numbers>
+
+#include "support/test_support.h"
+#include "wsm/core/depth_to_cloud.h"
+#include "wsm/core/mesh_primitives.h"
+#include "wsm/io/file_access.h"
+#include "wsm/sim/scene.h"
+#include "wsm/sim/scene_writer.h"
+#include "wsm/sim/sensors.h"
+
+namespace wsm::sim {
+namespace {
+
+const core::PinholeCamera kCam{525, 525, 319.5, 239.5, 640, 480, 0.1, 10.0};
+
+SensorParams noise_free() {
+  SensorParams p;
+  p.noise = false;
+  return p;
+}
+
+core::Pose view_of(const Scene& s) {
+  const Eigen::Vector3d t = s.target().T_world_object.translation();
+  return views_around(t, 1, 0.8, 0.9, 0, t - Eigen::Vector3d(0, 1, 0)).front();
+}
+
+TEST(SimScene, ObjectsStandOnTheTableWithoutOverlap) {
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u}) {
+    const Scene s = generate_scene({.seed = seed, .known_objects = 4, .clutter_objects = 4});
+    ASSERT_EQ(s.objects.size(), 8u);
+    int targets = 0;
+    for (std::size_t i = 0; i < s.objects.size(); ++i) {
+      const auto& o = s.objects[i];
+      targets += o.target ? 1 : 0;
+      const Eigen::Vector3d p = o.T_world_object.translation();
+      EXPECT_NEAR(p.z(), s.table_height_m, 1e-12);  // standing on the top
+      const double r = s.models[i].footprint_radius_m;
+      EXPECT_LE(std::abs(p.x()) + r, s.table_size_m.x() / 2);
+      EXPECT_LE(std::abs(p.y()) + r, s.table_size_m.y() / 2);
+      for (std::size_t j = 0; j < i; ++j) {
+        const double d = (p - s.objects[j].T_world_object.translation()).head<2>().norm();
+        EXPECT_GE(d, r + s.models[j].footprint_radius_m) << "seed " << seed << " objects " << i << ", " << j;
+      }
+      // Every vertex is above the table top: no object sinks into it.
+      for (const auto& v : s.models[i].mesh.vertices) EXPECT_GE(v.z(), -1e-6f);
+    }
+    EXPECT_EQ(targets, 1);
+    EXPECT_TRUE(s.target().known);
+  }
+}
+
+TEST(SimScene, SameSeedSameSceneOtherSeedOtherScene) {
+  const Scene a = generate_scene({.seed = 11});
+  const Scene b = generate_scene({.seed = 11});
+  const Scene c = generate_scene({.seed = 12});
+  ASSERT_EQ(a.objects.size(), b.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_TRUE(a.objects[i].T_world_object.isApprox(b.objects[i].T_world_object, 0));
+    EXPECT_EQ(a.models[i].mesh.texture.data, b.models[i].mesh.texture.data);
+  }
+  EXPECT_FALSE(a.objects[0].T_world_object.isApprox(c.objects[0].T_world_object, 1e-6));
+}
+
+TEST(SimScene, BadParametersAndTooManyObjects) {
+  EXPECT_THROW(generate_scene({.known_objects = -1}), std::invalid_argument);
+  EXPECT_THROW(generate_scene({.table_size_m = {0.1, 0.1}}), std::invalid_argument);
+  EXPECT_THROW_WITH(generate_scene({.known_objects = 60, .clutter_objects = 0}), std::runtime_error, "does not fit");
+  EXPECT_THROW(views_around({0, 0, 0}, 0, 1, 0, 0, {1, 0, 0}), std::invalid_argument);
+}
+
+TEST(SimViews, CamerasLookAtTheTarget) {
+  const Eigen::Vector3d t(0.1, -0.05, 0.8);
+  const auto poses = views_around(t, 5, 0.7, 0.8, 2.0, t - Eigen::Vector3d(0, 1, 0));
+  ASSERT_EQ(poses.size(), 5u);
+  for (const auto& T : poses) {
+    EXPECT_TRUE(core::is_rigid(T, 1e-9));
+    const Eigen::Vector3d in_camera = T.inverse() * t;
+    EXPECT_NEAR(in_camera.x(), 0, 1e-9);  // on the optical axis
+    EXPECT_NEAR(in_camera.y(), 0, 1e-9);
+    EXPECT_NEAR(in_camera.z(), 0.7, 1e-9);
+    EXPECT_LT((T.linear() * Eigen::Vector3d::UnitY()).z(), 0);  // image down is world down
+  }
+}
+
+TEST(SimSensors, NoiseFreeDepthLiesOnTheGroundTruthPlanes) {
+  const Scene s = generate_scene({.seed = 5});
+  render::Renderer r;
+  SceneRenderer sr(r, s);
+  Random rng(1);
+  const SensorFrame f = simulate_view(sr, kCam, view_of(s), noise_free(), rng);
+  const core::Cloud cloud = core::cloud_from_depth(f.depth, kCam);
+  std::size_t table = 0;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.is_finite(i)) continue;
+    const Eigen::Vector3d p_world = f.T_world_camera * cloud.positions[i].cast<double>();
+    const std::uint32_t label = f.labels.data[i];
+    if (label == kTableLabel && std::abs(s.table_plane.signed_distance(p_world)) < 0.01) ++table;
+    if (label == kFloorLabel) {
+      EXPECT_NEAR(s.floor_plane.signed_distance(p_world), 0, 2e-3);
+    }
+    if (label == kWallLabel) {
+      EXPECT_NEAR(s.wall_plane.signed_distance(p_world), 0, 2e-3);
+    }
+  }
+  // Most table pixels are on its top (the rest on its edges and legs).
+  EXPECT_GT(table, 50000u);
+}
+
+TEST(SimSensors, LabelsAreTheSilhouettesOfTheGroundTruthPoses) {
+  // Each object rendered alone at its ground-truth pose covers every pixel labelled with it; the
+  // pixels of its solo silhouette that carry another label are exactly those where the scene
+  // surface is nearer (an occluder).
+  const Scene s = generate_scene({.seed = 9});
+  render::Renderer r;
+  SceneRenderer sr(r, s);
+  Random rng(1);
+  const SensorFrame f = simulate_view(sr, kCam, view_of(s), noise_free(), rng);
+  render::Renderer solo;
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const render::Instance inst{solo.add_mesh(s.models[i].mesh), s.objects[i].T_world_object, 1};
+    const render::RenderResult alone = solo.render(render::View{kCam, f.T_world_camera}, {&inst, 1});
+    std::size_t labelled = 0;
+    for (std::size_t p = 0; p < f.labels.data.size(); ++p) {
+      const bool in_silhouette = alone.labels.data[p] == 1;
+      const bool labelled_here = f.labels.data[p] == s.objects[i].label();
+      labelled += labelled_here ? 1 : 0;
+      if (labelled_here) {
+        ASSERT_TRUE(in_silhouette) << "object " << i << " pixel " << p;
+      }
+      if (in_silhouette && !labelled_here) {
+        ASSERT_LT(f.true_depth.data[p], alone.depth.data[p]) << "object " << i;
+      }
+    }
+  }
+}
+
+TEST(SimSensors, RgbdNoiseOnAPlaneMatchesTheModel) {
+  // A fronto-parallel plane at 1.5 m: the model's axial σ is 1.2 mm + 1.9 mm/m² · 1.1² m² =
+  // 3.50 mm; disparity quantization adds steps of z²·(1/8)/(f·b) = 7.14 mm, i.e. a uniform error
+  // of σ = 7.14/√12 = 2.06 mm, for 4.06 mm in all. The mean stays at 1.5 m.
+  core::ImageF32 depth(640, 480, 1, 1.5f);
+  Random rng(42);
+  const core::ImageF32 noisy = apply_rgbd_noise(depth, kCam, RgbdNoise{}, rng);
+  double sum = 0, sum2 = 0;
+  std::size_t n = 0;
+  for (float z : noisy.data) {
+    if (!std::isfinite(z)) continue;
+    sum += z;
+    sum2 += double(z) * z;
+    ++n;
+  }
+  EXPECT_EQ(n, 640u * 480u);  // no grazing angles, no edges: nothing missing
+  const double count = static_cast<double>(n);
+  const double mean = sum / count, sd = std::sqrt(sum2 / count - mean * mean);
+  EXPECT_NEAR(mean, 1.5, 5e-4);
+  EXPECT_NEAR(sd, 0.00406, 0.1 * 0.00406);
+}
+
+TEST(SimSensors, RgbdDropsGrazingAnglesAndShadows) {
+  // A plane seen at 80 degrees from its normal is beyond the 75-degree limit: all missing.
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(80 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  render::Renderer r;
+  render::Instance plane{r.add_mesh(core::make_rectangle(0.5, 0.5)), core::Pose::Identity(), 1};
+  plane.T_world_object.linear() = R;
+  plane.T_world_object.translation() = Eigen::Vector3d(0, 0, 1);
+  const render::RenderResult seen = r.render(render::View{kCam, core::Pose::Identity()}, {&plane, 1});
+  Random rng(3);
+  const core::ImageF32 noisy = apply_rgbd_noise(seen.depth, kCam, RgbdNoise{}, rng);
+  std::size_t rendered = 0, kept = 0;
+  for (std::size_t i = 0; i < noisy.data.size(); ++i) {
+    rendered += std::isfinite(seen.depth.data[i]) ? 1 : 0;
+    kept += std::isfinite(noisy.data[i]) ? 1 : 0;
+  }
+  EXPECT_GT(rendered, 1000u);
+  EXPECT_LT(kept, rendered / 50);
+  // A step from 1 m to 2 m: the shadow band right of the edge is f·b·(1/1 − 1/2) = 19.7 → 20 px.
+  core::ImageF32 step(640, 480, 1, 2.0f);
+  for (int v = 0; v < 480; ++v) for (int u = 0; u < 320; ++u) step.at(u, v) = 1.0f;
+  const core::ImageF32 shadowed = apply_rgbd_noise(step, kCam, RgbdNoise{}, rng);
+  for (int u = 320; u < 340; ++u) EXPECT_TRUE(std::isnan(shadowed.at(u, 240))) << u;
+  EXPECT_TRUE(std::isfinite(shadowed.at(341, 240)));
+  EXPECT_TRUE(std::isfinite(shadowed.at(319, 240)));
+}
+
+TEST(SimSensors, TofFlyingPixelsLieBetweenTheSurfaces) {
+  core::ImageF32 step(64, 8, 1, 2.0f);
+  for (int v = 0; v < 8; ++v) for (int u = 0; u < 32; ++u) step.at(u, v) = 1.0f;
+  Random rng(5);
+  const core::ImageF32 t = apply_tof_noise(step, {.sigma_m = 0, .sigma_per_m = 0}, rng);
+  // Columns 31 and 32 see both surfaces: mixed depths strictly between 1 and 2 m (almost surely).
+  int flying = 0;
+  for (int v = 0; v < 8; ++v) {
+    for (int u : {31, 32}) flying += (t.at(u, v) > 1.0f && t.at(u, v) < 2.0f) ? 1 : 0;
+    EXPECT_FLOAT_EQ(t.at(10, v), 1.0f);
+    EXPECT_FLOAT_EQ(t.at(50, v), 2.0f);
+  }
+  EXPECT_EQ(flying, 16);
+}
+
+TEST(SimOutput, SameSeedGivesByteIdenticalFiles) {
+  test::ScratchDir a, b;
+  for (const auto* dir : {&a, &b}) {
+    const Scene s = generate_scene({.seed = 21, .known_objects = 2, .clutter_objects = 1});
+    render::Renderer r;
+    SceneRenderer sr(r, s);
+    Random rng(21);
+    std::vector<SensorFrame> frames;
+    const auto poses = views_around(s.target().T_world_object.translation(), 2, 0.8, 0.9, 1.0, {0, -1, 0});
+    for (const auto& T : poses) frames.push_back(simulate_view(sr, kCam, T, {}, rng));
+    write_sim_output(dir->path(), s, frames, {});
+  }
+  std::size_t files = 0;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(a.path())) {
+    if (!e.is_regular_file()) continue;
+    const auto rel = std::filesystem::relative(e.path(), a.path());
+    EXPECT_EQ(io::read_file(e.path()), io::read_file(b.path() / rel)) << rel;
+    ++files;
+  }
+  EXPECT_GT(files, 10u);
+  EXPECT_TRUE(std::filesystem::exists(a / "view_01/depth.png"));
+}
+
+}  // namespace
+}  // namespace wsm::sim
