@@ -27,6 +27,7 @@ std::string_view to_string(DatasetKind kind) {
     case DatasetKind::tum_sequence: return "tum_sequence";
     case DatasetKind::bop_scene: return "bop_scene";
     case DatasetKind::pcd_sequence: return "pcd_sequence";
+    case DatasetKind::wsm_sim: return "wsm_sim";
   }
   return "unknown";
 }
@@ -340,6 +341,55 @@ class BopSceneReader final : public DatasetReader {
   std::vector<Entry> entries_;
 };
 
+// ---- wsm sim output: scene.json + view_XX/, or one view folder -----------------------------
+
+class WsmSimReader final : public DatasetReader {
+ public:
+  WsmSimReader(fs::path folder, std::vector<fs::path> views, const DatasetParams& p)
+      : DatasetReader(std::move(folder)), views_(std::move(views)), camera_(p.camera) {
+    const fs::path scene = this->folder() / "scene.json";
+    if (!fs::exists(scene)) return;  // a lone view folder: no object ground truth
+    const nlohmann::json j = read_json(scene);
+    try {
+      for (const auto& o : j.at("objects")) {
+        const auto& rows = o.at("T_world_object");
+        Eigen::Matrix4d m;
+        for (int r = 0; r < 4; ++r) for (int c = 0; c < 4; ++c) m(r, c) = rows.at(r).at(c).get<double>();
+        objects_.push_back({o.at("id").get<int>(), core::make_pose(Eigen::Matrix3d(m.topLeftCorner<3, 3>()),
+                                                                   Eigen::Vector3d(m.topRightCorner<3, 1>()))});
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw FileError(scene.string(), std::string("objects are malformed: ") + e.what());
+    } catch (const std::invalid_argument&) {
+      throw FileError(scene.string(), "an object pose is not a rigid transform");
+    }
+  }
+  DatasetKind kind() const override { return DatasetKind::wsm_sim; }
+  std::size_t size() const override { return views_.size(); }
+  std::string frame_name(std::size_t i) const override { check_index(i, size()); return views_[i].filename().string(); }
+  Frame read(std::size_t i) const override {
+    check_index(i, size());
+    const fs::path& v = views_[i];
+    Frame f;
+    f.name = v.filename().string();
+    f.color = read_image(fs::exists(v / "color.png") ? v / "color.png" : v / "left.png");
+    if (fs::exists(v / "depth.png")) f.depth = read_depth_image(v / "depth.png", {.metres_per_unit = 0.001});
+    f.camera = camera_ ? *camera_ : read_intrinsics(v / "intrinsics.json").camera;
+    if (fs::exists(v / "pose.txt")) f.T_world_camera = parse_pose_matrix(read_file(v / "pose.txt", 1 << 16), (v / "pose.txt").string());
+    for (const auto& o : objects_) {
+      GroundTruthObject g = o;  // world pose → camera pose of this view
+      if (f.T_world_camera) g.T_camera_object = f.T_world_camera->inverse() * o.T_camera_object;
+      f.objects.push_back(g);
+    }
+    return f;
+  }
+
+ private:
+  std::vector<fs::path> views_;
+  std::optional<core::PinholeCamera> camera_;
+  std::vector<GroundTruthObject> objects_;  // T_camera_object holds T_world_object here
+};
+
 // ---- PCD sequence ---------------------------------------------------------------------------
 
 class PcdSequenceReader final : public DatasetReader {
@@ -376,6 +426,18 @@ std::unique_ptr<DatasetReader> open_dataset(const fs::path& folder, const Datase
   if (!fs::is_directory(folder, ec)) throw FileError(folder.string(), "is not a folder");
   if (fs::exists(folder / "scene_camera.json") && fs::is_directory(folder / "rgb")) {
     return std::make_unique<BopSceneReader>(folder, params);
+  }
+  if (fs::exists(folder / "intrinsics.json") && (fs::exists(folder / "color.png") || fs::exists(folder / "left.png"))) {
+    return std::make_unique<WsmSimReader>(folder, std::vector<fs::path>{folder}, params);
+  }
+  if (fs::exists(folder / "scene.json")) {
+    std::vector<fs::path> views;
+    std::error_code dir_ec;
+    for (const auto& e : fs::directory_iterator(folder, dir_ec)) {
+      if (e.is_directory() && e.path().filename().string().rfind("view_", 0) == 0) views.push_back(e.path());
+    }
+    std::sort(views.begin(), views.end());
+    if (!views.empty()) return std::make_unique<WsmSimReader>(folder, std::move(views), params);
   }
   if (fs::exists(folder / "depth.txt") && fs::exists(folder / "rgb.txt")) {
     return std::make_unique<TumSequenceReader>(folder, params);

@@ -7,6 +7,7 @@
 #include "support/test_support.h"
 #include "wsm/core/depth_to_cloud.h"
 #include "wsm/core/mesh_primitives.h"
+#include "wsm/io/dataset.h"
 #include "wsm/io/file_access.h"
 #include "wsm/sim/scene.h"
 #include "wsm/sim/scene_writer.h"
@@ -222,6 +223,57 @@ TEST(SimOutput, SameSeedGivesByteIdenticalFiles) {
   }
   EXPECT_GT(files, 10u);
   EXPECT_TRUE(std::filesystem::exists(a / "view_01/depth.png"));
+}
+
+TEST(SimOutput, WrittenViewsReadBackWithTheirGroundTruth) {
+  test::ScratchDir dir;
+  const Scene s = generate_scene({.seed = 4, .known_objects = 2, .clutter_objects = 2});
+  render::Renderer r;
+  SceneRenderer sr(r, s);
+  Random rng(4);
+  std::vector<SensorFrame> frames;
+  for (const auto& T : views_around(s.target().T_world_object.translation(), 2, 0.8, 0.9, 1.0, {0, -1, 0})) {
+    frames.push_back(simulate_view(sr, kCam, T, {}, rng));
+  }
+  write_sim_output(dir.path(), s, frames, {});
+  const auto ds = io::open_dataset(dir.path());
+  EXPECT_EQ(ds->kind(), io::DatasetKind::wsm_sim);
+  ASSERT_EQ(ds->size(), 2u);
+  const io::Frame f = ds->read(1);
+  ASSERT_TRUE(f.T_world_camera);
+  EXPECT_TRUE(f.T_world_camera->isApprox(frames[1].T_world_camera, 1e-12));
+  ASSERT_EQ(f.objects.size(), s.objects.size());
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const core::Pose expected = frames[1].T_world_camera.inverse() * s.objects[i].T_world_object;
+    EXPECT_LT(core::translation_error_m(f.objects[i].T_camera_object, expected), 1e-9);
+  }
+  // depth.png holds millimetres: within half a millimetre of the simulated depth.
+  for (std::size_t p = 0; p < f.depth.data.size(); p += 97) {
+    const float z = frames[1].depth.data[p];
+    if (std::isfinite(z)) {
+      EXPECT_NEAR(f.depth.data[p], z, 5.01e-4f);
+    } else {
+      EXPECT_TRUE(std::isnan(f.depth.data[p]));
+    }
+  }
+}
+
+TEST(SimOutput, StereoViewsHaveTwoImagesAndACalibration) {
+  test::ScratchDir dir;
+  const Scene s = generate_scene({.seed = 8, .known_objects = 1, .clutter_objects = 0});
+  render::Renderer r;
+  SceneRenderer sr(r, s);
+  Random rng(8);
+  SensorParams stereo;
+  stereo.kind = SensorKind::stereo;
+  const SensorFrame f = simulate_view(sr, kCam, view_of(s), stereo, rng);
+  EXPECT_TRUE(f.depth.empty());
+  ASSERT_EQ(f.right.width, 640);
+  EXPECT_NE(f.right.data, f.color.data);
+  write_sim_output(dir.path(), s, {f}, stereo);
+  EXPECT_TRUE(std::filesystem::exists(dir / "view_00/left.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "view_00/right.png"));
+  EXPECT_NE(io::read_file(dir / "view_00/stereo.json").find("\"baseline_m\": 0.12"), std::string::npos);
 }
 
 }  // namespace

@@ -33,7 +33,7 @@ struct Frame {
   std::vector<GroundTruthObject> objects;      ///< ground-truth object poses, when known
 };
 
-enum class DatasetKind { seven_scenes, tum_sequence, tum_pairs, bop_scene, pcd_sequence };
+enum class DatasetKind { seven_scenes, tum_sequence, tum_pairs, bop_scene, pcd_sequence, wsm_sim };
 
 [[nodiscard]] WSM_IO_EXPORT std::string_view to_string(DatasetKind kind);
 
@@ -72,7 +72,9 @@ class WSM_IO_EXPORT DatasetReader {
 ///   paired with the colour image and pose nearest in time within 20 ms; depth/5000 m;
 /// - TUM pairs: N.png + N_depth.png (depth/5000 m);
 /// - BOP scene: scene_camera.json, scene_gt.json, rgb/ (and depth/ when present);
-/// - PCD sequence: *.pcd files in name order, intrinsics from a .xml of the same stem.
+/// - PCD sequence: *.pcd files in name order, intrinsics from a .xml of the same stem;
+/// - `wsm sim` output: scene.json + view_XX/ folders (colour or left image, depth.png in mm,
+///   intrinsics.json, pose.txt; object poses from scene.json), or one such view folder.
 /// Throws FileError naming the folder when no layout fits or its index files are malformed.
 [[nodiscard]] WSM_IO_EXPORT std::unique_ptr<DatasetReader> open_dataset(
     const std::filesystem::path& folder, const DatasetParams& params = {});
