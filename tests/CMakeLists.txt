@@ -51,6 +51,12 @@ if(WSM_BUILD_CLI)
   add_test(NAME cli_missing_file_fails COMMAND wsm info does-not-exist.pcd)
   set_tests_properties(cli_missing_file_fails PROPERTIES
     PASS_REGULAR_EXPRESSION "wsm: error: does-not-exist.pcd: cannot open")
+  # wsm sim with no display and a bare environment, as CI runs it; its output reads back.
+  add_test(NAME cli_sim_bare_environment
+    COMMAND sh -c "d=$(mktemp -d) && env -i PATH=/usr/bin:/bin \"$0\" sim --out \"$d\" --views 2 --objects 1 --clutter 1 && \"$0\" info \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_sim_bare_environment PROPERTIES
+    PASS_REGULAR_EXPRESSION "frames:  2; first view_00: colour 640x480, depth 640x480, camera pose yes, 2 ground-truth objects")
   add_test(NAME cli_help COMMAND wsm info --help)
   set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--intrinsics")
 endif()
