@@ -25,6 +25,8 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
     int objects = 3, clutter = 3;
     bool noise_free = false;
     double distance = 0.75;
+    std::vector<std::string> models;
+    double model_scale = 1.0;
   };
   auto opt = std::make_shared<Options>();
   cmd->add_option("--out", opt->out, "Output folder (scene.json, view_XX/, models/)")->required();
@@ -35,12 +37,19 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--clutter", opt->clutter, "Unknown clutter objects on the table")->check(CLI::Range(0, 50));
   cmd->add_option("--distance", opt->distance, "Camera distance from the target, metres")->check(CLI::Range(0.2, 5.0));
   cmd->add_flag("--noise-free", opt->noise_free, "Exact depth and colour (no sensor noise)");
+  cmd->add_option("--model", opt->models, "A mesh file to place as a known object (repeatable; the first is the target)");
+  cmd->add_option("--model-scale", opt->model_scale, "Scale of --model files (0.001 for millimetres, e.g. BOP)")
+      ->check(CLI::PositiveNumber);
   cmd->footer("Example:\n  wsm sim --out /tmp/scene --seed 7 --views 5 --sensor rgbd\n  wsm info /tmp/scene");
   cmd->callback([opt, &global] {
     core::StageTimer timer;
     auto generate = timer.scope("generate scene");
-    const sim::Scene scene = sim::generate_scene({.seed = opt->seed, .known_objects = opt->objects,
-                                                  .clutter_objects = opt->clutter});
+    sim::SceneParams params;
+    params.seed = opt->seed;
+    params.known_objects = opt->objects;
+    params.clutter_objects = opt->clutter;
+    for (const auto& m : opt->models) params.model_files.push_back({m, opt->model_scale, true});
+    const sim::Scene scene = sim::generate_scene(params);
     generate.stop();
     auto upload = timer.scope("renderer + upload");
     render::Renderer renderer;

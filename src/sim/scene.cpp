@@ -69,7 +69,12 @@ Scene generate_scene(const SceneParams& p) {
 
   // Objects: models, then rejection-sampled non-overlapping footprints on the table top.
   Random model_rng = rng.split();
-  std::vector<ObjectModel> models = make_object_library(p.known_objects, p.clutter_objects, model_rng);
+  std::vector<ObjectModel> models;
+  for (const ModelFile& f : p.model_files) {
+    const std::string stem = f.path.stem().string();
+    models.push_back(load_object_model(f.path, f.scale, stem + "_" + std::to_string(models.size()), f.known));
+  }
+  for (ObjectModel& m : make_object_library(p.known_objects, p.clutter_objects, model_rng)) models.push_back(std::move(m));
   std::vector<Eigen::Vector3d> placed;  // (x, y, footprint radius)
   for (std::size_t i = 0; i < models.size(); ++i) {
     const double r = models[i].footprint_radius_m;

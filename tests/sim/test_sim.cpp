@@ -73,6 +73,27 @@ TEST(SimScene, BadParametersAndTooManyObjects) {
   EXPECT_THROW(views_around({0, 0, 0}, 0, 1, 0, 0, {1, 0, 0}), std::invalid_argument);
 }
 
+TEST(SimSceneData, RealCadModelsPopulateScenes) {
+  WSM_REQUIRE_DATA(ycb, "ycb_meshes_untextured/005_tomato_soup_can_textured.obj");
+  WSM_REQUIRE_DATA(lmo, "bop_lmo_scene2/models_eval/obj_000005.ply");
+  SceneParams p;
+  p.seed = 3;
+  p.known_objects = 1;
+  p.clutter_objects = 1;
+  p.model_files = {{ycb, 1.0, true}, {lmo, 0.001, true}};
+  const Scene s = generate_scene(p);
+  ASSERT_EQ(s.objects.size(), 4u);
+  EXPECT_TRUE(s.objects[0].target);
+  // The YCB soup can is 10.2 cm tall, the LM-O watering can (obj 5) 19.4 cm (models_info).
+  EXPECT_NEAR(s.models[0].height_m, 0.102, 0.005);
+  EXPECT_NEAR(s.models[1].height_m, 0.1937, 0.002);
+  render::Renderer r;
+  SceneRenderer sr(r, s);
+  Random rng(1);
+  const SensorFrame f = simulate_view(sr, kCam, view_of(s), noise_free(), rng);
+  EXPECT_GT(std::count(f.labels.data.begin(), f.labels.data.end(), s.objects[0].label()), 500);
+}
+
 TEST(SimViews, CamerasLookAtTheTarget) {
   const Eigen::Vector3d t(0.1, -0.05, 0.8);
   const auto poses = views_around(t, 5, 0.7, 0.8, 2.0, t - Eigen::Vector3d(0, 1, 0));

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,13 @@ namespace wsm::sim {
 /// Label values of the static parts in label images; objects have labels 100, 101, ...
 inline constexpr std::uint32_t kFloorLabel = 1, kWallLabel = 2, kTableLabel = 3, kFirstObjectLabel = 100;
 
+/// A model file to place in the scene besides the procedural objects (YCB OBJ, LM-O PLY, ...).
+struct ModelFile {
+  std::filesystem::path path;
+  double scale = 1.0;  ///< 0.001 for models in millimetres
+  bool known = true;
+};
+
 struct SceneParams {
   std::uint64_t seed = 1;
   int known_objects = 3;   ///< M: textured database objects on the table
@@ -23,6 +31,7 @@ struct SceneParams {
   Eigen::Vector2d table_size_m{1.2, 0.8};
   double table_height_m = 0.74;
   double gap_m = 0.015;    ///< least free space between two objects' footprints
+  std::vector<ModelFile> model_files{};  ///< placed first (so a known file model is the target)
 };
 
 /// One placed object.
@@ -47,7 +56,7 @@ struct Scene {
   [[nodiscard]] const SceneObject& target() const;
 };
 
-/// Generates a scene from `params.seed`: a 6 × 6 m floor, a back wall at y = 1.5 m, a table
+/// Generates a scene from `params.seed`: the model files first, then a 6 × 6 m floor, a back wall at y = 1.5 m, a table
 /// centred at the origin, M known and C clutter objects placed upright with random yaw on the
 /// table top without interpenetration (footprint circles at least gap_m apart, rejection
 /// sampling), the first known object (or the first object) the target. Throws

@@ -49,8 +49,8 @@ struct TofNoise {
 struct SensorParams {
   SensorKind kind = SensorKind::rgbd;
   bool noise = true;          ///< false: exact rendered depth and colour
-  RgbdNoise rgbd;
-  TofNoise tof;
+  RgbdNoise rgbd{};
+  TofNoise tof{};
   double stereo_baseline_m = 0.12;  ///< right camera at +baseline along the left camera's x
 };
 
