@@ -62,7 +62,9 @@ Scene generate_scene(const SceneParams& p) {
     const double x = (i % 2 ? 1 : -1) * (p.table_size_m.x() / 2 - 0.05), y = (i / 2 ? 1 : -1) * (p.table_size_m.y() / 2 - 0.05);
     core::append_mesh(s.table, transformed(core::make_box({0.05, 0.05, h - top}), translation(x, y, (h - top) / 2)));
   }
-  s.table.texture = make_print_texture(256, 256, rng);  // a printed table cloth gives the planes texture
+  // A printed cloth, tiled 4 × 4 over the top, gives the table texture for stereo and keypoints.
+  s.table.texture = make_print_texture(256, 256, rng);
+  for (auto& uv : s.table.uvs) uv *= 4.0f;
   s.floor_plane = core::Plane::from_point_normal({0, 0, 0}, {0, 0, 1});
   s.wall_plane = core::Plane::from_point_normal({0, wall_y, 0}, {0, -1, 0});
   s.table_plane = core::Plane::from_point_normal({0, 0, h}, {0, 0, 1});
