@@ -30,6 +30,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/render)
 add_subdirectory(src/sim)
+add_subdirectory(src/planes)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

@@ -10,6 +10,11 @@ add_executable(bench_render render/bench_render.cpp)
 target_link_libraries(bench_render PRIVATE wsm::render benchmark::benchmark)
 wsm_set_warnings(bench_render)
 
+add_executable(bench_planes planes/bench_planes.cpp)
+target_link_libraries(bench_planes PRIVATE wsm::planes wsm::io benchmark::benchmark)
+target_compile_definitions(bench_planes PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
+wsm_set_warnings(bench_planes)
+
 # Side-by-side with PCL, built only when scripts/install-peers has installed it. PCL's config
 # pulls in VTK, whose MPI part needs the C language enabled.
 find_file(WSM_PCL_CONFIG PCLConfig.cmake PATH_SUFFIXES cmake/pcl lib/x86_64-linux-gnu/cmake/pcl)

@@ -1,0 +1,74 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "wsm/core/cloud.h"
+#include "wsm/core/plane.h"
+#include "wsm/core/status.h"
+#include "wsm/planes/export.h"
+#include "wsm/planes/normals.h"
+
+namespace wsm::planes {
+
+/// A least-squares plane through points, computed in a frame centred on their centroid (in
+/// double precision), so clouds kilometres from the origin keep millimetre precision (the
+/// failure of PCL issue #3041).
+struct PlaneFit {
+  core::Plane plane;
+  double rmse_m = 0;
+  core::StatusCode status = core::StatusCode::ok;  ///< too_few_points: < 3 points or collinear
+};
+
+/// Fits a plane to `cloud.positions[indices]` (non-finite points are skipped).
+[[nodiscard]] WSM_PLANES_EXPORT PlaneFit fit_plane(const core::Cloud& cloud,
+                                                   std::span<const std::uint32_t> indices);
+
+struct PlaneExtractionParams {
+  double inlier_threshold_m = 0.01;     ///< τ of seed 001 eq. (1)
+  double normal_cos_threshold = 0.9;    ///< σ of eq. (2): |M·N| > σ for a sample's support
+  std::size_t sample_points = 3000;     ///< stage 1 works on this many sampled points
+  double min_sample_support = 0.05;     ///< a candidate needs this fraction of the sample
+  std::size_t min_inliers = 3000;       ///< stage 2 accepts a plane with at least this many points
+  int max_planes = 6;
+  int max_iterations = 1000;            ///< per plane; fewer when the adaptive bound is reached
+  double confidence = 0.999;            ///< of having drawn one all-inlier triple
+  std::uint64_t seed = 1;
+  /// Apply eq. (2). Normals come from the `normals` argument, or, for an organized cloud
+  /// without them, from the triangle fan of each sampled point only (cheap: stage 1 needs
+  /// normals of its sample, not of the whole cloud). Unorganized clouds without normals are
+  /// tested by position only.
+  bool use_normals = true;
+  OrganizedNormalParams normal_params{};
+};
+
+struct ExtractedPlane {
+  core::Plane plane;  ///< normal towards the sensor
+  std::vector<std::uint32_t> inliers;
+  double rmse_m = 0;
+  int iterations = 0;  ///< RANSAC iterations spent on this plane
+};
+
+struct PlaneExtraction {
+  std::vector<ExtractedPlane> planes;  ///< in the order found (largest first, typically)
+  core::StatusCode status = core::StatusCode::ok;  ///< not_found (no plane), too_few_points
+};
+
+/// Two-stage RANSAC plane extraction (seed 001 §III): stage 1 draws triples from a random
+/// sample of the points, and keeps the candidate (N, P1) whose sample support — points with
+/// |N·(X − P1)| < τ (eq. 1) and, when `normals` is not empty, normal M with |M·N| > σ (eq. 2)
+/// — is largest, with the number of draws chosen adaptively from that support and
+/// `confidence`; stage 2 verifies the candidate with eq. (1) on all points, refits the plane to
+/// its inliers by least squares twice, and removes them. Repeats until `max_planes` or no
+/// candidate reaches `min_inliers`. `normals` is empty or one per point (NaN allowed).
+/// Points are kept in a compact local-frame structure of arrays so the verification loop over
+/// all points vectorizes.
+/// Deterministic for a seed. Throws std::invalid_argument for bad parameters or a normals
+/// array of the wrong length.
+[[nodiscard]] WSM_PLANES_EXPORT PlaneExtraction extract_planes(const core::Cloud& cloud,
+                                                               std::span<const Eigen::Vector3f> normals,
+                                                               const PlaneExtractionParams& params = {});
+
+}  // namespace wsm::planes

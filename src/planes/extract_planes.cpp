@@ -1,0 +1,244 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsm/planes/extract_planes.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+#include "wsm/core/format.h"
+
+namespace wsm::planes {
+
+namespace {
+
+// Uniform integer in [0, n) from a 64-bit engine, independent of the standard library's
+// distribution algorithms (same seed, same planes everywhere).
+std::uint32_t draw(std::mt19937_64& rng, std::size_t n) {
+  return static_cast<std::uint32_t>((rng() >> 11) % n);
+}
+
+}  // namespace
+
+PlaneFit fit_plane(const core::Cloud& cloud, std::span<const std::uint32_t> indices) {
+  PlaneFit fit;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3f& p = cloud.positions.at(i);
+    if (!p.allFinite()) continue;
+    centroid += p.cast<double>();
+    ++n;
+  }
+  if (n < 3) {
+    fit.status = core::StatusCode::too_few_points;
+    return fit;
+  }
+  centroid /= static_cast<double>(n);
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3f& p = cloud.positions[i];
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d d = p.cast<double>() - centroid;  // local frame: no cancellation
+    cov += d * d.transpose();
+  }
+  cov /= static_cast<double>(n);
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
+  // Collinear or coincident points: the two smallest spreads vanish relative to the largest.
+  if (!(ev(2) > 0) || ev(1) < 1e-12 * ev(2)) {
+    fit.status = core::StatusCode::too_few_points;
+    return fit;
+  }
+  fit.plane = core::Plane::from_point_normal(centroid, eig.eigenvectors().col(0));
+  fit.plane = fit.plane.oriented_towards(cloud.T_cloud_sensor.translation());
+  fit.rmse_m = std::sqrt(std::max(0.0, ev(0)));
+  return fit;
+}
+
+namespace {
+
+// Least-squares plane from running sums in the local frame (small coordinates, double sums).
+struct Moments {
+  double n = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  void add(float px, float py, float pz) {
+    const double a = px, b = py, c = pz;
+    n += 1;
+    x += a, y += b, z += c;
+    xx += a * a, xy += a * b, xz += a * c, yy += b * b, yz += b * c, zz += c * c;
+  }
+  // Returns false for fewer than 3 points or collinear ones.
+  bool fit(Eigen::Vector3d& normal, double& offset, double& rmse) const {
+    if (n < 3) return false;
+    const Eigen::Vector3d m(x / n, y / n, z / n);
+    Eigen::Matrix3d c;
+    c << xx / n - m.x() * m.x(), xy / n - m.x() * m.y(), xz / n - m.x() * m.z(), 0, yy / n - m.y() * m.y(),
+        yz / n - m.y() * m.z(), 0, 0, zz / n - m.z() * m.z();
+    c(1, 0) = c(0, 1);
+    c(2, 0) = c(0, 2);
+    c(2, 1) = c(1, 2);
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c);
+    const Eigen::Vector3d ev = eig.eigenvalues();
+    if (!(ev(2) > 0) || ev(1) < 1e-12 * ev(2)) return false;
+    normal = eig.eigenvectors().col(0).normalized();
+    offset = -normal.dot(m);
+    rmse = std::sqrt(std::max(0.0, ev(0)));
+    return true;
+  }
+};
+
+}  // namespace
+
+PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::Vector3f> normals,
+                               const PlaneExtractionParams& p) {
+  constexpr const char* where = "wsm::planes::extract_planes";
+  cloud.check_consistent(where);
+  if (!(p.inlier_threshold_m > 0) || !(p.normal_cos_threshold >= 0 && p.normal_cos_threshold < 1) ||
+      p.sample_points < 3 || !(p.min_sample_support > 0 && p.min_sample_support <= 1) || p.min_inliers < 3 ||
+      p.max_planes < 1 || p.max_iterations < 1 || !(p.confidence > 0 && p.confidence < 1)) {
+    throw std::invalid_argument(core::format_message(where, "inlier_threshold_m=", p.inlier_threshold_m,
+                                                     " normal_cos_threshold=", p.normal_cos_threshold,
+                                                     " and the other parameters must be in range (see the header)"));
+  }
+  if (!normals.empty() && normals.size() != cloud.size()) {
+    throw std::invalid_argument(core::format_message(where, "normals has ", normals.size(), " entries for ",
+                                                     cloud.size(), " points"));
+  }
+  const bool given_normals = p.use_normals && !normals.empty();
+  const bool fan_normals = p.use_normals && normals.empty() && cloud.is_organized();
+  const bool use_normals = given_normals || fan_normals;
+  PlaneExtraction out;
+
+  // Remaining points as a compact structure of arrays in a frame centred on their centroid
+  // (double centroid, float offsets: far-away clouds keep precision).
+  std::vector<std::uint32_t> idx;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+    if (!cloud.positions[i].allFinite()) continue;
+    idx.push_back(i);
+    origin += cloud.positions[i].cast<double>();
+  }
+  if (idx.size() < 3) {
+    out.status = core::StatusCode::too_few_points;
+    return out;
+  }
+  origin /= static_cast<double>(idx.size());
+  std::vector<float> X(idx.size()), Y(idx.size()), Z(idx.size());
+  for (std::size_t k = 0; k < idx.size(); ++k) {
+    const Eigen::Vector3d d = cloud.positions[idx[k]].cast<double>() - origin;
+    X[k] = static_cast<float>(d.x());
+    Y[k] = static_cast<float>(d.y());
+    Z[k] = static_cast<float>(d.z());
+  }
+
+  std::mt19937_64 rng(p.seed);
+  const auto tau = static_cast<float>(p.inlier_threshold_m);
+  const auto sigma = static_cast<float>(p.normal_cos_threshold);
+  std::vector<float> sx, sy, sz, snx, sny, snz;
+  std::vector<std::uint8_t> mask;
+  while (static_cast<int>(out.planes.size()) < p.max_planes && idx.size() >= p.min_inliers) {
+    const std::size_t n = idx.size();
+    // Stage 1 sample, with a normal for each sampled point when eq. (2) is used.
+    sx.clear(), sy.clear(), sz.clear(), snx.clear(), sny.clear(), snz.clear();
+    const std::size_t want = std::min(p.sample_points, n);
+    for (std::size_t tries = 0; sx.size() < want && tries < 4 * want; ++tries) {
+      const std::uint32_t k = draw(rng, n);
+      Eigen::Vector3f nm = Eigen::Vector3f::Zero();
+      if (given_normals) {
+        nm = normals[idx[k]];
+      } else if (fan_normals) {
+        nm = organized_normal(cloud, static_cast<int>(idx[k] % cloud.width), static_cast<int>(idx[k] / cloud.width),
+                              p.normal_params);
+      }
+      if (use_normals && !nm.allFinite()) continue;
+      sx.push_back(X[k]), sy.push_back(Y[k]), sz.push_back(Z[k]);
+      snx.push_back(nm.x()), sny.push_back(nm.y()), snz.push_back(nm.z());
+    }
+    const std::size_t m = sx.size();
+    if (m < 3) break;
+    const std::size_t need = std::max<std::size_t>(3, static_cast<std::size_t>(p.min_sample_support * static_cast<double>(m)));
+    std::size_t best_support = 0;
+    Eigen::Vector3f best_n = Eigen::Vector3f::Zero();
+    float best_d = 0;
+    int iterations = 0, bound = p.max_iterations;
+    for (; iterations < bound; ++iterations) {
+      const std::uint32_t a = draw(rng, m), b = draw(rng, m), c = draw(rng, m);
+      const Eigen::Vector3f pa(sx[a], sy[a], sz[a]);
+      Eigen::Vector3f nrm = (Eigen::Vector3f(sx[b], sy[b], sz[b]) - pa).cross(Eigen::Vector3f(sx[c], sy[c], sz[c]) - pa);
+      const float len = nrm.norm();
+      if (!(len > 1e-9f)) continue;  // repeated or collinear triple
+      nrm /= len;
+      const float d = -nrm.dot(pa);
+      std::size_t support = 0;
+      for (std::size_t i = 0; i < m; ++i) {
+        const bool near = std::abs(nrm.x() * sx[i] + nrm.y() * sy[i] + nrm.z() * sz[i] + d) < tau;  // eq. (1)
+        const bool aligned = !use_normals || std::abs(nrm.x() * snx[i] + nrm.y() * sny[i] + nrm.z() * snz[i]) > sigma;  // eq. (2)
+        support += (near && aligned) ? 1 : 0;
+      }
+      if (support > best_support) {
+        best_support = support;
+        best_n = nrm;
+        best_d = d;
+        // Adaptive bound: draws needed to see one all-inlier triple with `confidence`.
+        const double w = static_cast<double>(support) / static_cast<double>(m);
+        const double miss = 1.0 - w * w * w;
+        bound = miss <= 0 ? iterations + 1
+                          : std::min(p.max_iterations, static_cast<int>(std::ceil(std::log(1.0 - p.confidence) / std::log(miss))));
+      }
+    }
+    if (best_support < need) break;
+    // Stage 2: eq. (1) on all remaining points, least-squares refit, twice.
+    Eigen::Vector3f nrm = best_n;
+    float d = best_d;
+    Eigen::Vector3d fit_n;
+    double fit_d = 0, rmse = 0;
+    bool fitted = false;
+    std::size_t count = 0;
+    mask.assign(n, 0);
+    for (int pass = 0; pass < 2; ++pass) {
+      Moments mom;
+      count = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const bool in = std::abs(nrm.x() * X[i] + nrm.y() * Y[i] + nrm.z() * Z[i] + d) < tau;
+        mask[i] = in ? 1 : 0;
+        count += in ? 1 : 0;
+      }
+      if (count < p.min_inliers) break;
+      for (std::size_t i = 0; i < n; ++i) {
+        if (mask[i]) mom.add(X[i], Y[i], Z[i]);
+      }
+      fitted = mom.fit(fit_n, fit_d, rmse);
+      if (!fitted) break;
+      nrm = fit_n.cast<float>();
+      d = static_cast<float>(fit_d);
+    }
+    if (count < p.min_inliers || !fitted) break;
+    // The last pass's mask used the plane before the final refit: recompute it once more so the
+    // inliers are exactly those of the reported plane.
+    ExtractedPlane plane;
+    plane.inliers.reserve(count);
+    std::size_t keep = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (std::abs(nrm.x() * X[i] + nrm.y() * Y[i] + nrm.z() * Z[i] + d) < tau) {
+        plane.inliers.push_back(idx[i]);
+      } else {  // compact the remaining points in place
+        idx[keep] = idx[i];
+        X[keep] = X[i], Y[keep] = Y[i], Z[keep] = Z[i];
+        ++keep;
+      }
+    }
+    idx.resize(keep), X.resize(keep), Y.resize(keep), Z.resize(keep);
+    // Back to the cloud's frame: n·(x − origin) + d = 0  ⇔  n·x + (d − n·origin) = 0.
+    plane.plane.normal = fit_n;
+    plane.plane.offset = fit_d - fit_n.dot(origin);
+    plane.plane = plane.plane.oriented_towards(cloud.T_cloud_sensor.translation());
+    plane.rmse_m = rmse;
+    plane.iterations = iterations;
+    out.planes.push_back(std::move(plane));
+  }
+  if (out.planes.empty()) out.status = core::StatusCode::not_found;
+  return out;
+}
+
+}  // namespace wsm::planes

@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Plane extraction against analytic planes and the simulator's ground-truth table.
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "support/test_support.h"
+#include "wsm/core/depth_to_cloud.h"
+#include "wsm/planes/extract_planes.h"
+#include "wsm/planes/normals.h"
+#include "wsm/sim/random.h"
+#include "wsm/sim/scene.h"
+#include "wsm/sim/sensors.h"
+
+namespace wsm::planes {
+namespace {
+
+const core::PinholeCamera kCam{525, 525, 319.5, 239.5, 640, 480, 0.1, 10.0};
+
+double angle_deg(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::acos(std::clamp(std::abs(a.normalized().dot(b.normalized())), 0.0, 1.0)) * 180 / std::numbers::pi;
+}
+
+// An organized cloud of a floor (y = 0.5 m below the camera, normal −y toward it) and a wall
+// (z = 3 m, normal −z), each pixel on the nearer of the two, with Gaussian noise along the ray.
+core::Cloud floor_and_wall(double noise_m, std::uint64_t seed) {
+  sim::Random rng(seed);
+  core::ImageF32 depth(640, 480, 1);
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) {
+      const double ry = (v - kCam.cy) / kCam.fy;  // ray (rx, ry, 1)
+      double z = 3.0;                              // wall
+      if (ry > 0) z = std::min(z, 0.5 / ry);       // floor: y = ry·z = 0.5
+      depth.at(u, v) = static_cast<float>(z * (1 + rng.normal(0, noise_m) / z));
+    }
+  }
+  return core::cloud_from_depth(depth, kCam);
+}
+
+const ExtractedPlane* closest(const PlaneExtraction& r, const Eigen::Vector3d& normal) {
+  const ExtractedPlane* best = nullptr;
+  for (const auto& p : r.planes) {
+    if (!best || angle_deg(p.plane.normal, normal) < angle_deg(best->plane.normal, normal)) best = &p;
+  }
+  return best;
+}
+
+TEST(ExtractPlanes, FloorAndWallOfAnAnalyticScene) {
+  const core::Cloud cloud = floor_and_wall(0.002, 1);
+  const auto normals = organized_normals(cloud);
+  const PlaneExtraction r = extract_planes(cloud, normals);
+  ASSERT_EQ(r.status, core::StatusCode::ok);
+  ASSERT_GE(r.planes.size(), 2u);
+  const ExtractedPlane* floor = closest(r, {0, -1, 0});
+  const ExtractedPlane* wall = closest(r, {0, 0, -1});
+  ASSERT_TRUE(floor && wall && floor != wall);
+  EXPECT_LT(angle_deg(floor->plane.normal, {0, -1, 0}), 0.5);
+  EXPECT_LT(angle_deg(wall->plane.normal, {0, 0, -1}), 0.5);
+  // Normals face the camera: floor n = (0, −1, 0), d = 0.5; wall n = (0, 0, −1), d = 3.
+  EXPECT_NEAR(floor->plane.offset, 0.5, 0.003);
+  EXPECT_NEAR(wall->plane.offset, 3.0, 0.003);
+  // The floor is nearer than the wall below row cy + fy/6 = 327: rows 328-479, 97280 pixels;
+  // the wall has the other 209920. Points at the crease may go to either plane.
+  EXPECT_GT(floor->inliers.size(), 0.98 * 97280);
+  EXPECT_GT(wall->inliers.size(), 0.98 * 209920);
+}
+
+TEST(ExtractPlanes, SameSeedSamePlanes) {
+  const core::Cloud cloud = floor_and_wall(0.003, 2);
+  const PlaneExtraction a = extract_planes(cloud, {}, {.seed = 5});
+  const PlaneExtraction b = extract_planes(cloud, {}, {.seed = 5});
+  ASSERT_EQ(a.planes.size(), b.planes.size());
+  for (std::size_t i = 0; i < a.planes.size(); ++i) {
+    EXPECT_EQ(a.planes[i].plane.normal, b.planes[i].plane.normal);
+    EXPECT_EQ(a.planes[i].inliers, b.planes[i].inliers);
+  }
+}
+
+TEST(ExtractPlanes, PlanesTwelveKilometresAwayKeepTheirPrecision) {
+  // Shift the scene 12 km along x (a georeferenced cloud): float positions there are quantized
+  // to ~1 mm, and the fit must not lose more than that (PCL issue #3041).
+  core::Cloud cloud = floor_and_wall(0.002, 3);
+  const Eigen::Vector3f shift(12000.f, 0.f, 0.f);
+  for (auto& p : cloud.positions) p += shift;
+  cloud.T_cloud_sensor.translation() = shift.cast<double>();
+  const PlaneExtraction r = extract_planes(cloud, {});
+  ASSERT_GE(r.planes.size(), 2u);
+  const ExtractedPlane* floor = closest(r, {0, -1, 0});
+  EXPECT_LT(angle_deg(floor->plane.normal, {0, -1, 0}), 0.5);
+  // The offset d is the distance from the world origin, 12 km away: a normal error of 1e-6 rad
+  // moves it by 12 mm, so precision is judged where the data are: true floor points under the
+  // camera lie on the fitted plane within 3 mm.
+  for (const Eigen::Vector3d& p : {Eigen::Vector3d(12000, 0.5, 1.0), Eigen::Vector3d(12000.5, 0.5, 2.5),
+                                  Eigen::Vector3d(11999.5, 0.5, 1.5)}) {
+    EXPECT_NEAR(floor->plane.signed_distance(p), 0, 0.003) << p.transpose();
+  }
+}
+
+TEST(ExtractPlanes, BadAndDegenerateInputs) {
+  EXPECT_EQ(extract_planes(core::Cloud{}, {}).status, core::StatusCode::too_few_points);
+  core::Cloud two = core::Cloud::unorganized(2);
+  EXPECT_EQ(extract_planes(two, {}).status, core::StatusCode::too_few_points);
+  core::Cloud line = core::Cloud::unorganized(5000);
+  for (std::size_t i = 0; i < line.size(); ++i) line.positions[i] = {0.001f * static_cast<float>(i), 0, 1};
+  EXPECT_EQ(extract_planes(line, {}).status, core::StatusCode::not_found);
+  EXPECT_EQ(fit_plane(line, std::vector<std::uint32_t>{0, 1, 2, 3}).status, core::StatusCode::too_few_points);
+  core::Cloud nan = floor_and_wall(0.002, 4);
+  for (std::size_t i = 0; i < nan.size(); i += 3) nan.positions[i].x() = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 1; i < nan.size(); i += 7) nan.positions[i].z() = std::numeric_limits<float>::infinity();
+  EXPECT_EQ(extract_planes(nan, {}).status, core::StatusCode::ok);
+  EXPECT_THROW(extract_planes(nan, {}, {.inlier_threshold_m = -1}), std::invalid_argument);
+  std::vector<Eigen::Vector3f> short_normals(10);
+  EXPECT_THROW_WITH(extract_planes(nan, short_normals), std::invalid_argument, "normals has 10 entries");
+  EXPECT_THROW(organized_normals(line), std::invalid_argument);
+}
+
+TEST(OrganizedNormals, FaceTheCameraAndMatchThePlanes) {
+  const core::Cloud cloud = floor_and_wall(0.0, 1);
+  const auto n = organized_normals(cloud, {.step_px = 1});
+  // Wall pixel near the top, floor pixel near the bottom.
+  EXPECT_LT(angle_deg(n[cloud.index(320, 50)].cast<double>(), {0, 0, -1}), 0.1);
+  EXPECT_LT(n[cloud.index(320, 50)].z(), 0);
+  EXPECT_LT(angle_deg(n[cloud.index(320, 470)].cast<double>(), {0, -1, 0}), 0.1);
+  EXPECT_LT(n[cloud.index(320, 470)].y(), 0);
+}
+
+TEST(ExtractPlanesSim, TableTopOfANoisySyntheticScene) {
+  // Accuracy goal of the planes issue: table normal < 0.5 degrees, offset < 3 mm, RGB-D noise on.
+  const sim::Scene s = sim::generate_scene({.seed = 2});
+  render::Renderer renderer;
+  sim::SceneRenderer sr(renderer, s);
+  sim::Random rng(2);
+  const Eigen::Vector3d t = s.target().T_world_object.translation();
+  const core::Pose T_world_camera = sim::views_around(t, 1, 0.9, 0.9, 0, t - Eigen::Vector3d(0, 1, 0)).front();
+  const sim::SensorFrame f = sim::simulate_view(sr, kCam, T_world_camera, {}, rng);
+  const core::Cloud cloud = core::cloud_from_depth(f.depth, kCam);
+  const PlaneExtraction r = extract_planes(cloud, organized_normals(cloud));
+  ASSERT_EQ(r.status, core::StatusCode::ok);
+  // The ground-truth table plane in the camera frame: n_c = Rᵀ n_w, d_c = d_w + n_w · t.
+  const Eigen::Vector3d n_c = T_world_camera.linear().transpose() * s.table_plane.normal;
+  const double d_c = s.table_plane.offset + s.table_plane.normal.dot(T_world_camera.translation());
+  const ExtractedPlane* table = closest(r, n_c);
+  ASSERT_TRUE(table);
+  EXPECT_LT(angle_deg(table->plane.normal, n_c), 0.5);
+  EXPECT_NEAR(table->plane.offset, d_c, 0.003);
+}
+
+}  // namespace
+}  // namespace wsm::planes
