@@ -21,42 +21,6 @@ std::uint32_t draw(std::mt19937_64& rng, std::size_t n) {
 
 }  // namespace
 
-PlaneFit fit_plane(const core::Cloud& cloud, std::span<const std::uint32_t> indices) {
-  PlaneFit fit;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  std::size_t n = 0;
-  for (std::uint32_t i : indices) {
-    const Eigen::Vector3f& p = cloud.positions.at(i);
-    if (!p.allFinite()) continue;
-    centroid += p.cast<double>();
-    ++n;
-  }
-  if (n < 3) {
-    fit.status = core::StatusCode::too_few_points;
-    return fit;
-  }
-  centroid /= static_cast<double>(n);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (std::uint32_t i : indices) {
-    const Eigen::Vector3f& p = cloud.positions[i];
-    if (!p.allFinite()) continue;
-    const Eigen::Vector3d d = p.cast<double>() - centroid;  // local frame: no cancellation
-    cov += d * d.transpose();
-  }
-  cov /= static_cast<double>(n);
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
-  const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
-  // Collinear or coincident points: the two smallest spreads vanish relative to the largest.
-  if (!(ev(2) > 0) || ev(1) < 1e-12 * ev(2)) {
-    fit.status = core::StatusCode::too_few_points;
-    return fit;
-  }
-  fit.plane = core::Plane::from_point_normal(centroid, eig.eigenvectors().col(0));
-  fit.plane = fit.plane.oriented_towards(cloud.T_cloud_sensor.translation());
-  fit.rmse_m = std::sqrt(std::max(0.0, ev(0)));
-  return fit;
-}
-
 namespace {
 
 // Least-squares plane from running sums in the local frame (small coordinates, double sums).
@@ -89,6 +53,40 @@ struct Moments {
 };
 
 }  // namespace
+
+PlaneFit fit_plane(const core::Cloud& cloud, std::span<const std::uint32_t> indices) {
+  PlaneFit fit;
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  std::size_t n = 0;
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3f& p = cloud.positions.at(i);
+    if (!p.allFinite()) continue;
+    centroid += p.cast<double>();
+    ++n;
+  }
+  if (n < 3) {
+    fit.status = core::StatusCode::too_few_points;
+    return fit;
+  }
+  centroid /= static_cast<double>(n);
+  Moments mom;  // in the centroid's frame: no cancellation far from the origin
+  for (std::uint32_t i : indices) {
+    const Eigen::Vector3f& p = cloud.positions[i];
+    if (!p.allFinite()) continue;
+    const Eigen::Vector3d d = p.cast<double>() - centroid;
+    mom.add(static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z()));
+  }
+  Eigen::Vector3d normal;
+  double offset = 0;
+  if (!mom.fit(normal, offset, fit.rmse_m)) {
+    fit.status = core::StatusCode::too_few_points;  // collinear or coincident
+    return fit;
+  }
+  fit.plane.normal = normal;
+  fit.plane.offset = offset - normal.dot(centroid);
+  fit.plane = fit.plane.oriented_towards(cloud.T_cloud_sensor.translation());
+  return fit;
+}
 
 PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::Vector3f> normals,
                                const PlaneExtractionParams& p) {

@@ -96,6 +96,23 @@ TEST(ExtractPlanes, PlanesTwelveKilometresAwayKeepTheirPrecision) {
   }
 }
 
+TEST(FitPlane, ExactPlaneFarFromTheOrigin) {
+  // Points on z = 0.1·(x − 12000) + 2, spread 1 m around x = 12 km: the fit recovers the normal
+  // (−0.1, 0, 1)/|·| and passes through the points to well within float quantization (~1 mm).
+  core::Cloud c = core::Cloud::unorganized(400);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const double x = 12000 + 0.05 * static_cast<double>(i % 20), y = 0.05 * static_cast<double>(i / 20);
+    c.positions[i] = Eigen::Vector3d(x, y, 0.1 * (x - 12000) + 2).cast<float>();
+  }
+  std::vector<std::uint32_t> all(c.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  const PlaneFit f = fit_plane(c, all);
+  ASSERT_EQ(f.status, core::StatusCode::ok);
+  EXPECT_LT(angle_deg(f.plane.normal, {-0.1, 0, 1}), 0.05);
+  EXPECT_NEAR(f.plane.signed_distance({12000.5, 0.5, 2.05}), 0, 2e-3);
+  EXPECT_LT(f.rmse_m, 1e-3);
+}
+
 TEST(ExtractPlanes, BadAndDegenerateInputs) {
   EXPECT_EQ(extract_planes(core::Cloud{}, {}).status, core::StatusCode::too_few_points);
   core::Cloud two = core::Cloud::unorganized(2);
