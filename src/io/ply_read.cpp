@@ -315,6 +315,9 @@ void read_faces(const Element& e, BodyReader& in, PlyData& out, const std::strin
 }
 
 void skip_element(const Element& e, BodyReader& in, const std::string& source) {
+  // An element without properties occupies no bytes, however large its count: looping over
+  // that count (up to 2^40) would only burn time (a fuzzer found this hang).
+  if (e.properties.empty()) return;
   for (std::size_t i = 0; i < e.count; ++i) {
     for (const Property& p : e.properties) {
       if (!p.is_list) {

@@ -92,6 +92,16 @@ TEST(PlyErrors, CountsThatCannotFitAreRejectedBeforeAllocating) {
   EXPECT_THROW_WITH(parse_ply(h + "abcdefgh", "big.ply"), FileError, "cannot fit");
 }
 
+TEST(PlyErrors, HugeElementWithoutPropertiesIsSkippedAtOnce) {
+  // Regression (found by fuzz_ply): an element with no properties and a count near 2^40 takes
+  // no bytes; it must not be iterated over.
+  const std::string text = "ply\nformat ascii 1.0\nelement junk 1000000000000\nelement vertex 1\nproperty float x\n"
+                           "property float y\nproperty float z\nend_header\n1 2 3\n";
+  const PlyData d = parse_ply(text, "junk.ply");
+  ASSERT_EQ(d.mesh.vertices.size(), 1u);
+  EXPECT_EQ(d.mesh.vertices[0], Eigen::Vector3f(1, 2, 3));
+}
+
 TEST(PlyErrors, TruncatedAndExtraData) {
   EXPECT_THROW_WITH(parse_ply(kVertexHeader + "end_header\n" + std::string(20, '\0'), "t.ply"), FileError,
                     "cannot fit");
