@@ -48,10 +48,6 @@ void texture_or_paint(ObjectModel& o, bool textured, Random& rng, int tw, int th
   o.mesh.texture = textured ? make_print_texture(tw, th, rng) : make_plain_texture(64, 64, paint(rng), rng);
 }
 
-void check_positive(const char* where, double v) {
-  if (!(std::isfinite(v) && v > 0)) throw std::invalid_argument(std::string("[") + where + "] sizes must be > 0");
-}
-
 }  // namespace
 
 void canonicalize(ObjectModel& model) {
@@ -82,8 +78,6 @@ ObjectModel make_box_object(const std::string& name, const Eigen::Vector3d& size
 }
 
 ObjectModel make_can_object(const std::string& name, double radius_m, double height_m, bool textured, Random& rng) {
-  check_positive("wsm::sim::make_can_object", radius_m);
-  check_positive("wsm::sim::make_can_object", height_m);
   ObjectModel o{name, core::make_cylinder(radius_m, height_m, 64), true, 0, 0};
   texture_or_paint(o, textured, rng, 512, 256);
   canonicalize(o);
@@ -91,8 +85,6 @@ ObjectModel make_can_object(const std::string& name, double radius_m, double hei
 }
 
 ObjectModel make_mug_object(const std::string& name, double radius_m, double height_m, bool textured, Random& rng) {
-  check_positive("wsm::sim::make_mug_object", radius_m);
-  check_positive("wsm::sim::make_mug_object", height_m);
   ObjectModel o{name, core::make_cylinder(radius_m, height_m, 64), true, 0, 0};
   // Handle: a half circle in the xz-plane outside the body at +x.
   const auto hr = static_cast<float>(0.32 * height_m), tube = static_cast<float>(0.08 * radius_m + 0.002);
@@ -109,7 +101,6 @@ ObjectModel make_mug_object(const std::string& name, double radius_m, double hei
 }
 
 ObjectModel make_blob_object(const std::string& name, double size_m, Random& rng) {
-  check_positive("wsm::sim::make_blob_object", size_m);
   ObjectModel o{name, core::make_sphere(size_m / 2, 48, 24), false, 0, 0};
   // Radial noise from a few random low-frequency terms keeps the surface smooth and closed.
   double a[4], fx[4], fy[4], fz[4];

@@ -71,6 +71,10 @@ TEST(SimScene, BadParametersAndTooManyObjects) {
   EXPECT_THROW(generate_scene({.table_size_m = {0.1, 0.1}}), std::invalid_argument);
   EXPECT_THROW_WITH(generate_scene({.known_objects = 60, .clutter_objects = 0}), std::runtime_error, "does not fit");
   EXPECT_THROW(views_around({0, 0, 0}, 0, 1, 0, 0, {1, 0, 0}), std::invalid_argument);
+  Random rng(1);
+  EXPECT_THROW(make_can_object("c", -0.03, 0.1, true, rng), std::invalid_argument);
+  EXPECT_THROW(make_mug_object("m", 0.04, std::nan(""), true, rng), std::invalid_argument);
+  EXPECT_THROW(make_blob_object("b", 0, rng), std::invalid_argument);
 }
 
 TEST(SimSceneData, RealCadModelsPopulateScenes) {

@@ -22,6 +22,9 @@ struct ObjectModel {
   double height_m = 0;
 };
 
+/// The factories below throw std::invalid_argument (from the core mesh primitives) for sizes
+/// that are not finite and > 0.
+///
 /// A cereal-box-like box (size in metres, e.g. 0.19 × 0.07 × 0.28), each face printed with its
 /// own region of one texture atlas; untextured when `textured` is false.
 [[nodiscard]] WSM_SIM_EXPORT ObjectModel make_box_object(const std::string& name, const Eigen::Vector3d& size_m,
