@@ -28,6 +28,10 @@ macro(wsm_find_dependencies)
   wsm_require(OpenGL_EGL_FOUND "libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri"
               "OpenGL + EGL (GLVND headers and Mesa's EGL driver)")
 
+  # Header-only kd-tree (planes: normals of unorganized clouds).
+  find_package(nanoflann QUIET)
+  wsm_require(nanoflann_FOUND libnanoflann-dev "nanoflann")
+
   find_package(nlohmann_json 3 QUIET)
   wsm_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
 

@@ -1,4 +1,4 @@
 # SPDX-License-Identifier: BSD-3-Clause
 wsm_add_module(planes
-  SOURCES extract_planes.cpp normals.cpp
+  SOURCES extract_planes.cpp normals.cpp plane_bounds.cpp plane_components.cpp
   PUBLIC_DEPS wsm::core)

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "wsm/core/format.h"
+#include "wsm/planes/plane_bounds.h"
 
 namespace wsm::planes {
 
@@ -94,7 +95,8 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
   cloud.check_consistent(where);
   if (!(p.inlier_threshold_m > 0) || !(p.normal_cos_threshold >= 0 && p.normal_cos_threshold < 1) ||
       p.sample_points < 3 || !(p.min_sample_support > 0 && p.min_sample_support <= 1) || p.min_inliers < 3 ||
-      p.max_planes < 1 || p.max_iterations < 1 || !(p.confidence > 0 && p.confidence < 1)) {
+      p.max_planes < 1 || p.max_iterations < 1 || !(p.confidence > 0 && p.confidence < 1) ||
+      !(p.component_cell_m > 0 && std::isfinite(p.component_cell_m))) {
     throw std::invalid_argument(core::format_message(where, "inlier_threshold_m=", p.inlier_threshold_m,
                                                      " normal_cos_threshold=", p.normal_cos_threshold,
                                                      " and the other parameters must be in range (see the header)"));
@@ -214,12 +216,12 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     if (count < p.min_inliers || !fitted) break;
     // The last pass's mask used the plane before the final refit: recompute it once more so the
     // inliers are exactly those of the reported plane.
-    ExtractedPlane plane;
-    plane.inliers.reserve(count);
+    std::vector<std::uint32_t> inliers;
+    inliers.reserve(count);
     std::size_t keep = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (std::abs(nrm.x() * X[i] + nrm.y() * Y[i] + nrm.z() * Z[i] + d) < tau) {
-        plane.inliers.push_back(idx[i]);
+        inliers.push_back(idx[i]);
       } else {  // compact the remaining points in place
         idx[keep] = idx[i];
         X[keep] = X[i], Y[keep] = Y[i], Z[keep] = Z[i];
@@ -228,12 +230,37 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     }
     idx.resize(keep), X.resize(keep), Y.resize(keep), Z.resize(keep);
     // Back to the cloud's frame: n·(x − origin) + d = 0  ⇔  n·x + (d − n·origin) = 0.
-    plane.plane.normal = fit_n;
-    plane.plane.offset = fit_d - fit_n.dot(origin);
-    plane.plane = plane.plane.oriented_towards(cloud.T_cloud_sensor.translation());
-    plane.rmse_m = rmse;
-    plane.iterations = iterations;
-    out.planes.push_back(std::move(plane));
+    ExtractedPlane whole;
+    whole.plane.normal = fit_n;
+    whole.plane.offset = fit_d - fit_n.dot(origin);
+    whole.plane = whole.plane.oriented_towards(cloud.T_cloud_sensor.translation());
+    whole.rmse_m = rmse;
+    whole.iterations = iterations;
+    whole.inliers = std::move(inliers);
+    std::vector<ExtractedPlane> parts;
+    if (p.split_components) {
+      PlaneComponents split = split_plane_components(whole.plane, cloud, whole.inliers, p.component_cell_m);
+      if (split.components.size() == 1) {
+        parts.push_back(std::move(whole));
+      } else {
+        for (auto& c : split.components) {
+          if (c.size() < p.min_component_inliers) continue;
+          const PlaneFit f = fit_plane(cloud, c);
+          if (f.status != core::StatusCode::ok) continue;
+          parts.push_back({.plane = f.plane, .inliers = std::move(c), .rmse_m = f.rmse_m, .iterations = iterations});
+        }
+      }
+    } else {
+      parts.push_back(std::move(whole));
+    }
+    for (ExtractedPlane& part : parts) {
+      if (static_cast<int>(out.planes.size()) >= p.max_planes) break;
+      if (p.compute_bounds) {
+        part.plane.bounds = plane_bounds(part.plane, cloud, part.inliers);
+        part.plane.has_bounds = true;
+      }
+      out.planes.push_back(std::move(part));
+    }
   }
   if (out.planes.empty()) out.status = core::StatusCode::not_found;
   return out;

@@ -10,14 +10,17 @@
 namespace wsm::core {
 
 /// Where a plane's measured points lie on it (filled by the planes module): the 2D oriented
-/// bounding box of the inliers (seed 001 §III) and their convex hull, both in the plane.
+/// bounding box of the inliers from their covariance (seed 001 §III) and their convex hull.
 struct PlaneBounds {
-  /// Frame of the box: origin at the box centre, z along the plane normal.
+  /// Frame of the box in the cloud's frame: origin at the box centre, x along the inliers'
+  /// major axis, z along the plane normal.
   Eigen::Isometry3d T_frame_box = Eigen::Isometry3d::Identity();
   /// Half extents of the box along its x and y axes, metres.
   Eigen::Vector2d half_extents_m = Eigen::Vector2d::Zero();
-  /// Convex hull of the inliers, counter-clockwise about the normal, in the plane's frame.
+  /// Convex hull of the inliers projected on the plane, in the cloud's frame, counter-clockwise
+  /// seen from the side the normal points to.
   std::vector<Eigen::Vector3d> hull;
+  double area_m2 = 0;  ///< area of the hull polygon
 };
 
 /// An infinite plane n·x + d = 0 with unit normal n, plus optional bounds.

@@ -42,11 +42,19 @@ struct PlaneExtractionParams {
   /// tested by position only.
   bool use_normals = true;
   OrganizedNormalParams normal_params{};
+  /// Split each plane's inliers into connected components on the plane (split_plane_components
+  /// with this cell), each its own bounded plane, refitted to its own points; components with
+  /// fewer than `min_component_inliers` points are dropped (their points are still removed).
+  bool split_components = true;
+  double component_cell_m = 0.03;
+  std::size_t min_component_inliers = 1000;
+  /// Fill each plane's bounds (OBB, hull, area; plane_bounds).
+  bool compute_bounds = true;
 };
 
 struct ExtractedPlane {
-  core::Plane plane;  ///< normal towards the sensor
-  std::vector<std::uint32_t> inliers;
+  core::Plane plane;  ///< normal towards the sensor; bounds filled when compute_bounds
+  std::vector<std::uint32_t> inliers;  ///< ascending
   double rmse_m = 0;
   int iterations = 0;  ///< RANSAC iterations spent on this plane
 };
@@ -61,7 +69,8 @@ struct PlaneExtraction {
 /// |N·(X − P1)| < τ (eq. 1) and, when `normals` is not empty, normal M with |M·N| > σ (eq. 2)
 /// — is largest, with the number of draws chosen adaptively from that support and
 /// `confidence`; stage 2 verifies the candidate with eq. (1) on all points, refits the plane to
-/// its inliers by least squares twice, and removes them. Repeats until `max_planes` or no
+/// its inliers by least squares twice, and removes them; the inliers are then split into
+/// connected components on the plane, each refitted and bounded. Repeats until `max_planes` or no
 /// candidate reaches `min_inliers`. `normals` is empty or one per point (NaN allowed).
 /// Points are kept in a compact local-frame structure of arrays so the verification loop over
 /// all points vectorizes.
