@@ -11,6 +11,7 @@ macro(wsm_require found_var package)
 endmacro()
 
 macro(wsm_find_dependencies)
+  find_package(Threads REQUIRED)
   find_package(Eigen3 3.3 QUIET NO_MODULE)
   wsm_require(Eigen3_FOUND libeigen3-dev "Eigen 3")
 

@@ -1,13 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// Reusable per-thread buffers for the readers' hot paths.
-//
-// Why: a VGA PCD read needs a file buffer (~2 MB) and an LZF output buffer (~5 MB) that live
-// only during the call. Fresh allocations of that size come from mmap and cost one page fault
-// per 4 KiB page on first touch — on the VMs wsm is measured on, that was 25 ms of a 30 ms read.
-// Buffers kept per thread are touched once and reused, so a stream of frames pays the faults
-// once. They hold no state that affects results. Buffers above kMaxKeptBytes are released
-// after use so that one huge file does not pin its memory.
+// Reusable per-thread buffers for the readers' hot paths (why: wsm/core/scratch.h). A VGA PCD
+// read needs a file buffer (~2 MB) and an LZF output buffer (~5 MB) that live only during the
+// call; fresh, they were 25 ms of a 30 ms read.
 
 #include <cstddef>
 #include <cstdint>
@@ -16,9 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "wsm/core/scratch.h"
+
 namespace wsm::io {
 
-inline constexpr std::size_t kMaxKeptBytes = 64u << 20;
+inline constexpr std::size_t kMaxKeptBytes = core::kMaxKeptScratchBytes;
 
 /// Reads the whole file into `content` (resized; its capacity is reused). Throws FileError.
 void read_file_into(const std::filesystem::path& path, std::string& content, std::uint64_t max_bytes);
@@ -40,18 +37,6 @@ auto with_file_bytes(const std::filesystem::path& path, Parse&& parse,
 }
 
 /// A per-thread byte buffer, borrowed for the duration of one call.
-class ScratchBytes {
- public:
-  explicit ScratchBytes(std::vector<unsigned char>& pool) : pool_(pool) {}
-  ScratchBytes(const ScratchBytes&) = delete;
-  ScratchBytes& operator=(const ScratchBytes&) = delete;
-  ~ScratchBytes() {
-    if (pool_.capacity() > kMaxKeptBytes) std::vector<unsigned char>().swap(pool_);
-  }
-  std::vector<unsigned char>& get() { return pool_; }
-
- private:
-  std::vector<unsigned char>& pool_;
-};
+using ScratchBytes = core::Scratch<unsigned char>;
 
 }  // namespace wsm::io

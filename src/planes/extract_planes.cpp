@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "wsm/core/format.h"
+#include "wsm/core/parallel.h"
+#include "wsm/core/scratch.h"
 #include "wsm/planes/plane_bounds.h"
 
 namespace wsm::planes {
@@ -20,6 +22,10 @@ std::uint32_t draw(std::mt19937_64& rng, std::size_t n) {
   return static_cast<std::uint32_t>((rng() >> 11) % n);
 }
 
+// Work split for the parallel parts, fixed so results do not depend on the thread count.
+constexpr std::size_t kVerifyChunk = 32768;
+constexpr std::size_t kSampleChunk = 512;
+
 }  // namespace
 
 namespace {
@@ -27,6 +33,10 @@ namespace {
 // Least-squares plane from running sums in the local frame (small coordinates, double sums).
 struct Moments {
   double n = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  void merge(const Moments& o) {
+    n += o.n, x += o.x, y += o.y, z += o.z;
+    xx += o.xx, xy += o.xy, xz += o.xz, yy += o.yy, yz += o.yz, zz += o.zz;
+  }
   void add(float px, float py, float pz) {
     const double a = px, b = py, c = pz;
     n += 1;
@@ -95,7 +105,7 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
   cloud.check_consistent(where);
   if (!(p.inlier_threshold_m > 0) || !(p.normal_cos_threshold >= 0 && p.normal_cos_threshold < 1) ||
       p.sample_points < 3 || !(p.min_sample_support > 0 && p.min_sample_support <= 1) || p.min_inliers < 3 ||
-      p.max_planes < 1 || p.max_iterations < 1 || !(p.confidence > 0 && p.confidence < 1) ||
+      p.max_planes < 1 || p.max_iterations < 1 || p.threads < 0 || !(p.confidence > 0 && p.confidence < 1) ||
       !(p.component_cell_m > 0 && std::isfinite(p.component_cell_m))) {
     throw std::invalid_argument(core::format_message(where, "inlier_threshold_m=", p.inlier_threshold_m,
                                                      " normal_cos_threshold=", p.normal_cos_threshold,
@@ -112,7 +122,15 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
 
   // Remaining points as a compact structure of arrays in a frame centred on their centroid
   // (double centroid, float offsets: far-away clouds keep precision).
-  std::vector<std::uint32_t> idx;
+  // Per-thread buffers (wsm/core/scratch.h): fresh ones cost more in page faults than the work.
+  thread_local std::vector<std::uint32_t> idx_pool;
+  thread_local std::vector<float> x_pool, y_pool, z_pool;
+  thread_local std::vector<std::uint8_t> mask_pool;
+  core::Scratch<std::uint32_t> idx_scratch(idx_pool);
+  core::Scratch<float> x_scratch(x_pool), y_scratch(y_pool), z_scratch(z_pool);
+  core::Scratch<std::uint8_t> mask_scratch(mask_pool);
+  std::vector<std::uint32_t>& idx = idx_scratch.get();
+  idx.clear();
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   for (std::uint32_t i = 0; i < cloud.size(); ++i) {
     if (!cloud.positions[i].allFinite()) continue;
@@ -124,7 +142,10 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     return out;
   }
   origin /= static_cast<double>(idx.size());
-  std::vector<float> X(idx.size()), Y(idx.size()), Z(idx.size());
+  std::vector<float>& X = x_scratch.get();
+  std::vector<float>& Y = y_scratch.get();
+  std::vector<float>& Z = z_scratch.get();
+  X.resize(idx.size()), Y.resize(idx.size()), Z.resize(idx.size());
   for (std::size_t k = 0; k < idx.size(); ++k) {
     const Eigen::Vector3d d = cloud.positions[idx[k]].cast<double>() - origin;
     X[k] = static_cast<float>(d.x());
@@ -136,24 +157,38 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
   const auto tau = static_cast<float>(p.inlier_threshold_m);
   const auto sigma = static_cast<float>(p.normal_cos_threshold);
   std::vector<float> sx, sy, sz, snx, sny, snz;
-  std::vector<std::uint8_t> mask;
+  std::vector<std::uint32_t> drawn;
+  std::vector<Eigen::Vector3f> drawn_normals;
+  std::vector<std::uint8_t>& mask = mask_scratch.get();
   while (static_cast<int>(out.planes.size()) < p.max_planes && idx.size() >= p.min_inliers) {
     const std::size_t n = idx.size();
-    // Stage 1 sample, with a normal for each sampled point when eq. (2) is used.
+    // Stage 1 sample, with a normal for each sampled point when eq. (2) is used. Indices are
+    // drawn in rounds from the one generator and their normals computed in parallel chunks,
+    // so the sample does not depend on the thread count.
     sx.clear(), sy.clear(), sz.clear(), snx.clear(), sny.clear(), snz.clear();
     const std::size_t want = std::min(p.sample_points, n);
-    for (std::size_t tries = 0; sx.size() < want && tries < 4 * want; ++tries) {
-      const std::uint32_t k = draw(rng, n);
-      Eigen::Vector3f nm = Eigen::Vector3f::Zero();
-      if (given_normals) {
-        nm = normals[idx[k]];
-      } else if (fan_normals) {
-        nm = organized_normal(cloud, static_cast<int>(idx[k] % cloud.width), static_cast<int>(idx[k] / cloud.width),
-                              p.normal_params);
+    for (int round = 0; round < 4 && sx.size() < want; ++round) {
+      drawn.resize(want - sx.size());
+      for (std::uint32_t& k : drawn) k = draw(rng, n);
+      drawn_normals.assign(drawn.size(), Eigen::Vector3f::Zero());
+      if (use_normals) {
+        const std::size_t chunks = (drawn.size() + kSampleChunk - 1) / kSampleChunk;
+        core::parallel_chunks(chunks, p.threads, [&](std::size_t c) {
+          for (std::size_t j = c * kSampleChunk; j < std::min(drawn.size(), (c + 1) * kSampleChunk); ++j) {
+            const std::uint32_t i = idx[drawn[j]];
+            drawn_normals[j] = given_normals ? normals[i]
+                                             : organized_normal(cloud, static_cast<int>(i % cloud.width),
+                                                                static_cast<int>(i / cloud.width), p.normal_params);
+          }
+        });
       }
-      if (use_normals && !nm.allFinite()) continue;
-      sx.push_back(X[k]), sy.push_back(Y[k]), sz.push_back(Z[k]);
-      snx.push_back(nm.x()), sny.push_back(nm.y()), snz.push_back(nm.z());
+      for (std::size_t j = 0; j < drawn.size(); ++j) {
+        const Eigen::Vector3f& nm = drawn_normals[j];
+        if (use_normals && !nm.allFinite()) continue;
+        const std::uint32_t k = drawn[j];
+        sx.push_back(X[k]), sy.push_back(Y[k]), sz.push_back(Z[k]);
+        snx.push_back(nm.x()), sny.push_back(nm.y()), snz.push_back(nm.z());
+      }
     }
     const std::size_t m = sx.size();
     if (m < 3) break;
@@ -188,39 +223,57 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       }
     }
     if (best_support < need) break;
-    // Stage 2: eq. (1) on all remaining points, least-squares refit, twice.
+    // Stage 2: eq. (1) on all remaining points, least-squares refit, twice. Fixed chunks,
+    // summed in chunk order: the same sums at any thread count.
     Eigen::Vector3f nrm = best_n;
     float d = best_d;
     Eigen::Vector3d fit_n;
     double fit_d = 0, rmse = 0;
     bool fitted = false;
     std::size_t count = 0;
-    mask.assign(n, 0);
+    mask.resize(n);
+    const std::size_t chunks = (n + kVerifyChunk - 1) / kVerifyChunk;
+    std::vector<Moments> chunk_moments(chunks);
+    // Marks the points within τ of (nrm, d) in `mask`; with `moments`, also sums them.
+    auto verify = [&](bool moments) {
+      core::parallel_chunks(chunks, p.threads, [&](std::size_t c) {
+        const std::size_t lo = c * kVerifyChunk, hi = std::min(n, lo + kVerifyChunk);
+        const float *x = X.data(), *y = Y.data(), *z = Z.data();
+        std::uint8_t* mk = mask.data();
+        const float a0 = nrm.x(), a1 = nrm.y(), a2 = nrm.z(), a3 = d;
+        for (std::size_t i = lo; i < hi; ++i) mk[i] = std::abs(a0 * x[i] + a1 * y[i] + a2 * z[i] + a3) < tau ? 1 : 0;
+        Moments part;
+        if (moments) {
+          for (std::size_t i = lo; i < hi; ++i) {
+            if (mk[i]) part.add(x[i], y[i], z[i]);
+          }
+        } else {
+          for (std::size_t i = lo; i < hi; ++i) part.n += mk[i];
+        }
+        chunk_moments[c] = part;
+      });
+      Moments total;
+      for (const Moments& part : chunk_moments) total.merge(part);
+      count = static_cast<std::size_t>(total.n);
+      return total;
+    };
     for (int pass = 0; pass < 2; ++pass) {
-      Moments mom;
-      count = 0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const bool in = std::abs(nrm.x() * X[i] + nrm.y() * Y[i] + nrm.z() * Z[i] + d) < tau;
-        mask[i] = in ? 1 : 0;
-        count += in ? 1 : 0;
-      }
+      const Moments mom = verify(true);
       if (count < p.min_inliers) break;
-      for (std::size_t i = 0; i < n; ++i) {
-        if (mask[i]) mom.add(X[i], Y[i], Z[i]);
-      }
       fitted = mom.fit(fit_n, fit_d, rmse);
       if (!fitted) break;
       nrm = fit_n.cast<float>();
       d = static_cast<float>(fit_d);
     }
     if (count < p.min_inliers || !fitted) break;
-    // The last pass's mask used the plane before the final refit: recompute it once more so the
-    // inliers are exactly those of the reported plane.
+    // The last pass's mask used the plane before the final refit: mark once more so the
+    // inliers are exactly those of the reported plane, then split them off.
+    static_cast<void>(verify(false));
     std::vector<std::uint32_t> inliers;
     inliers.reserve(count);
     std::size_t keep = 0;
     for (std::size_t i = 0; i < n; ++i) {
-      if (std::abs(nrm.x() * X[i] + nrm.y() * Y[i] + nrm.z() * Z[i] + d) < tau) {
+      if (mask[i]) {
         inliers.push_back(idx[i]);
       } else {  // compact the remaining points in place
         idx[keep] = idx[i];

@@ -10,6 +10,7 @@
 
 #include "plane_frame.h"
 #include "wsm/core/format.h"
+#include "wsm/core/scratch.h"
 
 namespace wsm::planes {
 
@@ -19,36 +20,32 @@ double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
   return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
 }
 
-// Akl–Toussaint culling: the points extreme along x, y, x+y and x−y span a convex octagon
-// inside the hull; points strictly inside it cannot be hull vertices.
+// Discards points that cannot be hull vertices, so only a few are sorted. The points are binned
+// in a coarse grid; a point whose cell has all four diagonal neighbours occupied is not a strict
+// hull vertex: for any direction d, the neighbour in d's quadrant holds a point at least as far
+// along d (its coordinates are ≥ on both axes of that quadrant). Exact, and linear time.
 std::vector<Eigen::Vector2d> cull_interior(const std::vector<Eigen::Vector2d>& pts) {
-  if (pts.size() < 64) return pts;
-  const std::array<Eigen::Vector2d, 8> dirs{Eigen::Vector2d(1, 0), {1, 1}, {0, 1}, {-1, 1},
-                                            {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
-  std::array<std::size_t, 8> arg{};
-  std::array<double, 8> best;
-  best.fill(-std::numeric_limits<double>::infinity());
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    for (std::size_t k = 0; k < 8; ++k) {
-      const double s = dirs[k].dot(pts[i]);
-      if (s > best[k]) best[k] = s, arg[k] = i;
-    }
+  if (pts.size() < 256) return pts;
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+  for (const auto& q : pts) lo = lo.cwiseMin(q), hi = hi.cwiseMax(q);
+  constexpr int cells = 64;
+  const Eigen::Vector2d size = (hi - lo) / cells;
+  if (!(size.x() > 0) || !(size.y() > 0)) return pts;
+  auto cell = [&](const Eigen::Vector2d& q) {
+    const int cx = std::min(cells - 1, static_cast<int>((q.x() - lo.x()) / size.x()));
+    const int cy = std::min(cells - 1, static_cast<int>((q.y() - lo.y()) / size.y()));
+    return std::pair{cx, cy};
+  };
+  std::array<std::uint8_t, (cells + 2) * (cells + 2)> occupied{};  // with a border of empty cells
+  auto at = [&](int cx, int cy) -> std::uint8_t& { return occupied[static_cast<std::size_t>((cy + 1) * (cells + 2) + cx + 1)]; };
+  for (const auto& q : pts) {
+    const auto [cx, cy] = cell(q);
+    at(cx, cy) = 1;
   }
-  // The extremes in angular order of their directions form a convex polygon (possibly with
-  // repeated vertices, whose zero-length edges are skipped).
-  std::vector<Eigen::Vector2d> poly;
-  for (std::size_t k = 0; k < 8; ++k) {
-    if (poly.empty() || (pts[arg[k]] - poly.back()).squaredNorm() > 0) poly.push_back(pts[arg[k]]);
-  }
-  while (poly.size() > 1 && (poly.front() - poly.back()).squaredNorm() == 0) poly.pop_back();
-  if (poly.size() < 3) return pts;
   std::vector<Eigen::Vector2d> kept;
-  for (const Eigen::Vector2d& q : pts) {
-    bool inside = true;
-    for (std::size_t k = 0; k < poly.size() && inside; ++k) {
-      inside = cross(poly[k], poly[(k + 1) % poly.size()], q) > 0;
-    }
-    if (!inside) kept.push_back(q);
+  for (const auto& q : pts) {
+    const auto [cx, cy] = cell(q);
+    if (!(at(cx - 1, cy - 1) && at(cx + 1, cy - 1) && at(cx - 1, cy + 1) && at(cx + 1, cy + 1))) kept.push_back(q);
   }
   return kept;
 }
@@ -77,21 +74,26 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts) {
 core::PlaneBounds bounds_of(const detail::PlaneFrame& frame, const std::vector<Eigen::Vector2d>& pts) {
   core::PlaneBounds b;
   if (pts.empty()) return b;
-  // Box axes from the covariance of the projected points (seed 001 §III).
+  const std::vector<Eigen::Vector2d> hull = convex_hull(cull_interior(pts));
+  // Box axes from the covariance of the projected points (seed 001 §III); a stride sample of
+  // at most ~16k points gives the axes to a fraction of a degree at a fraction of the cost.
+  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 16384);
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  for (const auto& q : pts) mean += q;
-  mean /= static_cast<double>(pts.size());
+  std::size_t used = 0;
+  for (std::size_t i = 0; i < pts.size(); i += stride) mean += pts[i], ++used;
+  mean /= static_cast<double>(used);
   Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (const auto& q : pts) cov += (q - mean) * (q - mean).transpose();
+  for (std::size_t i = 0; i < pts.size(); i += stride) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
   Eigen::Vector2d major = eig.eigenvectors().col(1);
   if (!major.allFinite() || major.squaredNorm() == 0) major = Eigen::Vector2d::UnitX();
   major.normalize();
   if (major.x() < 0 || (major.x() == 0 && major.y() < 0)) major = -major;  // a sign that does not depend on the solver
   const Eigen::Vector2d minor(-major.y(), major.x());
+  // The extents of all points along the axes are those of the hull's vertices.
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector2d hi = -lo;
-  for (const auto& q : pts) {
+  for (const auto& q : hull) {
     const Eigen::Vector2d r(major.dot(q), minor.dot(q));
     lo = lo.cwiseMin(r), hi = hi.cwiseMax(r);
   }
@@ -104,7 +106,6 @@ core::PlaneBounds bounds_of(const detail::PlaneFrame& frame, const std::vector<E
   r.col(2) = frame.n;
   b.T_frame_box.linear() = r;
   b.T_frame_box.translation() = frame.to_3d(mid.x() * major + mid.y() * minor);
-  const std::vector<Eigen::Vector2d> hull = convex_hull(cull_interior(pts));
   double twice_area = 0;
   for (std::size_t i = 0; i < hull.size(); ++i) {
     const Eigen::Vector2d& a = hull[i];
@@ -126,8 +127,10 @@ core::PlaneBounds bounds_from(const core::Plane& plane, std::size_t n, Get get) 
   }
   if (valid == 0) return {};
   const detail::PlaneFrame frame(plane, anchor / static_cast<double>(valid));
-  std::vector<Eigen::Vector2d> pts;
-  pts.reserve(valid);
+  thread_local std::vector<Eigen::Vector2d> pool;  // wsm/core/scratch.h
+  core::Scratch<Eigen::Vector2d> scratch(pool);
+  std::vector<Eigen::Vector2d>& pts = scratch.get();
+  pts.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d p = get(i);
     if (p.allFinite()) pts.push_back(frame.to_2d(p));

@@ -6,6 +6,7 @@
 
 #include "plane_frame.h"
 #include "wsm/core/format.h"
+#include "wsm/core/scratch.h"
 #include "wsm/planes/plane_bounds.h"
 
 namespace wsm::planes {
@@ -18,8 +19,17 @@ PlaneComponents split_plane_components(const core::Plane& plane, const core::Clo
   }
   PlaneComponents out;
   out.cell_used_m = cell_m;
-  std::vector<std::uint32_t> valid;
-  valid.reserve(inliers.size());
+  // Per-thread buffers (wsm/core/scratch.h).
+  thread_local std::vector<std::uint32_t> valid_pool;
+  thread_local std::vector<Eigen::Vector2d> q_pool;
+  thread_local std::vector<std::size_t> cell_pool;
+  thread_local std::vector<std::int32_t> label_pool;
+  core::Scratch<std::uint32_t> valid_scratch(valid_pool);
+  core::Scratch<Eigen::Vector2d> q_scratch(q_pool);
+  core::Scratch<std::size_t> cell_scratch(cell_pool);
+  core::Scratch<std::int32_t> label_scratch(label_pool);
+  std::vector<std::uint32_t>& valid = valid_scratch.get();
+  valid.clear();
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
   for (std::uint32_t i : inliers) {
     if (i >= cloud.size()) {
@@ -31,7 +41,8 @@ PlaneComponents split_plane_components(const core::Plane& plane, const core::Clo
   }
   if (valid.empty()) return out;
   const detail::PlaneFrame frame(plane, anchor / static_cast<double>(valid.size()));
-  std::vector<Eigen::Vector2d> q(valid.size());
+  std::vector<Eigen::Vector2d>& q = q_scratch.get();
+  q.resize(valid.size());
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
   for (std::size_t k = 0; k < valid.size(); ++k) {
     q[k] = frame.to_2d(cloud.positions[valid[k]].cast<double>());
@@ -45,9 +56,11 @@ PlaneComponents split_plane_components(const core::Plane& plane, const core::Clo
   out.cell_used_m = cell;
   const auto w = static_cast<std::size_t>(cells_along(hi.x() - lo.x()));
   const auto h = static_cast<std::size_t>(cells_along(hi.y() - lo.y()));
-  std::vector<std::size_t> cell_of(valid.size());
+  std::vector<std::size_t>& cell_of = cell_scratch.get();
+  cell_of.resize(valid.size());
   constexpr std::int32_t empty = -1, unlabelled = -2;
-  std::vector<std::int32_t> label(w * h, empty);
+  std::vector<std::int32_t>& label = label_scratch.get();
+  label.assign(w * h, empty);
   for (std::size_t k = 0; k < valid.size(); ++k) {
     const auto cx = std::min(w - 1, static_cast<std::size_t>((q[k].x() - lo.x()) / cell));
     const auto cy = std::min(h - 1, static_cast<std::size_t>((q[k].y() - lo.y()) / cell));

@@ -36,6 +36,7 @@ struct PlaneExtractionParams {
   int max_iterations = 1000;            ///< per plane; fewer when the adaptive bound is reached
   double confidence = 0.999;            ///< of having drawn one all-inlier triple
   std::uint64_t seed = 1;
+  int threads = 0;  ///< 0: one per hardware thread. The same planes at any count.
   /// Apply eq. (2). Normals come from the `normals` argument, or, for an organized cloud
   /// without them, from the triangle fan of each sampled point only (cheap: stage 1 needs
   /// normals of its sample, not of the whole cloud). Unorganized clouds without normals are
