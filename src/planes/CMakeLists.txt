@@ -1,4 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
 wsm_add_module(planes
-  SOURCES extract_planes.cpp normals.cpp plane_bounds.cpp plane_components.cpp
-  PUBLIC_DEPS wsm::core)
+  SOURCES extract_planes.cpp knn_normals.cpp normals.cpp plane_bounds.cpp plane_components.cpp
+  PUBLIC_DEPS wsm::core
+  PRIVATE_DEPS nanoflann::nanoflann)

@@ -1,18 +1,20 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsm/planes/normals.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "wsm/core/format.h"
+#include "wsm/core/parallel.h"
 
 namespace wsm::planes {
 
 namespace {
 
 void check(const core::Cloud& cloud, const OrganizedNormalParams& p, const char* where) {
-  if (!cloud.is_organized() || p.step_px < 1 || !(p.max_depth_jump_ratio > 0)) {
+  if (!cloud.is_organized() || p.step_px < 1 || !(p.max_depth_jump_ratio > 0) || p.threads < 0) {
     throw std::invalid_argument(core::format_message(where, "needs an organized cloud, step_px >= 1 (got ", p.step_px,
                                                      ") and max_depth_jump_ratio > 0"));
   }
@@ -71,9 +73,14 @@ std::vector<Eigen::Vector3f> organized_normals(const core::Cloud& cloud, const O
   cloud.check_consistent(where);
   check(cloud, p, where);
   std::vector<Eigen::Vector3f> normals(cloud.size());
-  for (int v = 0; v < static_cast<int>(cloud.height); ++v) {
-    for (int u = 0; u < static_cast<int>(cloud.width); ++u) normals[cloud.index(u, v)] = fan_normal(cloud, u, v, p);
-  }
+  constexpr std::size_t rows_per_chunk = 16;  // each pixel's normal is independent: any split gives the same
+  core::parallel_chunks((cloud.height + rows_per_chunk - 1) / rows_per_chunk, p.threads, [&](std::size_t c) {
+    for (std::size_t v = c * rows_per_chunk; v < std::min(cloud.height, (c + 1) * rows_per_chunk); ++v) {
+      for (std::size_t u = 0; u < cloud.width; ++u) {
+        normals[cloud.index(u, v)] = fan_normal(cloud, static_cast<int>(u), static_cast<int>(v), p);
+      }
+    }
+  });
   return normals;
 }
 

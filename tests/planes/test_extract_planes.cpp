@@ -162,5 +162,65 @@ TEST(ExtractPlanesSim, TableTopOfANoisySyntheticScene) {
   EXPECT_NEAR(table->plane.offset, d_c, 0.003);
 }
 
+TEST(KnnNormals, MatchTheAnalyticPlanesOfAnUnorganizedCloud) {
+  core::Cloud organized = floor_and_wall(0.0, 1);
+  core::Cloud cloud = core::Cloud::unorganized(0);
+  for (const auto& p : organized.positions) {
+    if (p.allFinite()) cloud.positions.push_back(p);
+  }
+  cloud.positions.push_back(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  cloud.width = cloud.size();
+  const auto n = knn_normals(cloud, {.k = 12, .max_radius_m = 0.1});
+  ASSERT_EQ(n.size(), cloud.size());
+  EXPECT_FALSE(n.back().allFinite());
+  // Points well inside the wall (z = 3) and the floor (y = 0.5), away from the crease.
+  std::size_t wall = 0, floor = 0;
+  for (std::size_t i = 0; i + 1 < cloud.size(); i += 97) {
+    const Eigen::Vector3f& p = cloud.positions[i];
+    if (std::abs(p.z() - 3.0f) < 1e-4f && p.y() < 0.4f) {
+      EXPECT_LT(angle_deg(n[i].cast<double>(), {0, 0, -1}), 0.5) << p.transpose();
+      EXPECT_LT(n[i].z(), 0);
+      ++wall;
+    } else if (std::abs(p.y() - 0.5f) < 1e-4f && p.z() < 2.8f) {
+      EXPECT_LT(angle_deg(n[i].cast<double>(), {0, -1, 0}), 0.5) << p.transpose();
+      EXPECT_LT(n[i].y(), 0);
+      ++floor;
+    }
+  }
+  EXPECT_GT(wall, 100u);
+  EXPECT_GT(floor, 100u);
+  EXPECT_THROW(static_cast<void>(knn_normals(cloud, {.k = 2})), std::invalid_argument);
+  const core::Cloud two = core::Cloud::unorganized(2);
+  EXPECT_FALSE(knn_normals(two)[0].allFinite());
+}
+
+TEST(Normals, TheSameAtOneAndTwoThreads) {
+  const core::Cloud cloud = floor_and_wall(0.003, 6);
+  EXPECT_EQ(organized_normals(cloud, {.threads = 1}), organized_normals(cloud, {.threads = 2}));
+  core::Cloud sub = core::Cloud::unorganized(0);
+  for (std::size_t i = 0; i < cloud.size(); i += 13) sub.positions.push_back(cloud.positions[i]);
+  sub.width = sub.size();
+  const auto a = knn_normals(sub, {.threads = 1}), b = knn_normals(sub, {.threads = 2});
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].allFinite() || b[i].allFinite()) {
+      ASSERT_EQ(a[i], b[i]) << i;
+    }
+  }
+}
+
+TEST(ExtractPlanes, TheSamePlanesAtOneAndTwoThreads) {
+  const core::Cloud cloud = floor_and_wall(0.003, 7);
+  const PlaneExtraction a = extract_planes(cloud, {}, {.seed = 9, .threads = 1});
+  const PlaneExtraction b = extract_planes(cloud, {}, {.seed = 9, .threads = 2});
+  ASSERT_EQ(a.planes.size(), b.planes.size());
+  ASSERT_GE(a.planes.size(), 2u);
+  for (std::size_t i = 0; i < a.planes.size(); ++i) {
+    EXPECT_EQ(a.planes[i].plane.normal, b.planes[i].plane.normal);
+    EXPECT_EQ(a.planes[i].plane.offset, b.planes[i].plane.offset);
+    EXPECT_EQ(a.planes[i].inliers, b.planes[i].inliers);
+  }
+}
+
 }  // namespace
 }  // namespace wsm::planes

@@ -12,6 +12,7 @@ namespace wsm::planes {
 struct OrganizedNormalParams {
   int step_px = 2;                  ///< neighbour distance in pixels (1 = the 8-neighbourhood)
   double max_depth_jump_ratio = 0.04;  ///< a neighbour farther than this × depth is another surface
+  int threads = 0;  ///< organized_normals: 0 = one per hardware thread; the same normals at any count
 };
 
 /// Per-point normals of an organized cloud from the triangle fan of its 8 neighbours (seed 001
@@ -26,5 +27,20 @@ struct OrganizedNormalParams {
 /// when the point or its neighbourhood is invalid. Used to give normals to sampled points only.
 [[nodiscard]] WSM_PLANES_EXPORT Eigen::Vector3f organized_normal(const core::Cloud& cloud, int u, int v,
                                                                  const OrganizedNormalParams& params = {});
+
+struct KnnNormalParams {
+  int k = 16;                 ///< neighbours per point, the point itself included
+  double max_radius_m = 0.05; ///< neighbours farther than this are left out; 0 = no limit
+  int threads = 0;            ///< 0: one per hardware thread; the same normals at any count
+};
+
+/// Per-point normals of any cloud (organized or not) from its k nearest neighbours in a
+/// nanoflann kd-tree: the eigenvector of the smallest eigenvalue of their covariance (computed
+/// about the query point in double precision, so clouds far from the origin keep precision),
+/// turned to face the sensor. NaN for invalid points and for points with fewer than 3
+/// non-collinear neighbours within max_radius_m. Throws std::invalid_argument for k < 3 or a
+/// negative radius.
+[[nodiscard]] WSM_PLANES_EXPORT std::vector<Eigen::Vector3f> knn_normals(const core::Cloud& cloud,
+                                                                         const KnnNormalParams& params = {});
 
 }  // namespace wsm::planes
