@@ -68,4 +68,19 @@ void Cloud::check_consistent(const char* where) const {
   }
 }
 
+Cloud transformed(const Cloud& cloud, const Eigen::Isometry3d& T_new_cloud) {
+  cloud.check_consistent("wsm::core::transformed");
+  Cloud out = cloud;
+  const Eigen::Matrix3f r = T_new_cloud.linear().cast<float>();
+  const Eigen::Vector3d t = T_new_cloud.translation();
+  for (Eigen::Vector3f& p : out.positions) {
+    if (p.allFinite()) p = (T_new_cloud.linear() * p.cast<double>() + t).cast<float>();
+  }
+  for (Eigen::Vector3f& n : out.normals) {
+    if (n.allFinite()) n = r * n;
+  }
+  out.T_cloud_sensor = T_new_cloud * cloud.T_cloud_sensor;
+  return out;
+}
+
 }  // namespace wsm::core

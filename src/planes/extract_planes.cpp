@@ -11,6 +11,7 @@
 #include "wsm/core/parallel.h"
 #include "wsm/core/scratch.h"
 #include "wsm/planes/plane_bounds.h"
+#include "wsm/planes/plane_statistics.h"
 
 namespace wsm::planes {
 
@@ -43,22 +44,20 @@ struct Moments {
     x += a, y += b, z += c;
     xx += a * a, xy += a * b, xz += a * c, yy += b * b, yz += b * c, zz += c * c;
   }
-  // Returns false for fewer than 3 points or collinear ones.
+  // The plane through the summed points, in the same local frame; false for fewer than 3
+  // points or collinear ones.
   bool fit(Eigen::Vector3d& normal, double& offset, double& rmse) const {
     if (n < 3) return false;
-    const Eigen::Vector3d m(x / n, y / n, z / n);
-    Eigen::Matrix3d c;
-    c << xx / n - m.x() * m.x(), xy / n - m.x() * m.y(), xz / n - m.x() * m.z(), 0, yy / n - m.y() * m.y(),
-        yz / n - m.y() * m.z(), 0, 0, zz / n - m.z() * m.z();
-    c(1, 0) = c(0, 1);
-    c(2, 0) = c(0, 2);
-    c(2, 1) = c(1, 2);
-    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(c);
-    const Eigen::Vector3d ev = eig.eigenvalues();
-    if (!(ev(2) > 0) || ev(1) < 1e-12 * ev(2)) return false;
-    normal = eig.eigenvectors().col(0).normalized();
-    offset = -normal.dot(m);
-    rmse = std::sqrt(std::max(0.0, ev(0)));
+    PlaneStatistics st;
+    st.count = n;
+    st.mean = Eigen::Vector3d(x, y, z) / n;
+    Eigen::Matrix3d raw;
+    raw << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+    st.scatter = raw - n * st.mean * st.mean.transpose();
+    core::Plane plane;
+    if (!st.fit(Eigen::Vector3d::Zero(), plane, rmse)) return false;
+    normal = plane.normal;
+    offset = plane.offset;
     return true;
   }
 };
@@ -67,35 +66,9 @@ struct Moments {
 
 PlaneFit fit_plane(const core::Cloud& cloud, std::span<const std::uint32_t> indices) {
   PlaneFit fit;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  std::size_t n = 0;
-  for (std::uint32_t i : indices) {
-    const Eigen::Vector3f& p = cloud.positions.at(i);
-    if (!p.allFinite()) continue;
-    centroid += p.cast<double>();
-    ++n;
+  if (!PlaneStatistics::of(cloud, indices).fit(cloud.T_cloud_sensor.translation(), fit.plane, fit.rmse_m)) {
+    fit.status = core::StatusCode::too_few_points;  // fewer than 3 finite points, or collinear
   }
-  if (n < 3) {
-    fit.status = core::StatusCode::too_few_points;
-    return fit;
-  }
-  centroid /= static_cast<double>(n);
-  Moments mom;  // in the centroid's frame: no cancellation far from the origin
-  for (std::uint32_t i : indices) {
-    const Eigen::Vector3f& p = cloud.positions[i];
-    if (!p.allFinite()) continue;
-    const Eigen::Vector3d d = p.cast<double>() - centroid;
-    mom.add(static_cast<float>(d.x()), static_cast<float>(d.y()), static_cast<float>(d.z()));
-  }
-  Eigen::Vector3d normal;
-  double offset = 0;
-  if (!mom.fit(normal, offset, fit.rmse_m)) {
-    fit.status = core::StatusCode::too_few_points;  // collinear or coincident
-    return fit;
-  }
-  fit.plane.normal = normal;
-  fit.plane.offset = offset - normal.dot(centroid);
-  fit.plane = fit.plane.oriented_towards(cloud.T_cloud_sensor.translation());
   return fit;
 }
 

@@ -71,21 +71,27 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts) {
   return hull;
 }
 
-core::PlaneBounds bounds_of(const detail::PlaneFrame& frame, const std::vector<Eigen::Vector2d>& pts) {
+// `axis`: the box's major axis in the frame's 2D coordinates, or zero to take it from the
+// points' covariance.
+core::PlaneBounds bounds_of(const detail::PlaneFrame& frame, const std::vector<Eigen::Vector2d>& pts,
+                            Eigen::Vector2d axis) {
   core::PlaneBounds b;
   if (pts.empty()) return b;
   const std::vector<Eigen::Vector2d> hull = convex_hull(cull_interior(pts));
   // Box axes from the covariance of the projected points (seed 001 §III); a stride sample of
   // at most ~16k points gives the axes to a fraction of a degree at a fraction of the cost.
-  const std::size_t stride = std::max<std::size_t>(1, pts.size() / 16384);
-  Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-  std::size_t used = 0;
-  for (std::size_t i = 0; i < pts.size(); i += stride) mean += pts[i], ++used;
-  mean /= static_cast<double>(used);
-  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-  for (std::size_t i = 0; i < pts.size(); i += stride) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
-  Eigen::Vector2d major = eig.eigenvectors().col(1);
+  Eigen::Vector2d major = axis;
+  if (major.squaredNorm() == 0) {
+    const std::size_t stride = std::max<std::size_t>(1, pts.size() / 16384);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < pts.size(); i += stride) mean += pts[i], ++used;
+    mean /= static_cast<double>(used);
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (std::size_t i = 0; i < pts.size(); i += stride) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(cov);
+    major = eig.eigenvectors().col(1);
+  }
   if (!major.allFinite() || major.squaredNorm() == 0) major = Eigen::Vector2d::UnitX();
   major.normalize();
   if (major.x() < 0 || (major.x() == 0 && major.y() < 0)) major = -major;  // a sign that does not depend on the solver
@@ -118,7 +124,8 @@ core::PlaneBounds bounds_of(const detail::PlaneFrame& frame, const std::vector<E
 }
 
 template <typename Get>
-core::PlaneBounds bounds_from(const core::Plane& plane, std::size_t n, Get get) {
+core::PlaneBounds bounds_from(const core::Plane& plane, std::size_t n, Get get,
+                              const Eigen::Vector3d& axis = Eigen::Vector3d::Zero()) {
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
   std::size_t valid = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -135,13 +142,18 @@ core::PlaneBounds bounds_from(const core::Plane& plane, std::size_t n, Get get) 
     const Eigen::Vector3d p = get(i);
     if (p.allFinite()) pts.push_back(frame.to_2d(p));
   }
-  return bounds_of(frame, pts);
+  return bounds_of(frame, pts, {axis.dot(frame.u), axis.dot(frame.v)});
 }
 
 }  // namespace
 
 core::PlaneBounds plane_bounds(const core::Plane& plane, std::span<const Eigen::Vector3d> points) {
   return bounds_from(plane, points.size(), [&](std::size_t i) { return points[i]; });
+}
+
+core::PlaneBounds plane_bounds(const core::Plane& plane, std::span<const Eigen::Vector3d> points,
+                               const Eigen::Vector3d& major_axis) {
+  return bounds_from(plane, points.size(), [&](std::size_t i) { return points[i]; }, major_axis);
 }
 
 core::PlaneBounds plane_bounds(const core::Plane& plane, const core::Cloud& cloud,

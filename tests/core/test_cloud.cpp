@@ -74,3 +74,25 @@ TEST(Status, NamesAreStable) {
 
 }  // namespace
 }  // namespace wsm::core
+
+namespace wsm::core {
+namespace {
+
+TEST(Cloud, TransformedMovesPointsNormalsAndSensorPose) {
+  Cloud c = Cloud::unorganized(2);
+  c.positions = {{1, 0, 0}, {std::numeric_limits<float>::quiet_NaN(), 0, 0}};
+  c.normals = {{1, 0, 0}, {0, 1, 0}};
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0, 0, 2);
+  const Cloud t = transformed(c, T);
+  EXPECT_NEAR((t.positions[0] - Eigen::Vector3f(0, 1, 2)).norm(), 0, 1e-6);
+  EXPECT_FALSE(t.positions[1].allFinite());
+  EXPECT_NEAR((t.normals[0] - Eigen::Vector3f(0, 1, 0)).norm(), 0, 1e-6);
+  EXPECT_NEAR((t.T_cloud_sensor.translation() - Eigen::Vector3d(0, 0, 2)).norm(), 0, 1e-12);
+  c.colors.resize(1);
+  EXPECT_THROW(static_cast<void>(transformed(c, T)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wsm::core

@@ -84,4 +84,9 @@ struct WSM_CORE_EXPORT Cloud {
   void check_consistent(const char* where) const;
 };
 
+/// `cloud` expressed in another frame: positions (and normals, rotated) mapped by T_new_cloud,
+/// invalid points kept invalid, and T_cloud_sensor becomes T_new_cloud · T_cloud_sensor. Used
+/// to bring a registered view into the model's frame.
+[[nodiscard]] WSM_CORE_EXPORT Cloud transformed(const Cloud& cloud, const Eigen::Isometry3d& T_new_cloud);
+
 }  // namespace wsm::core

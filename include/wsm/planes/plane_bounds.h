@@ -20,6 +20,12 @@ namespace wsm::planes {
 [[nodiscard]] WSM_PLANES_EXPORT core::PlaneBounds plane_bounds(const core::Plane& plane,
                                                                std::span<const Eigen::Vector3d> points);
 
+/// The same with the box's major axis given (projected on the plane; zero: from the points),
+/// for points that are not all of the plane's, e.g. an old hull plus new points (update_planes).
+[[nodiscard]] WSM_PLANES_EXPORT core::PlaneBounds plane_bounds(const core::Plane& plane,
+                                                               std::span<const Eigen::Vector3d> points,
+                                                               const Eigen::Vector3d& major_axis);
+
 /// The same for `cloud.positions[inliers]`.
 [[nodiscard]] WSM_PLANES_EXPORT core::PlaneBounds plane_bounds(const core::Plane& plane, const core::Cloud& cloud,
                                                                std::span<const std::uint32_t> inliers);
