@@ -31,6 +31,7 @@ add_subdirectory(src/io)
 add_subdirectory(src/render)
 add_subdirectory(src/sim)
 add_subdirectory(src/planes)
+add_subdirectory(src/segment)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

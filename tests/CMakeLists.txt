@@ -61,3 +61,5 @@ if(WSM_BUILD_CLI)
   add_test(NAME cli_help COMMAND wsm info --help)
   set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--intrinsics")
 endif()
+wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/test_table_scene.cpp
+             LIBS wsm::segment wsm::io wsm::sim)

@@ -8,7 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "plane_frame.h"
+#include "wsm/planes/plane_frame.h"
 #include "wsm/core/format.h"
 #include "wsm/core/scratch.h"
 
@@ -73,7 +73,7 @@ std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> pts) {
 
 // `axis`: the box's major axis in the frame's 2D coordinates, or zero to take it from the
 // points' covariance.
-core::PlaneBounds bounds_of(const detail::PlaneFrame& frame, const std::vector<Eigen::Vector2d>& pts,
+core::PlaneBounds bounds_of(const PlaneFrame& frame, const std::vector<Eigen::Vector2d>& pts,
                             Eigen::Vector2d axis) {
   core::PlaneBounds b;
   if (pts.empty()) return b;
@@ -133,7 +133,7 @@ core::PlaneBounds bounds_from(const core::Plane& plane, std::size_t n, Get get,
     if (p.allFinite()) anchor += p, ++valid;
   }
   if (valid == 0) return {};
-  const detail::PlaneFrame frame(plane, anchor / static_cast<double>(valid));
+  const PlaneFrame frame(plane, anchor / static_cast<double>(valid));
   thread_local std::vector<Eigen::Vector2d> pool;  // wsm/core/scratch.h
   core::Scratch<Eigen::Vector2d> scratch(pool);
   std::vector<Eigen::Vector2d>& pts = scratch.get();

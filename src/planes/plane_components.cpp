@@ -4,7 +4,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "plane_frame.h"
+#include "wsm/planes/plane_frame.h"
 #include "wsm/core/format.h"
 #include "wsm/core/scratch.h"
 #include "wsm/planes/plane_bounds.h"
@@ -40,7 +40,7 @@ PlaneComponents split_plane_components(const core::Plane& plane, const core::Clo
     anchor += cloud.positions[i].cast<double>();
   }
   if (valid.empty()) return out;
-  const detail::PlaneFrame frame(plane, anchor / static_cast<double>(valid.size()));
+  const PlaneFrame frame(plane, anchor / static_cast<double>(valid.size()));
   std::vector<Eigen::Vector2d>& q = q_scratch.get();
   q.resize(valid.size());
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;

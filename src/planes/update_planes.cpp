@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "plane_frame.h"
+#include "wsm/planes/plane_frame.h"
 #include "wsm/core/format.h"
 #include "wsm/planes/plane_bounds.h"
 
@@ -108,7 +108,7 @@ PlaneUpdate update_planes(std::span<const TrackedPlane> planes, const core::Clou
       near.push_back(i);
     }
     if (near.size() < ep.min_component_inliers) continue;
-    const detail::PlaneFrame frame(tp.plane, tp.statistics.count > 0 ? tp.statistics.mean : tp.plane.project(viewpoint));
+    const PlaneFrame frame(tp.plane, tp.statistics.count > 0 ? tp.statistics.mean : tp.plane.project(viewpoint));
     std::vector<Eigen::Vector2d> old_hull;
     for (const Eigen::Vector3d& v : tp.plane.bounds.hull) old_hull.push_back(frame.to_2d(v));
     if (old_hull.empty()) old_hull.push_back(frame.to_2d(tp.plane.bounds.T_frame_box.translation()));

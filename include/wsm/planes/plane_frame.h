@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// A 2D coordinate frame on a plane, shared by the bounds and the connected components.
+// A 2D coordinate frame on a plane: bounds, components, and the segment module's table regions.
 #pragma once
 
 #include <Eigen/Core>
@@ -7,7 +7,7 @@
 
 #include "wsm/core/plane.h"
 
-namespace wsm::planes::detail {
+namespace wsm::planes {
 
 /// Orthonormal (u, v, n) with u × v = n, origin on the plane near `anchor`. 2D coordinates are
 /// offsets from the origin, so points far from the cloud's origin keep their precision.
@@ -29,4 +29,4 @@ struct PlaneFrame {
   [[nodiscard]] Eigen::Vector3d to_3d(const Eigen::Vector2d& q) const { return origin + q.x() * u + q.y() * v; }
 };
 
-}  // namespace wsm::planes::detail
+}  // namespace wsm::planes
