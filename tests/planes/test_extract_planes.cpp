@@ -162,6 +162,36 @@ TEST(ExtractPlanesSim, TableTopOfANoisySyntheticScene) {
   EXPECT_NEAR(table->plane.offset, d_c, 0.003);
 }
 
+TEST(ExtractPlanesSim, FloorAndWallOfAWideNoisyView) {
+  const sim::Scene s = sim::generate_scene({.seed = 3});
+  render::Renderer renderer;
+  sim::SceneRenderer sr(renderer, s);
+  sim::Random rng(3);
+  const core::Pose T_world_camera = sim::look_at({0.3, -2.4, 1.7}, {0.0, 0.6, 0.5});
+  const sim::SensorFrame f = sim::simulate_view(sr, kCam, T_world_camera, {}, rng);  // RGB-D noise on
+  const core::Cloud cloud = core::transformed(core::cloud_from_depth(f.depth, kCam), T_world_camera);
+  const PlaneExtraction r = extract_planes(cloud, {});
+  ASSERT_EQ(r.status, core::StatusCode::ok);
+  // The table 2.6 m away is left to the close-up test: there the simulated sensor's disparity
+  // steps (centimetres at that range) slice it into strips thicker than τ = 1 cm.
+  for (const core::Plane* truth : {&s.floor_plane, &s.wall_plane}) {
+    const ExtractedPlane* found = nullptr;
+    for (const auto& p : r.planes) {
+      if (angle_deg(p.plane.normal, truth->normal) < 2 && p.plane.normal.dot(truth->normal) > 0 &&
+          std::abs(p.plane.offset - truth->offset) < 0.03) {
+        found = &p;
+      }
+    }
+    ASSERT_TRUE(found) << "plane " << truth->normal.transpose() << " d " << truth->offset << " not found";
+    // Noise grows with range (several metres here): degrees and centimetres, not the close-up
+    // table's half degree and 3 mm.
+    EXPECT_LT(angle_deg(found->plane.normal, truth->normal), 1.0);
+    EXPECT_NEAR(found->plane.offset, truth->offset, 0.015);
+    EXPECT_TRUE(found->plane.has_bounds);
+    EXPECT_GT(found->plane.bounds.area_m2, 0.2);
+  }
+}
+
 TEST(KnnNormals, MatchTheAnalyticPlanesOfAnUnorganizedCloud) {
   core::Cloud organized = floor_and_wall(0.0, 1);
   core::Cloud cloud = core::Cloud::unorganized(0);
