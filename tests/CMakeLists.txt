@@ -58,6 +58,28 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_sim_bare_environment PROPERTIES
     PASS_REGULAR_EXPRESSION "frames:  2; first view_00: colour 640x480, depth 640x480, camera pose yes, 2 ground-truth objects")
+  add_test(NAME cli_planes_mug_scene
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" planes \"$1\" --json"
+            $<TARGET_FILE:wsm> ${mug})
+  set_tests_properties(cli_planes_mug_scene PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "\"planes\": \\[.*\"area_m2\".*\"hull\".*\"inliers\": [0-9]+.*\"normal\".*\"obb\".*\"timing_ms\"")
+  set(milk "${WSM_TEST_DATA_DIR}/pcl_table_scenes/milk_cartoon_all_small_clorox.pcd")
+  add_test(NAME cli_segment_milk_scene
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" segment \"$1\""
+            $<TARGET_FILE:wsm> ${milk})
+  set_tests_properties(cli_segment_milk_scene PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "table: +plane 0.*clusters: [0-9]+.*0: 1[0-9][0-9][0-9][0-9] points")
+  # A simulated view in the world frame: the table is found with up = +z and objects stand on it.
+  add_test(NAME cli_segment_sim_world
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 -q && \"$0\" segment \"$d\" --world --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_segment_sim_world PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"clusters\": \\[.*\"roi\": \\[.*\"frame\": \"world\".*\"table\": {.*\"up\": \\[[^]]*1.0")
+  add_test(NAME cli_planes_world_needs_a_pose
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" planes \"$1\" --world"
+            $<TARGET_FILE:wsm> ${mug})
+  set_tests_properties(cli_planes_world_needs_a_pose PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "has no camera pose; drop --world")
   add_test(NAME cli_help COMMAND wsm info --help)
   set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--intrinsics")
 endif()

@@ -7,14 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "json_out.h"
 #include "load_input.h"
 #include "wsm/core/stage_timer.h"
 
 namespace wsm::cli {
 
 namespace {
-
-nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 nlohmann::json describe(const LoadedInput& in, const std::string& path) {
   nlohmann::json j;
@@ -122,7 +121,7 @@ void add_info_command(CLI::App& app, const GlobalOptions& global) {
     auto describe_stage = timer.scope("describe");
     nlohmann::json j = describe(in, opt->rgbd.given() ? opt->rgbd.depth : opt->input);
     describe_stage.stop();
-    for (const auto& r : timer.records()) j["timings_ms"][r.name] = r.seconds * 1e3;
+    j["timing_ms"] = timings_json(timer);
     if (global.json) std::cout << j.dump(2) << '\n';
     else if (!global.quiet) print_text(j);
     spdlog::debug("stage timings:\n{}", timer.table());

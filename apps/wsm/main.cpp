@@ -25,6 +25,8 @@ int run(int argc, char** argv) {
   wsm::cli::add_info_command(app, global);
   wsm::cli::add_convert_command(app, global);
   wsm::cli::add_sim_command(app, global);
+  wsm::cli::add_planes_command(app, global);
+  wsm::cli::add_segment_command(app, global);
 
   auto logger = spdlog::stderr_color_mt("wsm");
   spdlog::set_default_logger(logger);

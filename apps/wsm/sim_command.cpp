@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "commands.h"
+#include "json_out.h"
 #include "wsm/core/stage_timer.h"
 #include "wsm/render/renderer.h"
 #include "wsm/sim/scene.h"
@@ -81,7 +82,7 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
     if (global.json) {
       nlohmann::json j{{"out", opt->out}, {"seed", opt->seed}, {"views", frames.size()}, {"objects", scene.objects.size()},
                        {"sensor", opt->sensor}, {"renderer", renderer.description()}};
-      for (const auto& r : timer.records()) j["timings_ms"][r.name] = r.seconds * 1e3;
+      j["timing_ms"] = timings_json(timer);
       std::cout << j.dump(2) << '\n';
     } else if (!global.quiet) {
       std::cout << "wrote " << opt->out << ": " << scene.objects.size() << " objects (target "

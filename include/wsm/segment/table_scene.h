@@ -24,7 +24,10 @@ struct TableParams {
   /// z forward), so up is −y, and the tilt tolerance is the wider one below.
   std::optional<Eigen::Vector3d> up;
   double max_tilt_deg = 15;             ///< a table's normal is within this of a given up vector
-  double max_tilt_deg_assumed_up = 45;  ///< ... of the camera's −y, when up is not given
+  /// ... of the camera's −y, when up is not given: a camera pitched down by θ sees horizontal
+  /// planes at θ from its −y and walls at 90° or more, so 75° admits cameras looking down
+  /// steeply and still rejects walls.
+  double max_tilt_deg_assumed_up = 75;
   std::size_t min_inliers = 1000;
 };
 

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "json_out.h"
+
+namespace wsm::cli {
+
+nlohmann::json plane_json(const core::Plane& plane) {
+  nlohmann::json j;
+  j["normal"] = vec3(plane.normal);
+  j["d"] = plane.offset;
+  if (!plane.has_bounds) return j;
+  const core::PlaneBounds& b = plane.bounds;
+  j["area_m2"] = b.area_m2;
+  j["obb"] = {{"center", vec3(b.T_frame_box.translation())},
+              {"axes", {vec3(b.T_frame_box.linear().col(0)), vec3(b.T_frame_box.linear().col(1))}},
+              {"half_extents", {b.half_extents_m.x(), b.half_extents_m.y()}}};
+  nlohmann::json hull = nlohmann::json::array();
+  for (const Eigen::Vector3d& v : b.hull) hull.push_back(vec3(v));
+  j["hull"] = hull;
+  return j;
+}
+
+nlohmann::json timings_json(const core::StageTimer& timer) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& r : timer.records()) j[r.name] = r.seconds * 1e3;
+  return j;
+}
+
+}  // namespace wsm::cli

@@ -1,0 +1,21 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// JSON forms of the library's values, shared by the commands' --json output.
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "wsm/core/plane.h"
+#include "wsm/core/stage_timer.h"
+
+namespace wsm::cli {
+
+[[nodiscard]] inline nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+/// {"normal", "d", "area_m2", "obb": {"center", "axes": [x, y], "half_extents": [a, b]}, "hull"}.
+[[nodiscard]] nlohmann::json plane_json(const core::Plane& plane);
+
+/// {"stage": milliseconds, ...} of a timer's records.
+[[nodiscard]] nlohmann::json timings_json(const core::StageTimer& timer);
+
+}  // namespace wsm::cli
