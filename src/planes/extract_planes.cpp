@@ -10,6 +10,7 @@
 #include "wsm/core/format.h"
 #include "wsm/core/parallel.h"
 #include "wsm/core/scratch.h"
+#include "ransac_kernels.h"
 #include "wsm/planes/plane_bounds.h"
 #include "wsm/planes/plane_statistics.h"
 
@@ -34,15 +35,12 @@ namespace {
 // Least-squares plane from running sums in the local frame (small coordinates, double sums).
 struct Moments {
   double n = 0, x = 0, y = 0, z = 0, xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;
+  static Moments from_sums(const double s[10]) {
+    return {s[0], s[1], s[2], s[3], s[4], s[5], s[6], s[7], s[8], s[9]};
+  }
   void merge(const Moments& o) {
     n += o.n, x += o.x, y += o.y, z += o.z;
     xx += o.xx, xy += o.xy, xz += o.xz, yy += o.yy, yz += o.yz, zz += o.zz;
-  }
-  void add(float px, float py, float pz) {
-    const double a = px, b = py, c = pz;
-    n += 1;
-    x += a, y += b, z += c;
-    xx += a * a, xy += a * b, xz += a * c, yy += b * b, yz += b * c, zz += c * c;
   }
   // The plane through the summed points, in the same local frame; false for fewer than 3
   // points or collinear ones.
@@ -178,12 +176,17 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       if (!(len > 1e-9f)) continue;  // repeated or collinear triple
       nrm /= len;
       const float d = -nrm.dot(pa);
-      std::size_t support = 0;
-      for (std::size_t i = 0; i < m; ++i) {
-        const bool near = std::abs(nrm.x() * sx[i] + nrm.y() * sy[i] + nrm.z() * sz[i] + d) < tau;  // eq. (1)
-        const bool aligned = !use_normals || std::abs(nrm.x() * snx[i] + nrm.y() * sny[i] + nrm.z() * snz[i]) > sigma;  // eq. (2)
-        support += (near && aligned) ? 1 : 0;
+      // Early rejection by eq. (2) on the triple itself: its own points must have normals along
+      // N, or it cannot be a plane of them (most random triples across surfaces end here).
+      if (use_normals) {
+        auto aligned = [&](std::uint32_t k) {
+          return std::abs(nrm.x() * snx[k] + nrm.y() * sny[k] + nrm.z() * snz[k]) > sigma;
+        };
+        if (!aligned(a) || !aligned(b) || !aligned(c)) continue;
       }
+      const std::size_t support =
+          kernels::count_support(sx.data(), sy.data(), sz.data(), use_normals ? snx.data() : nullptr, sny.data(),
+                                 snz.data(), m, {nrm.x(), nrm.y(), nrm.z(), d}, tau, sigma);  // eqs. (1), (2)
       if (support > best_support) {
         best_support = support;
         best_n = nrm;
@@ -211,17 +214,15 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     auto verify = [&](bool moments) {
       core::parallel_chunks(chunks, p.threads, [&](std::size_t c) {
         const std::size_t lo = c * kVerifyChunk, hi = std::min(n, lo + kVerifyChunk);
-        const float *x = X.data(), *y = Y.data(), *z = Z.data();
-        std::uint8_t* mk = mask.data();
-        const float a0 = nrm.x(), a1 = nrm.y(), a2 = nrm.z(), a3 = d;
-        for (std::size_t i = lo; i < hi; ++i) mk[i] = std::abs(a0 * x[i] + a1 * y[i] + a2 * z[i] + a3) < tau ? 1 : 0;
+        const kernels::PlaneF plane{nrm.x(), nrm.y(), nrm.z(), d};
+        const std::size_t marked = kernels::mark_inliers(X.data(), Y.data(), Z.data(), lo, hi, plane, tau, mask.data());
         Moments part;
         if (moments) {
-          for (std::size_t i = lo; i < hi; ++i) {
-            if (mk[i]) part.add(x[i], y[i], z[i]);
-          }
+          double sums[10];
+          kernels::sum_moments(X.data(), Y.data(), Z.data(), mask.data(), lo, hi, sums);
+          part = Moments::from_sums(sums);
         } else {
-          for (std::size_t i = lo; i < hi; ++i) part.n += mk[i];
+          part.n = static_cast<double>(marked);
         }
         chunk_moments[c] = part;
       });

@@ -183,10 +183,11 @@ TEST(ExtractPlanesSim, FloorAndWallOfAWideNoisyView) {
       }
     }
     ASSERT_TRUE(found) << "plane " << truth->normal.transpose() << " d " << truth->offset << " not found";
-    // Noise grows with range (several metres here): degrees and centimetres, not the close-up
-    // table's half degree and 3 mm.
+    // Noise grows with range: the wall is 3.9 m away, where the simulated sensor's σ (about
+    // 2 cm) exceeds τ = 1 cm, so inliers are a truncated slab: a degree and centimetres, not
+    // the close-up table's half degree and 3 mm.
     EXPECT_LT(angle_deg(found->plane.normal, truth->normal), 1.0);
-    EXPECT_NEAR(found->plane.offset, truth->offset, 0.015);
+    EXPECT_NEAR(found->plane.offset, truth->offset, 0.025);
     EXPECT_TRUE(found->plane.has_bounds);
     EXPECT_GT(found->plane.bounds.area_m2, 0.2);
   }
