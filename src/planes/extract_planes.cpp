@@ -10,6 +10,7 @@
 #include "wsm/core/format.h"
 #include "wsm/core/parallel.h"
 #include "wsm/core/scratch.h"
+#include "plane_grid.h"
 #include "ransac_kernels.h"
 #include "wsm/planes/plane_bounds.h"
 #include "wsm/planes/plane_statistics.h"
@@ -22,6 +23,19 @@ namespace {
 // distribution algorithms (same seed, same planes everywhere).
 std::uint32_t draw(std::mt19937_64& rng, std::size_t n) {
   return static_cast<std::uint32_t>((rng() >> 11) % n);
+}
+
+// Bounds found on the grid of a whole plane, moved onto a component's refitted plane (they
+// differ by less than τ): hull and centre projected, box axes re-orthogonalized about its normal.
+core::PlaneBounds on_plane(core::PlaneBounds b, const core::Plane& plane) {
+  for (Eigen::Vector3d& v : b.hull) v = plane.project(v);
+  const Eigen::Vector3d z = plane.normal.normalized();
+  const Eigen::Vector3d x = (b.T_frame_box.linear().col(0) - z * z.dot(b.T_frame_box.linear().col(0))).normalized();
+  Eigen::Matrix3d r;
+  r.col(0) = x, r.col(1) = z.cross(x), r.col(2) = z;
+  b.T_frame_box.linear() = r;
+  b.T_frame_box.translation() = plane.project(b.T_frame_box.translation());
+  return b;
 }
 
 // Work split for the parallel parts, fixed so results do not depend on the thread count.
@@ -135,8 +149,9 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     const std::size_t n = idx.size();
     // Stage 1 sample, with a normal for each sampled point when eq. (2) is used. Indices are
     // drawn in rounds from the one generator and their normals computed in parallel chunks,
-    // so the sample does not depend on the thread count.
-    sx.clear(), sy.clear(), sz.clear(), snx.clear(), sny.clear(), snz.clear();
+    // so the sample does not depend on the thread count. The sample of the previous plane,
+    // less that plane's inliers, is still a uniform sample of the remaining points: it is kept
+    // and only topped up (most of the sample's normals are computed once per frame).
     const std::size_t want = std::min(p.sample_points, n);
     for (int round = 0; round < 4 && sx.size() < want; ++round) {
       drawn.resize(want - sx.size());
@@ -256,6 +271,21 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       }
     }
     idx.resize(keep), X.resize(keep), Y.resize(keep), Z.resize(keep);
+    // Drop the removed points from the sample, by the same test that removed them.
+    {
+      const kernels::PlaneF removed{nrm.x(), nrm.y(), nrm.z(), d};
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < sx.size(); ++i) {
+        const float x[1] = {sx[i]}, y[1] = {sy[i]}, z[1] = {sz[i]};
+        std::uint8_t in = 0;
+        kernels::mark_inliers(x, y, z, 0, 1, removed, tau, &in);
+        if (in) continue;
+        sx[kept] = sx[i], sy[kept] = sy[i], sz[kept] = sz[i];
+        snx[kept] = snx[i], sny[kept] = sny[i], snz[kept] = snz[i];
+        ++kept;
+      }
+      sx.resize(kept), sy.resize(kept), sz.resize(kept), snx.resize(kept), sny.resize(kept), snz.resize(kept);
+    }
     // Back to the cloud's frame: n·(x − origin) + d = 0  ⇔  n·x + (d − n·origin) = 0.
     ExtractedPlane whole;
     whole.plane.normal = fit_n;
@@ -264,26 +294,31 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     whole.rmse_m = rmse;
     whole.iterations = iterations;
     whole.inliers = std::move(inliers);
-    std::vector<ExtractedPlane> parts;
-    if (p.split_components) {
-      PlaneComponents split = split_plane_components(whole.plane, cloud, whole.inliers, p.component_cell_m);
-      if (split.components.size() == 1) {
-        parts.push_back(std::move(whole));
-      } else {
-        for (auto& c : split.components) {
-          if (c.size() < p.min_component_inliers) continue;
-          const PlaneFit f = fit_plane(cloud, c);
-          if (f.status != core::StatusCode::ok) continue;
-          parts.push_back({.plane = f.plane, .inliers = std::move(c), .rmse_m = f.rmse_m, .iterations = iterations});
-        }
-      }
-    } else {
-      parts.push_back(std::move(whole));
+    // Components and bounds from one grid of the inliers on the plane (projected once).
+    if (!p.split_components && !p.compute_bounds) {
+      if (static_cast<int>(out.planes.size()) < p.max_planes) out.planes.push_back(std::move(whole));
+      continue;
     }
-    for (ExtractedPlane& part : parts) {
+    const PlaneFrame frame(whole.plane, cloud.positions[whole.inliers.front()].cast<double>());
+    const detail::PlaneGrid grid(frame, cloud, whole.inliers, p.split_components ? p.component_cell_m : 0.0);
+    std::vector<std::vector<std::uint32_t>> groups;
+    if (p.split_components) groups = grid.components();
+    else groups.push_back(grid.all_slots());
+    for (const auto& slots : groups) {
       if (static_cast<int>(out.planes.size()) >= p.max_planes) break;
+      ExtractedPlane part;
+      if (groups.size() == 1) {
+        part = std::move(whole);
+      } else {  // each component refitted to its own points
+        if (slots.size() < p.min_component_inliers) continue;
+        part.inliers.reserve(slots.size());
+        for (std::uint32_t slot : slots) part.inliers.push_back(grid.index(slot));
+        const PlaneFit f = fit_plane(cloud, part.inliers);
+        if (f.status != core::StatusCode::ok) continue;
+        part.plane = f.plane, part.rmse_m = f.rmse_m, part.iterations = iterations;
+      }
       if (p.compute_bounds) {
-        part.plane.bounds = plane_bounds(part.plane, cloud, part.inliers);
+        part.plane.bounds = on_plane(grid.bounds(slots), part.plane);
         part.plane.has_bounds = true;
       }
       out.planes.push_back(std::move(part));

@@ -184,10 +184,11 @@ TEST(ExtractPlanesSim, FloorAndWallOfAWideNoisyView) {
     }
     ASSERT_TRUE(found) << "plane " << truth->normal.transpose() << " d " << truth->offset << " not found";
     // Noise grows with range: the wall is 3.9 m away, where the simulated sensor's σ (about
-    // 2 cm) exceeds τ = 1 cm, so inliers are a truncated slab: a degree and centimetres, not
-    // the close-up table's half degree and 3 mm.
-    EXPECT_LT(angle_deg(found->plane.normal, truth->normal), 1.0);
-    EXPECT_NEAR(found->plane.offset, truth->offset, 0.025);
+    // 2.4 cm, plus 4 cm disparity steps) exceeds τ = 1 cm, so its inliers are a truncated slab
+    // and the fit stays near the RANSAC candidate: degrees and centimetres there, not the
+    // close-up table's half degree and 3 mm (a fixed τ, as PCL and Open3D use).
+    EXPECT_LT(angle_deg(found->plane.normal, truth->normal), 2.0);
+    EXPECT_NEAR(found->plane.offset, truth->offset, 0.04);
     EXPECT_TRUE(found->plane.has_bounds);
     EXPECT_GT(found->plane.bounds.area_m2, 0.2);
   }

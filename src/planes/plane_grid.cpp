@@ -1,0 +1,250 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "plane_grid.h"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+#include "wsm/core/format.h"
+#include "wsm/core/scratch.h"
+
+namespace wsm::planes::detail {
+
+namespace {
+
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+}
+
+// Andrew's monotone chain over points sorted by (x, y); counter-clockwise, no collinear vertices.
+std::vector<Eigen::Vector2d> hull_of_sorted(std::vector<Eigen::Vector2d>& pts) {
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  if (pts.size() < 3) return pts;
+  std::vector<Eigen::Vector2d> hull(2 * pts.size());
+  std::size_t k = 0;
+  for (const auto& p : pts) {  // lower chain
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
+    hull[k++] = p;
+  }
+  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
+    while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+thread_local PlaneGridStorage shared_storage;
+
+PlaneGridStorage& claim(std::unique_ptr<PlaneGridStorage>& own) {
+  if (!shared_storage.busy) {
+    shared_storage.busy = true;
+    return shared_storage;
+  }
+  own = std::make_unique<PlaneGridStorage>();
+  return *own;
+}
+
+}  // namespace
+
+PlaneGrid::~PlaneGrid() {
+  if (own_) return;
+  store_.busy = false;
+  if (store_.u.capacity() * sizeof(double) > core::kMaxKeptScratchBytes) store_ = PlaneGridStorage{};
+}
+
+PlaneGrid::PlaneGrid(const PlaneFrame& frame)
+    : store_(claim(own_)),
+      frame_(frame),
+      index_(store_.index),
+      u_(store_.u),
+      v_(store_.v),
+      cx_(store_.cx),
+      cy_(store_.cy) {
+  index_.clear(), u_.clear(), v_.clear();
+}
+
+PlaneGrid::PlaneGrid(const PlaneFrame& frame, const core::Cloud& cloud, std::span<const std::uint32_t> indices,
+                     double cell_m)
+    : PlaneGrid(frame) {
+  index_.reserve(indices.size());
+  u_.reserve(indices.size()), v_.reserve(indices.size());
+  for (std::uint32_t i : indices) {
+    if (i >= cloud.size()) {
+      throw std::out_of_range(core::format_message("wsm::planes", "index ", i, " of a cloud of ", cloud.size(), " points"));
+    }
+    const Eigen::Vector3f& p = cloud.positions[i];
+    if (!p.allFinite()) continue;
+    const Eigen::Vector2d q = frame_.to_2d(p.cast<double>());
+    index_.push_back(i), u_.push_back(q.x()), v_.push_back(q.y());
+  }
+  bin(cell_m);
+}
+
+PlaneGrid::PlaneGrid(const PlaneFrame& frame, std::span<const Eigen::Vector3d> points, double cell_m)
+    : PlaneGrid(frame) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (!points[i].allFinite()) continue;
+    const Eigen::Vector2d q = frame_.to_2d(points[i]);
+    index_.push_back(static_cast<std::uint32_t>(i)), u_.push_back(q.x()), v_.push_back(q.y());
+  }
+  bin(cell_m);
+}
+
+void PlaneGrid::bin(double cell_m) {
+  if (index_.empty()) return;
+  Eigen::Vector2d hi(-INFINITY, -INFINITY);
+  lo_ = -hi;
+  for (std::size_t s = 0; s < index_.size(); ++s) {
+    lo_ = lo_.cwiseMin(Eigen::Vector2d(u_[s], v_[s])), hi = hi.cwiseMax(Eigen::Vector2d(u_[s], v_[s]));
+  }
+  const Eigen::Vector2d extent = hi - lo_;
+  cell_ = cell_m > 0 ? cell_m : std::max(extent.maxCoeff() / 64, 1e-9);
+  auto cells_along = [&](double e) { return std::floor(e / cell_) + 1; };
+  while (cells_along(extent.x()) * cells_along(extent.y()) > 4194304.0) cell_ *= 2;
+  w_ = static_cast<std::int32_t>(cells_along(extent.x()));
+  h_ = static_cast<std::int32_t>(cells_along(extent.y()));
+  cx_.resize(index_.size()), cy_.resize(index_.size());
+  for (std::size_t s = 0; s < index_.size(); ++s) {
+    cx_[s] = std::min(w_ - 1, static_cast<std::int32_t>((u_[s] - lo_.x()) / cell_));
+    cy_[s] = std::min(h_ - 1, static_cast<std::int32_t>((v_[s] - lo_.y()) / cell_));
+  }
+}
+
+std::vector<std::uint32_t> PlaneGrid::all_slots() const {
+  std::vector<std::uint32_t> s(size());
+  std::iota(s.begin(), s.end(), 0u);
+  return s;
+}
+
+std::vector<std::vector<std::uint32_t>> PlaneGrid::components() const {
+  std::vector<std::vector<std::uint32_t>> groups;
+  if (index_.empty()) return groups;
+  constexpr std::int32_t empty = -1, unlabelled = -2;
+  const auto w = static_cast<std::size_t>(w_), h = static_cast<std::size_t>(h_);
+  thread_local std::vector<std::int32_t> label_pool;
+  core::Scratch<std::int32_t> label_scratch(label_pool);
+  std::vector<std::int32_t>& label = label_scratch.get();
+  label.assign(w * h, empty);
+  for (std::size_t s = 0; s < size(); ++s) label[static_cast<std::size_t>(cy_[s]) * w + static_cast<std::size_t>(cx_[s])] = unlabelled;
+  std::int32_t count = 0;
+  std::vector<std::size_t> stack;
+  for (std::size_t start = 0; start < label.size(); ++start) {
+    if (label[start] != unlabelled) continue;
+    label[start] = count;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const std::size_t c = stack.back();
+      stack.pop_back();
+      const std::size_t x = c % w, y = c / w;
+      for (std::size_t ny = (y > 0 ? y - 1 : y); ny <= std::min(h - 1, y + 1); ++ny) {
+        for (std::size_t nx = (x > 0 ? x - 1 : x); nx <= std::min(w - 1, x + 1); ++nx) {
+          const std::size_t n = ny * w + nx;
+          if (label[n] == unlabelled) label[n] = count, stack.push_back(n);
+        }
+      }
+    }
+    ++count;
+  }
+  groups.resize(static_cast<std::size_t>(count));
+  // Slots in ascending input index, so each group comes out ascending when the input was.
+  std::vector<std::uint32_t> order = all_slots();
+  if (!std::is_sorted(index_.begin(), index_.end())) {
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return index_[a] < index_[b]; });
+  }
+  for (std::uint32_t s : order) {
+    groups[static_cast<std::size_t>(label[static_cast<std::size_t>(cy_[s]) * w + static_cast<std::size_t>(cx_[s])])].push_back(s);
+  }
+  std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  return groups;
+}
+
+core::PlaneBounds PlaneGrid::bounds(std::span<const std::uint32_t> slots, const Eigen::Vector2d& axis) const {
+  core::PlaneBounds b;
+  if (slots.empty()) return b;
+  // Hull candidates on a fine grid of its own (256 columns across the set, square cells): the
+  // fewer points per cell, the fewer candidates near the border.
+  double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
+  for (std::uint32_t s : slots) u0 = std::min(u0, u_[s]), u1 = std::max(u1, u_[s]), v0 = std::min(v0, v_[s]), v1 = std::max(v1, v_[s]);
+  const double fine = std::max({(u1 - u0) / 256, (v1 - v0) / 256, 1e-9});
+  const auto cols = static_cast<std::size_t>(std::floor((u1 - u0) / fine)) + 1;
+  auto col_of = [&](std::uint32_t s) { return std::min(cols - 1, static_cast<std::size_t>((u_[s] - u0) / fine)); };
+  auto row_of = [&](std::uint32_t s) { return static_cast<std::int32_t>((v_[s] - v0) / fine); };
+  std::vector<std::int32_t> col_min(cols, std::numeric_limits<std::int32_t>::max()), col_max(cols, -1);
+  for (std::uint32_t s : slots) {
+    const std::size_t c = col_of(s);
+    const std::int32_t y = row_of(s);
+    col_min[c] = std::min(col_min[c], y), col_max[c] = std::max(col_max[c], y);
+  }
+  // Highest / lowest occupied row strictly left and strictly right of each column.
+  std::vector<std::int32_t> left_max(cols, -1), right_max(cols, -1);
+  std::vector<std::int32_t> left_min(cols, std::numeric_limits<std::int32_t>::max()), right_min = left_min;
+  for (std::size_t c = 1; c < cols; ++c) {
+    left_max[c] = std::max(left_max[c - 1], col_max[c - 1]), left_min[c] = std::min(left_min[c - 1], col_min[c - 1]);
+  }
+  for (std::size_t c = cols - 1; c-- > 0;) {
+    right_max[c] = std::max(right_max[c + 1], col_max[c + 1]), right_min[c] = std::min(right_min[c + 1], col_min[c + 1]);
+  }
+  // A point whose cell has occupied cells strictly in all four diagonal quadrants is not a
+  // strict hull vertex: for any direction, the quadrant it points into holds a point at least
+  // as far along it. The rest are bucketed by column (columns are x-ordered) and sorted within.
+  std::vector<std::pair<std::uint32_t, Eigen::Vector2d>> candidates;
+  for (std::uint32_t s : slots) {
+    const std::size_t c = col_of(s);
+    const std::int32_t y = row_of(s);
+    if (left_max[c] > y && right_max[c] > y && left_min[c] < y && right_min[c] < y) continue;
+    candidates.emplace_back(static_cast<std::uint32_t>(c), Eigen::Vector2d(u_[s], v_[s]));
+  }
+  std::sort(candidates.begin(), candidates.end(), [](const auto& p, const auto& q) {
+    return p.first < q.first || (p.first == q.first && (p.second.x() < q.second.x() ||
+                                                        (p.second.x() == q.second.x() && p.second.y() < q.second.y())));
+  });
+  std::vector<Eigen::Vector2d> sorted;
+  sorted.reserve(candidates.size());
+  for (const auto& c : candidates) sorted.push_back(c.second);
+  const std::vector<Eigen::Vector2d> hull = hull_of_sorted(sorted);
+  // Box axes from the covariance of a stride sample of at most ~16k points (seed 001 §III).
+  Eigen::Vector2d major = axis;
+  if (major.squaredNorm() == 0) {
+    const std::size_t stride = std::max<std::size_t>(1, slots.size() / 16384);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    std::size_t used = 0;
+    for (std::size_t i = 0; i < slots.size(); i += stride) mean += Eigen::Vector2d(u_[slots[i]], v_[slots[i]]), ++used;
+    mean /= static_cast<double>(used);
+    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+    for (std::size_t i = 0; i < slots.size(); i += stride) {
+      const Eigen::Vector2d d = Eigen::Vector2d(u_[slots[i]], v_[slots[i]]) - mean;
+      cov += d * d.transpose();
+    }
+    major = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
+  }
+  if (!major.allFinite() || major.squaredNorm() == 0) major = Eigen::Vector2d::UnitX();
+  major.normalize();
+  if (major.x() < 0 || (major.x() == 0 && major.y() < 0)) major = -major;  // a sign that does not depend on the solver
+  const Eigen::Vector2d minor(-major.y(), major.x());
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  for (const auto& q : hull) {  // the extents of all points along the axes are the hull's
+    const Eigen::Vector2d r(major.dot(q), minor.dot(q));
+    lo = lo.cwiseMin(r), hi = hi.cwiseMax(r);
+  }
+  const Eigen::Vector2d mid = 0.5 * (lo + hi);
+  b.half_extents_m = 0.5 * (hi - lo);
+  const Eigen::Vector3d x3 = major.x() * frame_.u + major.y() * frame_.v;
+  Eigen::Matrix3d r;
+  r.col(0) = x3, r.col(1) = frame_.n.cross(x3), r.col(2) = frame_.n;
+  b.T_frame_box.linear() = r;
+  b.T_frame_box.translation() = frame_.to_3d(mid.x() * major + mid.y() * minor);
+  double twice_area = 0;
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d &a = hull[i], &c = hull[(i + 1) % hull.size()];
+    twice_area += a.x() * c.y() - a.y() * c.x();
+    b.hull.push_back(frame_.to_3d(a));
+  }
+  b.area_m2 = hull.size() >= 3 ? 0.5 * twice_area : 0.0;
+  return b;
+}
+
+}  // namespace wsm::planes::detail

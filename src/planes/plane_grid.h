@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// Points of a plane binned in a 2D grid on it: the one structure behind connected components
+// and bounds (OBB, hull), so a plane's inliers are projected once.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include "wsm/core/cloud.h"
+#include "wsm/core/plane.h"
+#include "wsm/planes/plane_frame.h"
+
+namespace wsm::planes::detail {
+
+/// The grid's per-point arrays. One set per thread is reused from call to call (fresh ones
+/// cost more in page faults than the work: wsm/core/scratch.h); a second grid alive at the same
+/// time on the same thread gets its own.
+struct PlaneGridStorage {
+  std::vector<std::uint32_t> index;   ///< slot → index into the input
+  std::vector<double> u, v;           ///< slot → 2D coordinates
+  std::vector<std::int32_t> cx, cy;   ///< slot → cell
+  bool busy = false;
+};
+
+class PlaneGrid {
+ public:
+  /// Projects the finite `cloud.positions[indices]` on `frame` and bins them in square cells of
+  /// `cell_m` (grown by doubling until there are at most 2^22 cells); cell_m = 0 chooses 64
+  /// cells along the longer side. Throws std::out_of_range for an index out of range.
+  PlaneGrid(const PlaneFrame& frame, const core::Cloud& cloud, std::span<const std::uint32_t> indices, double cell_m);
+  /// The same for 3D points (non-finite ones skipped); index(slot) is the position in `points`.
+  PlaneGrid(const PlaneFrame& frame, std::span<const Eigen::Vector3d> points, double cell_m);
+
+  ~PlaneGrid();
+  PlaneGrid(const PlaneGrid&) = delete;
+  PlaneGrid& operator=(const PlaneGrid&) = delete;
+
+  [[nodiscard]] std::size_t size() const { return index_.size(); }
+  [[nodiscard]] double cell_m() const { return cell_; }
+  [[nodiscard]] std::uint32_t index(std::size_t slot) const { return index_[slot]; }
+
+  /// Slots of the 8-connected components of occupied cells, largest first, ascending index
+  /// within (labels assigned in raster order: deterministic).
+  [[nodiscard]] std::vector<std::vector<std::uint32_t>> components() const;
+
+  /// Bounds of the points in `slots` (all of one component): hull (exact; only points in cells
+  /// without occupied cells in all four diagonal quadrants are candidates, sorted column by
+  /// column), box axes from the covariance of a stride sample (or `axis`, 2D, when non-zero),
+  /// box extents from the hull.
+  [[nodiscard]] core::PlaneBounds bounds(std::span<const std::uint32_t> slots,
+                                         const Eigen::Vector2d& axis = Eigen::Vector2d::Zero()) const;
+  /// All slots, ascending.
+  [[nodiscard]] std::vector<std::uint32_t> all_slots() const;
+
+ private:
+  explicit PlaneGrid(const PlaneFrame& frame);  ///< claims the storage, empty
+  void bin(double cell_m);
+
+  std::unique_ptr<PlaneGridStorage> own_;  ///< when this thread's shared storage is busy
+  PlaneGridStorage& store_;
+  PlaneFrame frame_;
+  std::vector<std::uint32_t>& index_;
+  std::vector<double>&u_, &v_;
+  std::vector<std::int32_t>&cx_, &cy_;
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();
+  double cell_ = 0;
+  std::int32_t w_ = 0, h_ = 0;
+};
+
+}  // namespace wsm::planes::detail
