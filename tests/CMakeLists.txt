@@ -20,7 +20,7 @@ endfunction()
 
 wsm_add_test(test_core
   SOURCES core/test_cloud.cpp core/test_camera_pose_plane.cpp core/test_mesh.cpp
-          core/test_stage_timer.cpp core/test_depth_to_cloud.cpp
+          core/test_stage_timer.cpp core/test_depth_to_cloud.cpp core/test_parallel.cpp
   LIBS wsm::core)
 
 wsm_add_test(test_io

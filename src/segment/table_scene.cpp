@@ -90,10 +90,17 @@ TableScene segment_table_scene(const core::Cloud& cloud, std::span<const planes:
   constexpr std::size_t chunk = 65536;
   const std::size_t chunks = (cloud.size() + chunk - 1) / chunk;
   std::vector<std::vector<std::uint32_t>> found(chunks);
+  // A cheap float prefilter by height, about a point of the table (precise far from the
+  // origin too), with a millimetre of slack; the exact test then decides.
+  const Eigen::Vector3f anchor = table.bounds.T_frame_box.translation().cast<float>();
+  const Eigen::Vector3f normal = table.normal.normalized().cast<float>();
+  const auto lo_h = static_cast<float>(p.objects.min_height_m - 1e-3);
+  const auto hi_h = static_cast<float>(p.objects.max_height_m + 1e-3);
   core::parallel_chunks(chunks, p.threads, [&](std::size_t c) {
     for (std::size_t i = c * chunk; i < std::min(cloud.size(), (c + 1) * chunk); ++i) {
       const Eigen::Vector3f& x = cloud.positions[i];
-      if (x.allFinite() && region.contains(x.cast<double>())) found[c].push_back(static_cast<std::uint32_t>(i));
+      const float h = normal.dot(x - anchor);  // NaN for invalid points: fails both tests
+      if (h >= lo_h && h <= hi_h && region.contains(x.cast<double>())) found[c].push_back(static_cast<std::uint32_t>(i));
     }
   });
   std::vector<std::uint32_t> candidates;
