@@ -41,6 +41,7 @@ core::PlaneBounds on_plane(core::PlaneBounds b, const core::Plane& plane) {
 // Work split for the parallel parts, fixed so results do not depend on the thread count.
 constexpr std::size_t kVerifyChunk = 32768;
 constexpr std::size_t kSampleChunk = 512;
+constexpr std::size_t kRefitStride = 4;
 
 }  // namespace
 
@@ -145,7 +146,11 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
   std::vector<std::uint32_t> drawn;
   std::vector<Eigen::Vector3f> drawn_normals;
   std::vector<std::uint8_t>& mask = mask_scratch.get();
-  while (static_cast<int>(out.planes.size()) < p.max_planes && idx.size() >= p.min_inliers) {
+  // Candidates that turn out smaller than a global plane are dropped, and their points with
+  // them; so that a scene of many small faces ends, attempts are bounded too.
+  for (int attempt = 0; attempt < 2 * p.max_planes && static_cast<int>(out.planes.size()) < p.max_planes &&
+                        idx.size() >= p.min_inliers;
+       ++attempt) {
     const std::size_t n = idx.size();
     // Stage 1 sample, with a normal for each sampled point when eq. (2) is used. Indices are
     // drawn in rounds from the one generator and their normals computed in parallel chunks,
@@ -225,16 +230,20 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     mask.resize(n);
     const std::size_t chunks = (n + kVerifyChunk - 1) / kVerifyChunk;
     std::vector<Moments> chunk_moments(chunks);
-    // Marks the points within τ of (nrm, d) in `mask`; with `moments`, also sums them.
-    auto verify = [&](bool moments) {
+    // Marks the points within τ of (nrm, d) in `mask`. With `refit`, only the first
+    // 1/kRefitStride of every chunk (a stratified sample across the image) is marked and its
+    // inliers summed for the least-squares refit: tens of thousands of points fit a plane as
+    // well as all of them, at a quarter of the cost; the final marking covers every point.
+    auto verify = [&](bool refit) {
       core::parallel_chunks(chunks, p.threads, [&](std::size_t c) {
         const std::size_t lo = c * kVerifyChunk, hi = std::min(n, lo + kVerifyChunk);
+        const std::size_t end = refit ? lo + (hi - lo + kRefitStride - 1) / kRefitStride : hi;
         const kernels::PlaneF plane{nrm.x(), nrm.y(), nrm.z(), d};
-        const std::size_t marked = kernels::mark_inliers(X.data(), Y.data(), Z.data(), lo, hi, plane, tau, mask.data());
+        const std::size_t marked = kernels::mark_inliers(X.data(), Y.data(), Z.data(), lo, end, plane, tau, mask.data());
         Moments part;
-        if (moments) {
+        if (refit) {
           double sums[10];
-          kernels::sum_moments(X.data(), Y.data(), Z.data(), mask.data(), lo, hi, sums);
+          kernels::sum_moments(X.data(), Y.data(), Z.data(), mask.data(), lo, end, sums);
           part = Moments::from_sums(sums);
         } else {
           part.n = static_cast<double>(marked);
@@ -248,16 +257,17 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     };
     for (int pass = 0; pass < 2; ++pass) {
       const Moments mom = verify(true);
-      if (count < p.min_inliers) break;
+      if (count * kRefitStride < p.min_inliers) break;
       fitted = mom.fit(fit_n, fit_d, rmse);
       if (!fitted) break;
       nrm = fit_n.cast<float>();
       d = static_cast<float>(fit_d);
     }
-    if (count < p.min_inliers || !fitted) break;
-    // The last pass's mask used the plane before the final refit: mark once more so the
-    // inliers are exactly those of the reported plane, then split them off.
+    if (!fitted) break;
+    // Mark every point against the refitted plane: the inliers are exactly those of the
+    // reported plane. Then split them off.
     static_cast<void>(verify(false));
+    if (count < p.min_inliers) break;
     std::vector<std::uint32_t> inliers;
     inliers.reserve(count);
     std::size_t keep = 0;
@@ -320,6 +330,7 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       if (p.compute_bounds) {
         part.plane.bounds = on_plane(grid.bounds(slots), part.plane);
         part.plane.has_bounds = true;
+        if (part.plane.bounds.area_m2 < p.min_plane_area_m2) continue;  // an object's face, not a global plane
       }
       out.planes.push_back(std::move(part));
     }

@@ -156,7 +156,14 @@ TEST(ExtractPlanesSim, TableTopOfANoisySyntheticScene) {
   // The ground-truth table plane in the camera frame: n_c = Rᵀ n_w, d_c = d_w + n_w · t.
   const Eigen::Vector3d n_c = T_world_camera.linear().transpose() * s.table_plane.normal;
   const double d_c = s.table_plane.offset + s.table_plane.normal.dot(T_world_camera.translation());
-  const ExtractedPlane* table = closest(r, n_c);
+  // The table and the floor are parallel: the one nearest in offset among those within 2°.
+  const ExtractedPlane* table = nullptr;
+  for (const auto& p : r.planes) {
+    if (angle_deg(p.plane.normal, n_c) < 2 &&
+        (!table || std::abs(p.plane.offset - d_c) < std::abs(table->plane.offset - d_c))) {
+      table = &p;
+    }
+  }
   ASSERT_TRUE(table);
   EXPECT_LT(angle_deg(table->plane.normal, n_c), 0.5);
   EXPECT_NEAR(table->plane.offset, d_c, 0.003);

@@ -32,7 +32,7 @@ struct PlaneExtractionParams {
   std::size_t sample_points = 3000;     ///< stage 1 works on this many sampled points
   double min_sample_support = 0.05;     ///< a candidate needs this fraction of the sample
   std::size_t min_inliers = 3000;       ///< stage 2 accepts a plane with at least this many points
-  int max_planes = 6;
+  int max_planes = 6;  ///< planes reported at most; at most 2 × max_planes candidates are tried
   int max_iterations = 1000;            ///< per plane; fewer when the adaptive bound is reached
   double confidence = 0.999;            ///< of having drawn one all-inlier triple
   std::uint64_t seed = 1;
@@ -51,6 +51,10 @@ struct PlaneExtractionParams {
   std::size_t min_component_inliers = 1000;
   /// Fill each plane's bounds (OBB, hull, area; plane_bounds).
   bool compute_bounds = true;
+  /// With bounds: planes whose hull is smaller than this are faces of objects, not the global
+  /// planes this extraction is for (seed 001 §III); they are dropped with their points. 0.05 m²
+  /// (22 × 22 cm) keeps a small shelf and drops a carton's side.
+  double min_plane_area_m2 = 0.05;
 };
 
 struct ExtractedPlane {
