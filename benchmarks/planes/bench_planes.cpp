@@ -1,68 +1,102 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Normals and two-stage RANSAC planes of VGA organized clouds: the PCL mug scene when present,
-// else an analytic floor + wall.
+// wsm's planes and table segmentation on VGA organized clouds: the PCL mug and milk scenes and
+// a synthetic cluttered table (bench_scenes.h). Counters: planes found, and on the synthetic
+// scene the table's normal error (degrees) and offset error (mm) against ground truth.
 #include <benchmark/benchmark.h>
 
-#include <cmath>
-#include <filesystem>
-
-#include "wsm/core/depth_to_cloud.h"
-#include "wsm/io/pcd.h"
-#include "wsm/planes/extract_planes.h"
+#include "bench_scenes.h"
 #include "wsm/planes/normals.h"
+#include "wsm/segment/euclidean_clusters.h"
 
 namespace {
 
 using namespace wsm;
 
-core::Cloud vga_cloud() {
-  const char* env = std::getenv("WSM_DATA_DIR");
-  const std::filesystem::path data = env ? env : WSM_BENCH_DATA_DIR;
-  const auto mug = data / "pcl_table_scenes/table_scene_mug_stereo_textured.pcd";
-  if (std::filesystem::exists(mug)) return io::read_pcd(mug);
-  const core::PinholeCamera cam{525, 525, 319.5, 239.5, 640, 480, 0.1, 10.0};
-  core::ImageF32 depth(640, 480, 1);
-  for (int v = 0; v < 480; ++v)
-    for (int u = 0; u < 640; ++u) {
-      const double ry = (v - cam.cy) / cam.fy;
-      depth.at(u, v) = static_cast<float>(ry > 0 ? std::min(3.0, 0.5 / ry) : 3.0);
-    }
-  return core::cloud_from_depth(depth, cam);
+const char* kScenes[] = {"mug", "milk", "sim"};
+
+const bench::BenchScene* scene_or_skip(benchmark::State& state) {
+  const bench::BenchScene& s = bench::scene(kScenes[state.range(0)]);
+  if (s.cloud.empty()) {
+    state.SkipWithError("shared data absent (set WSM_DATA_DIR)");
+    return nullptr;
+  }
+  return &s;
 }
 
-void BM_organized_normals_vga(benchmark::State& state) {
-  const core::Cloud cloud = vga_cloud();
-  for (auto _ : state) benchmark::DoNotOptimize(planes::organized_normals(cloud).data());
-  state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(cloud.size()));
+void table_error_counters(benchmark::State& state, const bench::BenchScene& s, const planes::PlaneExtraction& r) {
+  if (!s.table) return;
+  double best_angle = 180, best_mm = 1e9;
+  for (const auto& p : r.planes) {
+    const auto [angle, mm] = bench::plane_error(p.plane.normal, p.plane.offset, *s.table);
+    if (angle < 2 && mm < best_mm) best_angle = angle, best_mm = mm;
+  }
+  state.counters["table_err_deg"] = best_angle;
+  state.counters["table_err_mm"] = best_mm;
 }
-BENCHMARK(BM_organized_normals_vga)->Unit(benchmark::kMillisecond);
 
-void BM_extract_planes_vga(benchmark::State& state) {
-  const core::Cloud cloud = vga_cloud();
-  const auto normals = planes::organized_normals(cloud);
-  std::size_t found = 0;
+void BM_wsm_organized_normals(benchmark::State& state) {
+  const bench::BenchScene* s = scene_or_skip(state);
+  if (!s) return;
+  for (auto _ : state) benchmark::DoNotOptimize(planes::organized_normals(s->cloud, {.threads = 1}).data());
+}
+BENCHMARK(BM_wsm_organized_normals)->DenseRange(0, 2)->Unit(benchmark::kMillisecond);
+
+// All dominant planes of the frame, bounded (hull, box, components), from the cloud alone.
+void BM_wsm_planes(benchmark::State& state) {
+  const bench::BenchScene* s = scene_or_skip(state);
+  if (!s) return;
+  const planes::PlaneExtractionParams params{.threads = static_cast<int>(state.range(1))};
+  planes::PlaneExtraction r;
   for (auto _ : state) {
-    const planes::PlaneExtraction r = planes::extract_planes(cloud, normals);
-    found = r.planes.size();
+    r = planes::extract_planes(s->cloud, {}, params);
     benchmark::DoNotOptimize(r.planes.data());
   }
-  state.counters["planes"] = static_cast<double>(found);
+  state.counters["planes"] = static_cast<double>(r.planes.size());
+  table_error_counters(state, *s, r);
 }
-BENCHMARK(BM_extract_planes_vga)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_wsm_planes)->ArgsProduct({{0, 1, 2}, {1, 2}})->ArgNames({"scene", "threads"})->Unit(benchmark::kMillisecond);
 
-// The whole job from the cloud alone: normals only for the sampled points (the default).
-void BM_extract_planes_vga_sampled_normals(benchmark::State& state) {
-  const core::Cloud cloud = vga_cloud();
-  std::size_t found = 0;
+// Table selection and the clusters on it, given the planes.
+void BM_wsm_table_and_clusters(benchmark::State& state) {
+  const bench::BenchScene* s = scene_or_skip(state);
+  if (!s) return;
+  const planes::PlaneExtraction r = planes::extract_planes(s->cloud, {});
+  segment::TableScene t;
   for (auto _ : state) {
-    const planes::PlaneExtraction r = planes::extract_planes(cloud, {});
-    found = r.planes.size();
-    benchmark::DoNotOptimize(r.planes.data());
+    t = segment::segment_table_scene(s->cloud, r.planes, {.threads = static_cast<int>(state.range(1))});
+    benchmark::DoNotOptimize(t.clusters.data());
   }
-  state.counters["planes"] = static_cast<double>(found);
+  state.counters["clusters"] = static_cast<double>(t.clusters.size());
 }
-BENCHMARK(BM_extract_planes_vga_sampled_normals)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_wsm_table_and_clusters)
+    ->ArgsProduct({{0, 1, 2}, {1, 2}})
+    ->ArgNames({"scene", "threads"})
+    ->Unit(benchmark::kMillisecond);
+
+// Euclidean clustering alone, on the points above the table (the peers cluster the same set).
+void BM_wsm_euclidean_clusters(benchmark::State& state) {
+  const bench::BenchScene* s = scene_or_skip(state);
+  if (!s) return;
+  std::size_t n = 0;
+  for (auto _ : state) {
+    n = segment::euclidean_clusters(s->cloud, s->candidates, {.tolerance_m = 0.025, .min_points = 100}).size();
+    benchmark::DoNotOptimize(n);
+  }
+  state.counters["clusters"] = static_cast<double>(n);
+  state.counters["points"] = static_cast<double>(s->candidates.size());
+}
+BENCHMARK(BM_wsm_euclidean_clusters)->DenseRange(0, 2)->ArgName("scene")->Unit(benchmark::kMillisecond);
+
+// The whole job of the issue: planes, table and clusters from the cloud.
+void BM_wsm_planes_table_clusters(benchmark::State& state) {
+  const bench::BenchScene* s = scene_or_skip(state);
+  if (!s) return;
+  for (auto _ : state) {
+    const planes::PlaneExtraction r = planes::extract_planes(s->cloud, {});
+    const segment::TableScene t = segment::segment_table_scene(s->cloud, r.planes);
+    benchmark::DoNotOptimize(t.clusters.data());
+  }
+}
+BENCHMARK(BM_wsm_planes_table_clusters)->DenseRange(0, 2)->ArgName("scene")->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

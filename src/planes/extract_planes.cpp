@@ -38,6 +38,32 @@ core::PlaneBounds on_plane(core::PlaneBounds b, const core::Plane& plane) {
   return b;
 }
 
+// The area over which a candidate's support in the stage-1 sample is spread: 12·sqrt(det Σ)
+// of the support's 2D covariance on the plane (exact for a uniform rectangle, 4/π·... ≈ 1.05×
+// for a disc).
+double sample_support_area(const std::vector<float>& sx, const std::vector<float>& sy, const std::vector<float>& sz,
+                           const std::vector<float>& snx, const std::vector<float>& sny, const std::vector<float>& snz,
+                           bool use_normals, const Eigen::Vector3f& n, float d, float tau, float sigma) {
+  Eigen::Index axis = 0;
+  n.cwiseAbs().minCoeff(&axis);
+  const Eigen::Vector3d u = n.cast<double>().cross(Eigen::Vector3d::Unit(axis)).normalized();
+  const Eigen::Vector3d v = n.cast<double>().cross(u);
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Eigen::Matrix2d outer = Eigen::Matrix2d::Zero();
+  double count = 0;
+  for (std::size_t i = 0; i < sx.size(); ++i) {
+    const Eigen::Vector3f x(sx[i], sy[i], sz[i]);
+    if (!(std::abs(n.dot(x) + d) < tau)) continue;
+    if (use_normals && !(std::abs(n.dot(Eigen::Vector3f(snx[i], sny[i], snz[i]))) > sigma)) continue;
+    const Eigen::Vector2d q(u.dot(x.cast<double>()), v.dot(x.cast<double>()));
+    sum += q, outer += q * q.transpose(), count += 1;
+  }
+  if (count < 3) return 0;
+  const Eigen::Vector2d mean = sum / count;
+  const Eigen::Matrix2d cov = outer / count - mean * mean.transpose();
+  return 12 * std::sqrt(std::max(0.0, cov.determinant()));
+}
+
 // Work split for the parallel parts, fixed so results do not depend on the thread count.
 constexpr std::size_t kVerifyChunk = 32768;
 constexpr std::size_t kSampleChunk = 512;
@@ -223,7 +249,7 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     // summed in chunk order: the same sums at any thread count.
     Eigen::Vector3f nrm = best_n;
     float d = best_d;
-    Eigen::Vector3d fit_n;
+    Eigen::Vector3d fit_n = Eigen::Vector3d::Zero();
     double fit_d = 0, rmse = 0;
     bool fitted = false;
     std::size_t count = 0;
@@ -255,7 +281,14 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       count = static_cast<std::size_t>(total.n);
       return total;
     };
-    for (int pass = 0; pass < 2; ++pass) {
+    // A cheap look at the candidate's size first: the spread on the plane of its support in
+    // the sample (area ≈ 12·sqrt(det Σ) for a uniform rectangle or disc). A candidate spread
+    // over less than half the least area of a global plane is an object's face: its points are
+    // marked and removed, without refits, components or bounds.
+    const bool small_face = p.compute_bounds && p.min_plane_area_m2 > 0 &&
+                            sample_support_area(sx, sy, sz, snx, sny, snz, use_normals, best_n, best_d, tau, sigma) <
+                                0.5 * p.min_plane_area_m2;
+    for (int pass = 0; pass < 2 && !small_face; ++pass) {
       const Moments mom = verify(true);
       if (count * kRefitStride < p.min_inliers) break;
       fitted = mom.fit(fit_n, fit_d, rmse);
@@ -263,17 +296,17 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       nrm = fit_n.cast<float>();
       d = static_cast<float>(fit_d);
     }
-    if (!fitted) break;
+    if (!fitted && !small_face) break;
     // Mark every point against the refitted plane: the inliers are exactly those of the
     // reported plane. Then split them off.
     static_cast<void>(verify(false));
-    if (count < p.min_inliers) break;
+    if (count < p.min_inliers && !small_face) break;
     std::vector<std::uint32_t> inliers;
-    inliers.reserve(count);
+    if (!small_face) inliers.reserve(count);
     std::size_t keep = 0;
     for (std::size_t i = 0; i < n; ++i) {
       if (mask[i]) {
-        inliers.push_back(idx[i]);
+        if (!small_face) inliers.push_back(idx[i]);
       } else {  // compact the remaining points in place
         idx[keep] = idx[i];
         X[keep] = X[i], Y[keep] = Y[i], Z[keep] = Z[i];
@@ -296,6 +329,7 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       }
       sx.resize(kept), sy.resize(kept), sz.resize(kept), snx.resize(kept), sny.resize(kept), snz.resize(kept);
     }
+    if (small_face) continue;
     // Back to the cloud's frame: n·(x − origin) + d = 0  ⇔  n·x + (d − n·origin) = 0.
     ExtractedPlane whole;
     whole.plane.normal = fit_n;
@@ -317,8 +351,15 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     for (const auto& slots : groups) {
       if (static_cast<int>(out.planes.size()) >= p.max_planes) break;
       ExtractedPlane part;
+      // A component holding nine tenths of the inliers or more keeps the whole plane's fit
+      // (the rest cannot move it measurably); smaller ones are refitted to their own points.
+      const bool dominant = 10 * slots.size() >= 9 * grid.size();
       if (groups.size() == 1) {
         part = std::move(whole);
+      } else if (dominant) {
+        part.plane = whole.plane, part.rmse_m = whole.rmse_m, part.iterations = iterations;
+        part.inliers.reserve(slots.size());
+        for (std::uint32_t slot : slots) part.inliers.push_back(grid.index(slot));
       } else {  // each component refitted to its own points
         if (slots.size() < p.min_component_inliers) continue;
         part.inliers.reserve(slots.size());
