@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -28,6 +29,7 @@ PlaneComponents split_plane_components(const core::Plane& plane, const core::Clo
     std::vector<std::uint32_t>& c = out.components.emplace_back();
     c.reserve(slots.size());
     for (std::uint32_t s : slots) c.push_back(grid.index(s));
+    if (!std::is_sorted(c.begin(), c.end())) std::sort(c.begin(), c.end());
   }
   return out;
 }

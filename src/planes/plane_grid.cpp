@@ -114,22 +114,17 @@ void PlaneGrid::bin(double cell_m) {
   }
 }
 
-std::vector<std::uint32_t> PlaneGrid::all_slots() const {
-  std::vector<std::uint32_t> s(size());
-  std::iota(s.begin(), s.end(), 0u);
-  return s;
-}
-
-std::vector<std::vector<std::uint32_t>> PlaneGrid::components() const {
-  std::vector<std::vector<std::uint32_t>> groups;
-  if (index_.empty()) return groups;
+PlaneGrid::Labels PlaneGrid::label_components() const {
+  Labels out;
+  if (index_.empty()) return out;
   constexpr std::int32_t empty = -1, unlabelled = -2;
   const auto w = static_cast<std::size_t>(w_), h = static_cast<std::size_t>(h_);
   thread_local std::vector<std::int32_t> label_pool;
   core::Scratch<std::int32_t> label_scratch(label_pool);
   std::vector<std::int32_t>& label = label_scratch.get();
   label.assign(w * h, empty);
-  for (std::size_t s = 0; s < size(); ++s) label[static_cast<std::size_t>(cy_[s]) * w + static_cast<std::size_t>(cx_[s])] = unlabelled;
+  auto cell_of = [&](std::size_t s) { return static_cast<std::size_t>(cy_[s]) * w + static_cast<std::size_t>(cx_[s]); };
+  for (std::size_t s = 0; s < size(); ++s) label[cell_of(s)] = unlabelled;
   std::int32_t count = 0;
   std::vector<std::size_t> stack;
   for (std::size_t start = 0; start < label.size(); ++start) {
@@ -149,32 +144,52 @@ std::vector<std::vector<std::uint32_t>> PlaneGrid::components() const {
     }
     ++count;
   }
-  groups.resize(static_cast<std::size_t>(count));
-  // Slots in ascending input index, so each group comes out ascending when the input was.
-  std::vector<std::uint32_t> order = all_slots();
-  if (!std::is_sorted(index_.begin(), index_.end())) {
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return index_[a] < index_[b]; });
+  out.of_slot.resize(size());
+  out.size.assign(static_cast<std::size_t>(count), 0);
+  for (std::size_t s = 0; s < size(); ++s) {
+    out.of_slot[s] = label[cell_of(s)];
+    ++out.size[static_cast<std::size_t>(out.of_slot[s])];
   }
-  for (std::uint32_t s : order) {
-    groups[static_cast<std::size_t>(label[static_cast<std::size_t>(cy_[s]) * w + static_cast<std::size_t>(cx_[s])])].push_back(s);
+  return out;
+}
+
+std::vector<std::uint32_t> PlaneGrid::slots_with(const Labels& labels, std::int32_t l) const {
+  std::vector<std::uint32_t> slots;
+  slots.reserve(labels.size[static_cast<std::size_t>(l)]);
+  for (std::uint32_t s = 0; s < size(); ++s) {
+    if (labels.of_slot[s] == l) slots.push_back(s);
   }
+  return slots;
+}
+
+std::vector<std::vector<std::uint32_t>> PlaneGrid::components() const {
+  const Labels labels = label_components();
+  std::vector<std::vector<std::uint32_t>> groups(labels.size.size());
+  for (std::size_t l = 0; l < groups.size(); ++l) groups[l].reserve(labels.size[l]);
+  for (std::uint32_t s = 0; s < size(); ++s) groups[static_cast<std::size_t>(labels.of_slot[s])].push_back(s);
   std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) { return a.size() > b.size(); });
   return groups;
 }
 
-core::PlaneBounds PlaneGrid::bounds(std::span<const std::uint32_t> slots, const Eigen::Vector2d& axis) const {
+core::PlaneBounds PlaneGrid::bounds(const std::vector<std::uint32_t>* subset, const Eigen::Vector2d& axis) const {
   core::PlaneBounds b;
-  if (slots.empty()) return b;
+  const std::size_t count = subset ? subset->size() : size();
+  if (count == 0) return b;
+  auto slot = [&](std::size_t k) { return subset ? (*subset)[k] : static_cast<std::uint32_t>(k); };
   // Hull candidates on a fine grid of its own (256 columns across the set, square cells): the
   // fewer points per cell, the fewer candidates near the border.
   double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
-  for (std::uint32_t s : slots) u0 = std::min(u0, u_[s]), u1 = std::max(u1, u_[s]), v0 = std::min(v0, v_[s]), v1 = std::max(v1, v_[s]);
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t s = slot(k);
+    u0 = std::min(u0, u_[s]), u1 = std::max(u1, u_[s]), v0 = std::min(v0, v_[s]), v1 = std::max(v1, v_[s]);
+  }
   const double fine = std::max({(u1 - u0) / 256, (v1 - v0) / 256, 1e-9});
   const auto cols = static_cast<std::size_t>(std::floor((u1 - u0) / fine)) + 1;
   auto col_of = [&](std::uint32_t s) { return std::min(cols - 1, static_cast<std::size_t>((u_[s] - u0) / fine)); };
   auto row_of = [&](std::uint32_t s) { return static_cast<std::int32_t>((v_[s] - v0) / fine); };
   std::vector<std::int32_t> col_min(cols, std::numeric_limits<std::int32_t>::max()), col_max(cols, -1);
-  for (std::uint32_t s : slots) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t s = slot(k);
     const std::size_t c = col_of(s);
     const std::int32_t y = row_of(s);
     col_min[c] = std::min(col_min[c], y), col_max[c] = std::max(col_max[c], y);
@@ -192,7 +207,8 @@ core::PlaneBounds PlaneGrid::bounds(std::span<const std::uint32_t> slots, const 
   // strict hull vertex: for any direction, the quadrant it points into holds a point at least
   // as far along it. The rest are bucketed by column (columns are x-ordered) and sorted within.
   std::vector<std::pair<std::uint32_t, Eigen::Vector2d>> candidates;
-  for (std::uint32_t s : slots) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t s = slot(k);
     const std::size_t c = col_of(s);
     const std::int32_t y = row_of(s);
     if (left_max[c] > y && right_max[c] > y && left_min[c] < y && right_min[c] < y) continue;
@@ -209,14 +225,14 @@ core::PlaneBounds PlaneGrid::bounds(std::span<const std::uint32_t> slots, const 
   // Box axes from the covariance of a stride sample of at most ~16k points (seed 001 §III).
   Eigen::Vector2d major = axis;
   if (major.squaredNorm() == 0) {
-    const std::size_t stride = std::max<std::size_t>(1, slots.size() / 16384);
+    const std::size_t stride = std::max<std::size_t>(1, count / 16384);
     Eigen::Vector2d mean = Eigen::Vector2d::Zero();
     std::size_t used = 0;
-    for (std::size_t i = 0; i < slots.size(); i += stride) mean += Eigen::Vector2d(u_[slots[i]], v_[slots[i]]), ++used;
+    for (std::size_t i = 0; i < count; i += stride) mean += Eigen::Vector2d(u_[slot(i)], v_[slot(i)]), ++used;
     mean /= static_cast<double>(used);
     Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (std::size_t i = 0; i < slots.size(); i += stride) {
-      const Eigen::Vector2d d = Eigen::Vector2d(u_[slots[i]], v_[slots[i]]) - mean;
+    for (std::size_t i = 0; i < count; i += stride) {
+      const Eigen::Vector2d d = Eigen::Vector2d(u_[slot(i)], v_[slot(i)]) - mean;
       cov += d * d.transpose();
     }
     major = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);

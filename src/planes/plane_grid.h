@@ -42,18 +42,25 @@ class PlaneGrid {
   [[nodiscard]] double cell_m() const { return cell_; }
   [[nodiscard]] std::uint32_t index(std::size_t slot) const { return index_[slot]; }
 
-  /// Slots of the 8-connected components of occupied cells, largest first, ascending index
-  /// within (labels assigned in raster order: deterministic).
+  /// The 8-connected components of occupied cells: a label per slot, labels numbered in raster
+  /// order of the cells (deterministic), and each label's size.
+  struct Labels {
+    std::vector<std::int32_t> of_slot;
+    std::vector<std::size_t> size;
+  };
+  [[nodiscard]] Labels label_components() const;
+  /// The slots of one label, ascending input index when the input was ascending.
+  [[nodiscard]] std::vector<std::uint32_t> slots_with(const Labels& labels, std::int32_t label) const;
+  /// Slots of every component, largest first.
   [[nodiscard]] std::vector<std::vector<std::uint32_t>> components() const;
 
   /// Bounds of the points in `slots` (all of one component): hull (exact; only points in cells
   /// without occupied cells in all four diagonal quadrants are candidates, sorted column by
   /// column), box axes from the covariance of a stride sample (or `axis`, 2D, when non-zero),
   /// box extents from the hull.
-  [[nodiscard]] core::PlaneBounds bounds(std::span<const std::uint32_t> slots,
+  /// `slots` null: all points.
+  [[nodiscard]] core::PlaneBounds bounds(const std::vector<std::uint32_t>* slots,
                                          const Eigen::Vector2d& axis = Eigen::Vector2d::Zero()) const;
-  /// All slots, ascending.
-  [[nodiscard]] std::vector<std::uint32_t> all_slots() const;
 
  private:
   explicit PlaneGrid(const PlaneFrame& frame);  ///< claims the storage, empty
