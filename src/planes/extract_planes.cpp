@@ -143,12 +143,19 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
   core::Scratch<float> x_scratch(x_pool), y_scratch(y_pool), z_scratch(z_pool);
   core::Scratch<std::uint8_t> mask_scratch(mask_pool);
   std::vector<std::uint32_t>& idx = idx_scratch.get();
-  idx.clear();
+  idx.resize(cloud.size());
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  for (std::uint32_t i = 0; i < cloud.size(); ++i) {
-    if (!cloud.positions[i].allFinite()) continue;
-    idx.push_back(i);
-    origin += cloud.positions[i].cast<double>();
+  {
+    std::size_t finite = 0;
+    std::uint32_t* ix = idx.data();
+    for (std::uint32_t i = 0; i < cloud.size(); ++i) {
+      const Eigen::Vector3f& q = cloud.positions[i];
+      const bool ok = q.allFinite();
+      ix[finite] = i;
+      finite += ok ? 1 : 0;
+      if (ok) origin += q.cast<double>();
+    }
+    idx.resize(finite);
   }
   if (idx.size() < 3) {
     out.status = core::StatusCode::too_few_points;
@@ -302,18 +309,26 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     // reported plane. Then split them off.
     static_cast<void>(verify(false));
     if (count < p.min_inliers && !small_face) break;
-    std::vector<std::uint32_t> inliers;
-    if (!small_face) inliers.reserve(count);
-    std::size_t keep = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (mask[i]) {
-        if (!small_face) inliers.push_back(idx[i]);
-      } else {  // compact the remaining points in place
-        idx[keep] = idx[i];
-        X[keep] = X[i], Y[keep] = Y[i], Z[keep] = Z[i];
-        ++keep;
+    // Split off the marked points, branch-free (the mask is too irregular to predict): every
+    // point is written to both sides and only the side it belongs to advances.
+    std::vector<std::uint32_t> inliers(count + 1);
+    std::size_t keep = 0, taken = 0;
+    {
+      std::uint32_t* ix = idx.data();
+      float *x = X.data(), *y = Y.data(), *z = Z.data();
+      std::uint32_t* in = inliers.data();
+      const std::uint8_t* mk = mask.data();
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t marked = mk[i];
+        in[taken] = ix[i];
+        taken += marked;
+        const std::uint32_t id = ix[i];
+        const float a = x[i], b = y[i], c = z[i];
+        ix[keep] = id, x[keep] = a, y[keep] = b, z[keep] = c;
+        keep += 1 - marked;
       }
     }
+    inliers.resize(small_face ? 0 : taken);
     idx.resize(keep), X.resize(keep), Y.resize(keep), Z.resize(keep);
     // Drop the removed points from the sample, by the same test that removed them.
     {

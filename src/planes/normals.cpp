@@ -20,8 +20,12 @@ void check(const core::Cloud& cloud, const OrganizedNormalParams& p, const char*
   }
 }
 
-// The triangle fan of seed 001 Fig. 2 around (u, v); NaN when fewer than two adjacent
-// neighbours are on the same surface.
+// The triangle fan of seed 001 Fig. 2 around (u, v): the sum of the unit normals of the
+// triangles of consecutive neighbours (unit, not area-weighted: on far, quantized depth the
+// large triangles spanning a disparity step would dominate); NaN when fewer than two adjacent
+// neighbours are on the same surface. A neighbour is on the same surface when it lies within
+// max_depth_jump_ratio × range × step of the point: comparing squared lengths, no square roots
+// per neighbour (this runs for every sampled point of every RANSAC round).
 Eigen::Vector3f fan_normal(const core::Cloud& cloud, int u, int v, const OrganizedNormalParams& p) {
   const float nan = std::numeric_limits<float>::quiet_NaN();
   const auto w = static_cast<int>(cloud.width), h = static_cast<int>(cloud.height), s = p.step_px;
@@ -31,19 +35,16 @@ Eigen::Vector3f fan_normal(const core::Cloud& cloud, int u, int v, const Organiz
   // The 8 neighbours in circular order, so consecutive pairs span the fan's triangles.
   static constexpr int du[8] = {1, 1, 0, -1, -1, -1, 0, 1};
   static constexpr int dv[8] = {0, 1, 1, 1, 0, -1, -1, -1};
-  const float range = (x - sensor).norm();
-  // A neighbour on the same surface differs in range by little relative to the range; the
-  // allowance grows with the step because neighbours are farther apart.
-  const float limit = static_cast<float>(p.max_depth_jump_ratio) * range * static_cast<float>(s);
+  const float limit = static_cast<float>(p.max_depth_jump_ratio) * (x - sensor).norm() * static_cast<float>(s);
+  const float limit2 = limit * limit;
   Eigen::Vector3f d[8];
   bool ok[8];
   for (int k = 0; k < 8; ++k) {
     const int uu = u + s * du[k], vv = v + s * dv[k];
     ok[k] = false;
     if (uu < 0 || vv < 0 || uu >= w || vv >= h) continue;
-    const Eigen::Vector3f& y = cloud.positions[cloud.index(uu, vv)];
-    d[k] = y - x;
-    ok[k] = d[k].allFinite() && std::abs((y - sensor).norm() - range) < limit;
+    d[k] = cloud.positions[cloud.index(uu, vv)] - x;
+    ok[k] = d[k].squaredNorm() < limit2;  // false for NaN neighbours too
   }
   Eigen::Vector3f sum = Eigen::Vector3f::Zero();
   for (int k = 0; k < 8; ++k) {

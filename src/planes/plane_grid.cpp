@@ -70,17 +70,23 @@ PlaneGrid::PlaneGrid(const PlaneFrame& frame)
 PlaneGrid::PlaneGrid(const PlaneFrame& frame, const core::Cloud& cloud, std::span<const std::uint32_t> indices,
                      double cell_m)
     : PlaneGrid(frame) {
-  index_.reserve(indices.size());
-  u_.reserve(indices.size()), v_.reserve(indices.size());
+  index_.resize(indices.size()), u_.resize(indices.size()), v_.resize(indices.size());
+  // Raw loops over preallocated arrays: this runs over every inlier of every plane.
+  const double ox = frame_.origin.x(), oy = frame_.origin.y(), oz = frame_.origin.z();
+  const double ux = frame_.u.x(), uy = frame_.u.y(), uz = frame_.u.z();
+  const double vx = frame_.v.x(), vy = frame_.v.y(), vz = frame_.v.z();
+  std::size_t n = 0;
   for (std::uint32_t i : indices) {
     if (i >= cloud.size()) {
       throw std::out_of_range(core::format_message("wsm::planes", "index ", i, " of a cloud of ", cloud.size(), " points"));
     }
     const Eigen::Vector3f& p = cloud.positions[i];
     if (!p.allFinite()) continue;
-    const Eigen::Vector2d q = frame_.to_2d(p.cast<double>());
-    index_.push_back(i), u_.push_back(q.x()), v_.push_back(q.y());
+    const double dx = p.x() - ox, dy = p.y() - oy, dz = p.z() - oz;
+    index_[n] = i, u_[n] = dx * ux + dy * uy + dz * uz, v_[n] = dx * vx + dy * vy + dz * vz;
+    ++n;
   }
+  index_.resize(n), u_.resize(n), v_.resize(n);
   bin(cell_m);
 }
 
@@ -96,21 +102,23 @@ PlaneGrid::PlaneGrid(const PlaneFrame& frame, std::span<const Eigen::Vector3d> p
 
 void PlaneGrid::bin(double cell_m) {
   if (index_.empty()) return;
-  Eigen::Vector2d hi(-INFINITY, -INFINITY);
-  lo_ = -hi;
-  for (std::size_t s = 0; s < index_.size(); ++s) {
-    lo_ = lo_.cwiseMin(Eigen::Vector2d(u_[s], v_[s])), hi = hi.cwiseMax(Eigen::Vector2d(u_[s], v_[s]));
+  const std::size_t n = index_.size();
+  double ulo = INFINITY, uhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
+  for (std::size_t s = 0; s < n; ++s) {
+    ulo = std::min(ulo, u_[s]), uhi = std::max(uhi, u_[s]), vlo = std::min(vlo, v_[s]), vhi = std::max(vhi, v_[s]);
   }
-  const Eigen::Vector2d extent = hi - lo_;
+  lo_ = Eigen::Vector2d(ulo, vlo);
+  const Eigen::Vector2d extent(uhi - ulo, vhi - vlo);
   cell_ = cell_m > 0 ? cell_m : std::max(extent.maxCoeff() / 64, 1e-9);
   auto cells_along = [&](double e) { return std::floor(e / cell_) + 1; };
   while (cells_along(extent.x()) * cells_along(extent.y()) > 4194304.0) cell_ *= 2;
   w_ = static_cast<std::int32_t>(cells_along(extent.x()));
   h_ = static_cast<std::int32_t>(cells_along(extent.y()));
-  cx_.resize(index_.size()), cy_.resize(index_.size());
-  for (std::size_t s = 0; s < index_.size(); ++s) {
-    cx_[s] = std::min(w_ - 1, static_cast<std::int32_t>((u_[s] - lo_.x()) / cell_));
-    cy_[s] = std::min(h_ - 1, static_cast<std::int32_t>((v_[s] - lo_.y()) / cell_));
+  cx_.resize(n), cy_.resize(n);
+  const double inv = 1 / cell_;
+  for (std::size_t s = 0; s < n; ++s) {
+    cx_[s] = std::min(w_ - 1, static_cast<std::int32_t>((u_[s] - ulo) * inv));
+    cy_[s] = std::min(h_ - 1, static_cast<std::int32_t>((v_[s] - vlo) * inv));
   }
 }
 
@@ -176,22 +184,30 @@ core::PlaneBounds PlaneGrid::bounds(const std::vector<std::uint32_t>* subset, co
   const std::size_t count = subset ? subset->size() : size();
   if (count == 0) return b;
   auto slot = [&](std::size_t k) { return subset ? (*subset)[k] : static_cast<std::uint32_t>(k); };
-  // Hull candidates on a fine grid of its own (256 columns across the set, square cells): the
-  // fewer points per cell, the fewer candidates near the border.
-  double u0 = INFINITY, u1 = -INFINITY, v0 = INFINITY, v1 = -INFINITY;
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t s = slot(k);
-    u0 = std::min(u0, u_[s]), u1 = std::max(u1, u_[s]), v0 = std::min(v0, v_[s]), v1 = std::max(v1, v_[s]);
+  // Hull candidates on a fine grid of its own (256 columns across the set's cells, square
+  // cells): the fewer points per cell, the fewer candidates near the border.
+  std::int32_t cx0 = 0, cx1 = w_ - 1, cy0 = 0, cy1 = h_ - 1;
+  if (subset) {
+    cx0 = w_, cx1 = -1, cy0 = h_, cy1 = -1;
+    for (std::uint32_t s : *subset) {
+      cx0 = std::min(cx0, cx_[s]), cx1 = std::max(cx1, cx_[s]), cy0 = std::min(cy0, cy_[s]), cy1 = std::max(cy1, cy_[s]);
+    }
   }
-  const double fine = std::max({(u1 - u0) / 256, (v1 - v0) / 256, 1e-9});
-  const auto cols = static_cast<std::size_t>(std::floor((u1 - u0) / fine)) + 1;
-  auto col_of = [&](std::uint32_t s) { return std::min(cols - 1, static_cast<std::size_t>((u_[s] - u0) / fine)); };
-  auto row_of = [&](std::uint32_t s) { return static_cast<std::int32_t>((v_[s] - v0) / fine); };
+  const double u0 = lo_.x() + cx0 * cell_, v0 = lo_.y() + cy0 * cell_;
+  const double fine = std::max({(cx1 - cx0 + 1) * cell_ / 256, (cy1 - cy0 + 1) * cell_ / 256, 1e-9});
+  const double inv_fine = 1 / fine;
+  const auto cols = static_cast<std::size_t>((cx1 - cx0 + 1) * cell_ * inv_fine) + 1;
+  thread_local std::vector<std::int32_t> fine_pool;  // per point: fine column, fine row
+  core::Scratch<std::int32_t> fine_scratch(fine_pool);
+  std::vector<std::int32_t>& fine_cell = fine_scratch.get();
+  fine_cell.resize(2 * count);
   std::vector<std::int32_t> col_min(cols, std::numeric_limits<std::int32_t>::max()), col_max(cols, -1);
+  const auto last_col = static_cast<std::int32_t>(cols - 1);
   for (std::size_t k = 0; k < count; ++k) {
     const std::uint32_t s = slot(k);
-    const std::size_t c = col_of(s);
-    const std::int32_t y = row_of(s);
+    const std::int32_t c = std::clamp(static_cast<std::int32_t>((u_[s] - u0) * inv_fine), 0, last_col);
+    const auto y = static_cast<std::int32_t>((v_[s] - v0) * inv_fine);
+    fine_cell[2 * k] = c, fine_cell[2 * k + 1] = y;
     col_min[c] = std::min(col_min[c], y), col_max[c] = std::max(col_max[c], y);
   }
   // Highest / lowest occupied row strictly left and strictly right of each column.
@@ -208,10 +224,10 @@ core::PlaneBounds PlaneGrid::bounds(const std::vector<std::uint32_t>* subset, co
   // as far along it. The rest are bucketed by column (columns are x-ordered) and sorted within.
   std::vector<std::pair<std::uint32_t, Eigen::Vector2d>> candidates;
   for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t s = slot(k);
-    const std::size_t c = col_of(s);
-    const std::int32_t y = row_of(s);
+    const auto c = static_cast<std::size_t>(fine_cell[2 * k]);
+    const std::int32_t y = fine_cell[2 * k + 1];
     if (left_max[c] > y && right_max[c] > y && left_min[c] < y && right_min[c] < y) continue;
+    const std::uint32_t s = slot(k);
     candidates.emplace_back(static_cast<std::uint32_t>(c), Eigen::Vector2d(u_[s], v_[s]));
   }
   std::sort(candidates.begin(), candidates.end(), [](const auto& p, const auto& q) {

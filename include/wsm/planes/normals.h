@@ -11,13 +11,15 @@ namespace wsm::planes {
 
 struct OrganizedNormalParams {
   int step_px = 2;                  ///< neighbour distance in pixels (1 = the 8-neighbourhood)
-  double max_depth_jump_ratio = 0.04;  ///< a neighbour farther than this × depth is another surface
+  /// A neighbour farther (in 3D) than this × range × step_px from the point is across a depth
+  /// jump, on another surface.
+  double max_depth_jump_ratio = 0.04;
   int threads = 0;  ///< organized_normals: 0 = one per hardware thread; the same normals at any count
 };
 
 /// Per-point normals of an organized cloud from the triangle fan of its 8 neighbours (seed 001
-/// Fig. 2): the normalised sum of the normals of the triangles (X, N_k, N_k+1) around X, with
-/// neighbours across a depth jump left out. Normals face the sensor (T_cloud_sensor's origin).
+/// Fig. 2): the normalised sum of the unit normals of the triangles (X, N_k, N_k+1)
+/// around X, with neighbours across a depth jump left out. Normals face the sensor (T_cloud_sensor's origin).
 /// Points without two adjacent valid neighbours get NaN normals. Throws std::invalid_argument
 /// for an unorganized cloud or step_px < 1.
 [[nodiscard]] WSM_PLANES_EXPORT std::vector<Eigen::Vector3f> organized_normals(
