@@ -59,6 +59,17 @@ class Pool {
     std::uint64_t seen = 0;
     std::unique_lock lock(m_);
     for (;;) {
+      // Jobs come in bursts (several per plane, a few planes per frame): spin a little before
+      // sleeping, since waking a sleeping thread costs tens of microseconds on a VM.
+      if (generation_ == seen && !stop_) {
+        lock.unlock();
+        for (int spin = 0; spin < 20000 && generation_.load(std::memory_order_acquire) == seen; ++spin) {
+#if defined(__x86_64__) || defined(__i386__)
+          __builtin_ia32_pause();
+#endif
+        }
+        lock.lock();
+      }
       wake_.wait(lock, [&] { return stop_ || (generation_ != seen && joined_ < wanted_); });
       if (stop_) return;
       seen = generation_;
@@ -90,7 +101,7 @@ class Pool {
   std::atomic<std::size_t> next_{0};
   std::atomic<bool> failed_{false};
   std::exception_ptr error_;
-  std::uint64_t generation_ = 0;
+  std::atomic<std::uint64_t> generation_{0};
   bool stop_ = false;
 };
 
