@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "json_out.h"
 
+#include <cstdio>
+
 namespace wsm::cli {
 
 nlohmann::json plane_json(const core::Plane& plane) {
@@ -17,6 +19,16 @@ nlohmann::json plane_json(const core::Plane& plane) {
   for (const Eigen::Vector3d& v : b.hull) hull.push_back(vec3(v));
   j["hull"] = hull;
   return j;
+}
+
+std::string timing_text(const nlohmann::json& timing_ms) {
+  std::string out;
+  char buf[64];
+  for (const auto& [name, ms] : timing_ms.items()) {
+    std::snprintf(buf, sizeof buf, "%.1f ms", ms.get<double>());
+    out += (out.empty() ? "" : ", ") + name + " " + buf;
+  }
+  return out;
 }
 
 nlohmann::json timings_json(const core::StageTimer& timer) {

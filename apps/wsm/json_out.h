@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "wsm/core/plane.h"
 #include "wsm/core/stage_timer.h"
@@ -14,6 +15,9 @@ namespace wsm::cli {
 
 /// {"normal", "d", "area_m2", "obb": {"center", "axes": [x, y], "half_extents": [a, b]}, "hull"}.
 [[nodiscard]] nlohmann::json plane_json(const core::Plane& plane);
+
+/// "load 35.1 ms, planes 6.2 ms": a "timing_ms" object as one line of text.
+[[nodiscard]] std::string timing_text(const nlohmann::json& timing_ms);
 
 /// {"stage": milliseconds, ...} of a timer's records.
 [[nodiscard]] nlohmann::json timings_json(const core::StageTimer& timer);

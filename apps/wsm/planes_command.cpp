@@ -44,9 +44,7 @@ void print_text(const nlohmann::json& j) {
                 p["inliers"].get<int>(), p.value("area_m2", 0.0), 2 * p["obb"]["half_extents"][0].get<double>(),
                 2 * p["obb"]["half_extents"][1].get<double>());
   }
-  std::string times;
-  for (const auto& [name, ms] : j["timing_ms"].items()) times += " " + name + " " + std::to_string(ms.get<double>()).substr(0, 6) + " ms";
-  std::printf("timing: %s\n", times.c_str());
+  std::printf("timing:  %s\n", timing_text(j["timing_ms"]).c_str());
 }
 
 }  // namespace

@@ -81,9 +81,7 @@ void print_text(const nlohmann::json& j) {
     }
     std::printf("\n");
   }
-  std::string times;
-  for (const auto& [name, ms] : j["timing_ms"].items()) times += " " + name + " " + std::to_string(ms.get<double>()).substr(0, 6) + " ms";
-  std::printf("timing:  %s\n", times.c_str());
+  std::printf("timing:   %s\n", timing_text(j["timing_ms"]).c_str());
 }
 
 }  // namespace

@@ -15,8 +15,6 @@ namespace {
 
 using namespace wsm;
 
-const char* kScenes[] = {"mug", "milk", "sim"};
-
 struct Converted {
   std::shared_ptr<open3d::geometry::PointCloud> cloud = std::make_shared<open3d::geometry::PointCloud>();
   std::shared_ptr<open3d::geometry::PointCloud> candidates = std::make_shared<open3d::geometry::PointCloud>();
@@ -28,7 +26,7 @@ const Converted& converted(int k) {
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
   open3d::utility::random::Seed(1);
   Converted c;
-  const bench::BenchScene& s = bench::scene(kScenes[k]);
+  const bench::BenchScene& s = bench::scene(bench::kSceneNames[k]);
   for (const auto& p : s.cloud.positions) {
     if (p.allFinite()) c.cloud->points_.push_back(p.cast<double>());
   }
@@ -37,13 +35,10 @@ const Converted& converted(int k) {
 }
 
 void BM_open3d_segment_plane(benchmark::State& state) {
-  const int k = static_cast<int>(state.range(0));
-  const bench::BenchScene& s = bench::scene(kScenes[k]);
-  if (s.cloud.empty()) {
-    state.SkipWithError("shared data absent (set WSM_DATA_DIR)");
-    return;
-  }
-  const Converted& c = converted(k);
+  const bench::BenchScene* scene = bench::scene_or_skip(state);
+  if (!scene) return;
+  const bench::BenchScene& s = *scene;
+  const Converted& c = converted(static_cast<int>(state.range(0)));
   std::vector<Eigen::Vector4d> found;
   for (auto _ : state) {
     found.clear();
@@ -56,25 +51,15 @@ void BM_open3d_segment_plane(benchmark::State& state) {
     benchmark::DoNotOptimize(rest->points_.size());
   }
   state.counters["planes"] = static_cast<double>(found.size());
-  if (s.table) {
-    double best_angle = 180, best_mm = 1e9;
-    for (const auto& f : found) {
-      const auto [angle, mm] = bench::plane_error(f.head<3>(), f(3), *s.table);
-      if (angle < 2 && mm < best_mm) best_angle = angle, best_mm = mm;
-    }
-    state.counters["table_err_deg"] = best_angle;
-    state.counters["table_err_mm"] = best_mm;
-  }
+  std::vector<std::pair<Eigen::Vector3d, double>> planes;
+  for (const auto& f : found) planes.emplace_back(f.head<3>(), f(3));
+  bench::table_error_counters(state, s, planes);
 }
 BENCHMARK(BM_open3d_segment_plane)->DenseRange(0, 2)->ArgName("scene")->Unit(benchmark::kMillisecond);
 
 void BM_open3d_dbscan_clusters(benchmark::State& state) {
-  const int k = static_cast<int>(state.range(0));
-  if (bench::scene(kScenes[k]).cloud.empty()) {
-    state.SkipWithError("shared data absent (set WSM_DATA_DIR)");
-    return;
-  }
-  const Converted& c = converted(k);
+  if (!bench::scene_or_skip(state)) return;
+  const Converted& c = converted(static_cast<int>(state.range(0)));
   std::size_t kept = 0;
   for (auto _ : state) {
     const std::vector<int> labels = c.candidates->ClusterDBSCAN(0.025, 1);

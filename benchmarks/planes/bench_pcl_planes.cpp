@@ -22,8 +22,6 @@ namespace {
 using namespace wsm;
 using PclCloud = pcl::PointCloud<pcl::PointXYZ>;
 
-const char* kScenes[] = {"mug", "milk", "sim"};
-
 // The finite points (PCL's SAC needs them), and for each its index in the wsm cloud.
 struct Converted {
   PclCloud::Ptr cloud = std::make_shared<PclCloud>();
@@ -34,7 +32,7 @@ const Converted& converted(int k) {
   static std::map<int, Converted> cache;
   if (auto it = cache.find(k); it != cache.end()) return it->second;
   Converted c;
-  const bench::BenchScene& s = bench::scene(kScenes[k]);
+  const bench::BenchScene& s = bench::scene(bench::kSceneNames[k]);
   for (const auto& p : s.cloud.positions) {
     if (p.allFinite()) c.cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
   }
@@ -67,13 +65,10 @@ pcl::ModelCoefficients sac_plane(const PclCloud::Ptr& in, PclCloud::Ptr& rest, p
 }
 
 void BM_pcl_sac_planes(benchmark::State& state) {
-  const int k = static_cast<int>(state.range(0));
-  const bench::BenchScene& s = bench::scene(kScenes[k]);
-  if (s.cloud.empty()) {
-    state.SkipWithError("shared data absent (set WSM_DATA_DIR)");
-    return;
-  }
-  const Converted& c = converted(k);
+  const bench::BenchScene* scene = bench::scene_or_skip(state);
+  if (!scene) return;
+  const bench::BenchScene& s = *scene;
+  const Converted& c = converted(static_cast<int>(state.range(0)));
   std::vector<pcl::ModelCoefficients> found;
   for (auto _ : state) {
     found.clear();
@@ -87,16 +82,11 @@ void BM_pcl_sac_planes(benchmark::State& state) {
     benchmark::DoNotOptimize(rest->size());
   }
   state.counters["planes"] = static_cast<double>(found.size());
-  if (s.table) {
-    double best_angle = 180, best_mm = 1e9;
-    for (const auto& f : found) {
-      if (f.values.size() != 4) continue;
-      const auto [angle, mm] = bench::plane_error({f.values[0], f.values[1], f.values[2]}, f.values[3], *s.table);
-      if (angle < 2 && mm < best_mm) best_angle = angle, best_mm = mm;
-    }
-    state.counters["table_err_deg"] = best_angle;
-    state.counters["table_err_mm"] = best_mm;
+  std::vector<std::pair<Eigen::Vector3d, double>> planes;
+  for (const auto& f : found) {
+    if (f.values.size() == 4) planes.emplace_back(Eigen::Vector3d(f.values[0], f.values[1], f.values[2]), f.values[3]);
   }
+  bench::table_error_counters(state, s, planes);
 }
 BENCHMARK(BM_pcl_sac_planes)->DenseRange(0, 2)->ArgName("scene")->Unit(benchmark::kMillisecond);
 
@@ -115,12 +105,8 @@ std::vector<pcl::PointIndices> pcl_clusters(const PclCloud::Ptr& points) {
 }
 
 void BM_pcl_euclidean_clusters(benchmark::State& state) {
-  const int k = static_cast<int>(state.range(0));
-  if (bench::scene(kScenes[k]).cloud.empty()) {
-    state.SkipWithError("shared data absent (set WSM_DATA_DIR)");
-    return;
-  }
-  const Converted& c = converted(k);
+  if (!bench::scene_or_skip(state)) return;
+  const Converted& c = converted(static_cast<int>(state.range(0)));
   std::size_t n = 0;
   for (auto _ : state) {
     n = pcl_clusters(c.candidates).size();  // the kd-tree build is part of the job
@@ -134,12 +120,8 @@ BENCHMARK(BM_pcl_euclidean_clusters)->DenseRange(0, 2)->ArgName("scene")->Unit(b
 // PCL's tabletop recipe: the largest plane, its inliers projected and their convex hull, the
 // points in the prism 1-50 cm above it, and their Euclidean clusters.
 void BM_pcl_table_and_clusters(benchmark::State& state) {
-  const int k = static_cast<int>(state.range(0));
-  if (bench::scene(kScenes[k]).cloud.empty()) {
-    state.SkipWithError("shared data absent (set WSM_DATA_DIR)");
-    return;
-  }
-  const Converted& c = converted(k);
+  if (!bench::scene_or_skip(state)) return;
+  const Converted& c = converted(static_cast<int>(state.range(0)));
   std::size_t n = 0;
   for (auto _ : state) {
     PclCloud::Ptr rest;

@@ -12,26 +12,12 @@ namespace {
 
 using namespace wsm;
 
-const char* kScenes[] = {"mug", "milk", "sim"};
-
-const bench::BenchScene* scene_or_skip(benchmark::State& state) {
-  const bench::BenchScene& s = bench::scene(kScenes[state.range(0)]);
-  if (s.cloud.empty()) {
-    state.SkipWithError("shared data absent (set WSM_DATA_DIR)");
-    return nullptr;
-  }
-  return &s;
-}
+using bench::scene_or_skip;
 
 void table_error_counters(benchmark::State& state, const bench::BenchScene& s, const planes::PlaneExtraction& r) {
-  if (!s.table) return;
-  double best_angle = 180, best_mm = 1e9;
-  for (const auto& p : r.planes) {
-    const auto [angle, mm] = bench::plane_error(p.plane.normal, p.plane.offset, *s.table);
-    if (angle < 2 && mm < best_mm) best_angle = angle, best_mm = mm;
-  }
-  state.counters["table_err_deg"] = best_angle;
-  state.counters["table_err_mm"] = best_mm;
+  std::vector<std::pair<Eigen::Vector3d, double>> found;
+  for (const auto& p : r.planes) found.emplace_back(p.plane.normal, p.plane.offset);
+  bench::table_error_counters(state, s, found);
 }
 
 void BM_wsm_organized_normals(benchmark::State& state) {

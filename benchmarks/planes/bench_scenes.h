@@ -5,6 +5,8 @@
 // view of a cluttered table from wsm's simulator (RGB-D noise on) with its ground-truth table
 // plane. Each is made once per process.
 
+#include <benchmark/benchmark.h>
+
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -74,11 +76,38 @@ inline const BenchScene& scene(const std::string& name) {
   return cache.emplace(name, std::move(s)).first->second;
 }
 
+inline const char* const kSceneNames[] = {"mug", "milk", "sim"};
+
+/// The scene a benchmark's first argument names (0 mug, 1 milk, 2 sim), or null after
+/// marking the benchmark skipped when its data are absent.
+inline const BenchScene* scene_or_skip(benchmark::State& state) {
+  const BenchScene& s = scene(kSceneNames[state.range(0)]);
+  if (s.cloud.empty()) {
+    state.SkipWithError("shared data absent (set WSM_DATA_DIR)");
+    return nullptr;
+  }
+  return &s;
+}
+
 /// Angle (degrees) and offset (millimetres) between a found plane and the ground truth.
 inline std::pair<double, double> plane_error(const Eigen::Vector3d& n, double d, const core::Plane& truth) {
   const double sign = n.dot(truth.normal) < 0 ? -1.0 : 1.0;
   const double angle = std::acos(std::min(1.0, sign * n.normalized().dot(truth.normal))) * 180 / std::numbers::pi;
   return {angle, 1e3 * std::abs(sign * d / n.norm() - truth.offset)};
+}
+
+/// Counters table_err_deg and table_err_mm of the found plane (n, d) nearest the ground-truth
+/// table among those within 2 degrees of it (synthetic scene only).
+inline void table_error_counters(benchmark::State& state, const BenchScene& s,
+                                 const std::vector<std::pair<Eigen::Vector3d, double>>& found) {
+  if (!s.table) return;
+  double best_angle = 180, best_mm = 1e9;
+  for (const auto& [n, d] : found) {
+    const auto [angle, mm] = plane_error(n, d, *s.table);
+    if (angle < 2 && mm < best_mm) best_angle = angle, best_mm = mm;
+  }
+  state.counters["table_err_deg"] = best_angle;
+  state.counters["table_err_mm"] = best_mm;
 }
 
 }  // namespace wsm::bench
