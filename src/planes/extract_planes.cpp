@@ -113,9 +113,15 @@ PlaneFit fit_plane(const core::Cloud& cloud, std::span<const std::uint32_t> indi
 }
 
 PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::Vector3f> normals,
-                               const PlaneExtractionParams& p) {
+                               const PlaneExtractionParams& p, std::span<const std::uint32_t> keypoints) {
   constexpr const char* where = "wsm::planes::extract_planes";
   cloud.check_consistent(where);
+  for (std::uint32_t k : keypoints) {
+    if (k >= cloud.size()) {
+      throw std::invalid_argument(core::format_message(where, "keypoint index ", k, " of a cloud of ", cloud.size(), " points"));
+    }
+  }
+  std::vector<std::uint8_t> in_plane(keypoints.empty() ? 0 : cloud.size(), 0);  // per cloud point, for keypoints
   if (!(p.inlier_threshold_m > 0) || !(p.normal_cos_threshold >= 0 && p.normal_cos_threshold < 1) ||
       p.sample_points < 3 || !(p.min_sample_support > 0 && p.min_sample_support <= 1) || p.min_inliers < 3 ||
       p.max_planes < 1 || p.max_iterations < 1 || p.threads < 0 || !(p.confidence > 0 && p.confidence < 1) ||
@@ -192,7 +198,29 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     // less that plane's inliers, is still a uniform sample of the remaining points: it is kept
     // and only topped up (most of the sample's normals are computed once per frame).
     const std::size_t want = std::min(p.sample_points, n);
-    for (int round = 0; round < 4 && sx.size() < want; ++round) {
+    if (!keypoints.empty()) {
+      // Stage 1 on the 3D keypoints (seed 001 §III): those not yet in a plane, at most
+      // sample_points of them drawn without repeats. Rebuilt for every plane (keypoints are few).
+      sx.clear(), sy.clear(), sz.clear(), snx.clear(), sny.clear(), snz.clear();
+      drawn.clear();
+      for (std::uint32_t k : keypoints) {
+        if (!in_plane[k] && cloud.positions[k].allFinite()) drawn.push_back(k);
+      }
+      for (std::size_t j = 0; j < std::min(drawn.size(), p.sample_points); ++j) {  // partial Fisher-Yates
+        std::swap(drawn[j], drawn[j + draw(rng, drawn.size() - j)]);
+      }
+      drawn.resize(std::min(drawn.size(), p.sample_points));
+      for (std::uint32_t i : drawn) {
+        Eigen::Vector3f nm = Eigen::Vector3f::Zero();
+        if (given_normals) nm = normals[i];
+        else if (fan_normals) nm = organized_normal(cloud, static_cast<int>(i % cloud.width), static_cast<int>(i / cloud.width), p.normal_params);
+        if (use_normals && !nm.allFinite()) continue;
+        const Eigen::Vector3d q = cloud.positions[i].cast<double>() - origin;  // as X, Y, Z were made
+        sx.push_back(static_cast<float>(q.x())), sy.push_back(static_cast<float>(q.y())), sz.push_back(static_cast<float>(q.z()));
+        snx.push_back(nm.x()), sny.push_back(nm.y()), snz.push_back(nm.z());
+      }
+    }
+    for (int round = 0; round < 4 && keypoints.empty() && sx.size() < want; ++round) {
       drawn.resize(want - sx.size());
       for (std::uint32_t& k : drawn) k = draw(rng, n);
       drawn_normals.assign(drawn.size(), Eigen::Vector3f::Zero());
@@ -327,6 +355,9 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
         ix[keep] = id, x[keep] = a, y[keep] = b, z[keep] = c;
         keep += 1 - marked;
       }
+    }
+    if (!keypoints.empty()) {
+      for (std::size_t t = 0; t < taken; ++t) in_plane[inliers[t]] = 1;
     }
     inliers.resize(small_face ? 0 : taken);
     idx.resize(keep), X.resize(keep), Y.resize(keep), Z.resize(keep);

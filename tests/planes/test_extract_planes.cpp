@@ -201,6 +201,46 @@ TEST(ExtractPlanesSim, FloorAndWallOfAWideNoisyView) {
   }
 }
 
+TEST(ExtractPlanes, KeypointsDriveStageOne) {
+  // Keypoints on the floor only: stage 1 can propose the floor and nothing else, so the wall
+  // (twice the floor's points) is not found; with keypoints on both, both are.
+  const core::Cloud cloud = floor_and_wall(0.002, 8);
+  std::vector<std::uint32_t> floor_keys, all_keys;
+  for (std::uint32_t i = 0; i < cloud.size(); i += 97) {
+    all_keys.push_back(i);
+    if (i / cloud.width > 340) floor_keys.push_back(i);  // rows below the crease at 327
+  }
+  const PlaneExtraction only_floor = extract_planes(cloud, {}, {}, floor_keys);
+  ASSERT_EQ(only_floor.planes.size(), 1u);
+  EXPECT_LT(angle_deg(only_floor.planes[0].plane.normal, {0, -1, 0}), 0.5);
+  const PlaneExtraction both = extract_planes(cloud, {}, {}, all_keys);
+  ASSERT_EQ(both.planes.size(), 2u);
+  EXPECT_THROW(static_cast<void>(extract_planes(cloud, {}, {}, std::vector<std::uint32_t>{1u << 30})),
+               std::invalid_argument);
+}
+
+TEST(ExtractPlanes, TwoEquallyGoodPlanesAreBothFoundTheSameWayEveryTime) {
+  // Two parallel 1 × 1 m planes of the same 40 000 points, 30 cm apart, seen from above.
+  core::Cloud c = core::Cloud::unorganized(0);
+  for (double z : {0.0, 0.3}) {
+    for (int i = 0; i < 200; ++i) {
+      for (int j = 0; j < 200; ++j) c.positions.emplace_back(0.005f * static_cast<float>(i), 0.005f * static_cast<float>(j), static_cast<float>(z));
+    }
+  }
+  c.width = c.size();
+  c.T_cloud_sensor.translation() = Eigen::Vector3d(0.5, 0.5, 3);
+  const PlaneExtraction a = extract_planes(c, {});
+  const PlaneExtraction b = extract_planes(c, {});
+  ASSERT_EQ(a.status, core::StatusCode::ok);
+  ASSERT_EQ(a.planes.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(a.planes[k].inliers.size(), 40000u);
+    EXPECT_NEAR(std::abs(a.planes[k].plane.normal.z()), 1.0, 1e-9);
+    EXPECT_EQ(a.planes[k].inliers, b.planes[k].inliers);
+  }
+  EXPECT_NEAR(std::abs(a.planes[0].plane.offset - a.planes[1].plane.offset), 0.3, 1e-5);
+}
+
 TEST(KnnNormals, MatchTheAnalyticPlanesOfAnUnorganizedCloud) {
   core::Cloud organized = floor_and_wall(0.0, 1);
   core::Cloud cloud = core::Cloud::unorganized(0);

@@ -69,8 +69,8 @@ struct PlaneExtraction {
   core::StatusCode status = core::StatusCode::ok;  ///< not_found (no plane), too_few_points
 };
 
-/// Two-stage RANSAC plane extraction (seed 001 §III): stage 1 draws triples from a random
-/// sample of the points, and keeps the candidate (N, P1) whose sample support — points with
+/// Two-stage RANSAC plane extraction (seed 001 §III): stage 1 draws triples from the keypoints
+/// or a random sample of the points, and keeps the candidate (N, P1) whose sample support — points with
 /// |N·(X − P1)| < τ (eq. 1) and, when `normals` is not empty, normal M with |M·N| > σ (eq. 2)
 /// — is largest, with the number of draws chosen adaptively from that support and
 /// `confidence`; stage 2 verifies the candidate with eq. (1) on all points, refits the plane to
@@ -79,10 +79,14 @@ struct PlaneExtraction {
 /// candidate reaches `min_inliers`. `normals` is empty or one per point (NaN allowed).
 /// Points are kept in a compact local-frame structure of arrays so the verification loop over
 /// all points vectorizes.
-/// Deterministic for a seed. Throws std::invalid_argument for bad parameters or a normals
-/// array of the wrong length.
+/// `keypoints` (indices of cloud points, e.g. 3D SIFT keypoints) replace the random sample of
+/// stage 1 when given, as seed 001 §III has it: triples are drawn from the keypoints not yet in
+/// a plane (at most sample_points of them). Deterministic for a seed. Throws
+/// std::invalid_argument for bad parameters, a normals array of the wrong length or a keypoint
+/// index out of range.
 [[nodiscard]] WSM_PLANES_EXPORT PlaneExtraction extract_planes(const core::Cloud& cloud,
                                                                std::span<const Eigen::Vector3f> normals,
-                                                               const PlaneExtractionParams& params = {});
+                                                               const PlaneExtractionParams& params = {},
+                                                               std::span<const std::uint32_t> keypoints = {});
 
 }  // namespace wsm::planes
