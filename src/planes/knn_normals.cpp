@@ -76,7 +76,8 @@ std::vector<Eigen::Vector3f> knn_normals(const core::Cloud& cloud, const KnnNorm
       if (used < 3) continue;
       const Eigen::Vector3d mean = sum / static_cast<double>(used);
       const Eigen::Matrix3d cov = outer / static_cast<double>(used) - mean * mean.transpose();
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+      eig.computeDirect(cov);  // closed form for 3x3: several times faster than the iterative solver
       const Eigen::Vector3d ev = eig.eigenvalues();
       if (!(ev(2) > 0) || ev(1) < 1e-9 * ev(2)) continue;  // collinear or coincident neighbours
       Eigen::Vector3d n = eig.eigenvectors().col(0);
