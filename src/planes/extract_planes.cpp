@@ -391,10 +391,10 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       continue;
     }
     const PlaneFrame frame(whole.plane, cloud.positions[whole.inliers.front()].cast<double>());
-    const detail::PlaneGrid grid(frame, cloud, whole.inliers, p.split_components ? p.component_cell_m : 0.0);
+    detail::PlaneGrid grid(frame, cloud, whole.inliers, p.split_components ? p.component_cell_m : 0.0);
     detail::PlaneGrid::Labels labels;
     if (p.split_components) labels = grid.label_components();
-    if (labels.size.empty()) labels.size = {grid.size()}, labels.of_slot.assign(grid.size(), 0);
+    if (labels.size.empty()) labels.size = {grid.size()};  // one component: of_slot unused
     std::vector<std::int32_t> by_size(labels.size.size());
     std::iota(by_size.begin(), by_size.end(), 0);
     std::stable_sort(by_size.begin(), by_size.end(),
@@ -404,27 +404,32 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       if (static_cast<int>(out.planes.size()) >= p.max_planes) break;
       const std::size_t members = labels.size[static_cast<std::size_t>(label)];
       if (!single && members < p.min_component_inliers) continue;
-      std::vector<std::uint32_t> slots;  // empty for a single component: all of the grid
-      if (!single) slots = grid.slots_with(labels, label);
       ExtractedPlane part;
       // A component holding nine tenths of the inliers or more keeps the whole plane's fit
       // (the rest cannot move it measurably); smaller ones are refitted to their own points.
       const bool dominant = 10 * members >= 9 * grid.size();
       if (single) {
         part = std::move(whole);
-      } else {
-        part.inliers.reserve(slots.size());
-        for (std::uint32_t slot : slots) part.inliers.push_back(grid.index(slot));
-        if (dominant) {
-          part.plane = whole.plane, part.rmse_m = whole.rmse_m, part.iterations = iterations;
-        } else {
-          const PlaneFit f = fit_plane(cloud, part.inliers);
-          if (f.status != core::StatusCode::ok) continue;
-          part.plane = f.plane, part.rmse_m = f.rmse_m, part.iterations = iterations;
+      } else if (dominant) {  // the whole plane less the other components, in place
+        // The grid's slots are the inliers in order (all finite): slot k is whole.inliers[k].
+        part = std::move(whole);
+        std::size_t kept = 0;
+        for (std::size_t slot = 0; slot < part.inliers.size(); ++slot) {
+          part.inliers[kept] = part.inliers[slot];
+          kept += labels.of_slot[slot] == label ? 1 : 0;
         }
+        part.inliers.resize(kept);
+      } else {
+        part.inliers.reserve(members);
+        for (std::uint32_t slot = 0; slot < grid.size(); ++slot) {
+          if (labels.of_slot[slot] == label) part.inliers.push_back(grid.index(slot));
+        }
+        const PlaneFit f = fit_plane(cloud, part.inliers);
+        if (f.status != core::StatusCode::ok) continue;
+        part.plane = f.plane, part.rmse_m = f.rmse_m, part.iterations = iterations;
       }
       if (p.compute_bounds) {
-        part.plane.bounds = on_plane(grid.bounds(single ? nullptr : &slots), part.plane);
+        part.plane.bounds = on_plane(single ? grid.bounds() : grid.bounds(&labels, label), part.plane);
         part.plane.has_bounds = true;
         if (part.plane.bounds.area_m2 < p.min_plane_area_m2) continue;  // an object's face, not a global plane
       }

@@ -27,7 +27,7 @@ core::PlaneBounds plane_bounds(const core::Plane& plane, std::span<const Eigen::
                                const Eigen::Vector3d& major_axis) {
   const PlaneFrame frame = frame_near(plane, points.size(), [&](std::size_t i) { return points[i]; });
   const detail::PlaneGrid grid(frame, points, 0.0);
-  return grid.bounds(nullptr, {major_axis.dot(frame.u), major_axis.dot(frame.v)});
+  return grid.bounds(nullptr, 0, {major_axis.dot(frame.u), major_axis.dot(frame.v)});
 }
 
 core::PlaneBounds plane_bounds(const core::Plane& plane, const core::Cloud& cloud,
@@ -37,7 +37,7 @@ core::PlaneBounds plane_bounds(const core::Plane& plane, const core::Cloud& clou
     return cloud.positions[inliers[i]].cast<double>();
   });
   const detail::PlaneGrid grid(frame, cloud, inliers, 0.0);
-  return grid.bounds(nullptr);
+  return grid.bounds();
 }
 
 }  // namespace wsm::planes

@@ -22,7 +22,7 @@ PlaneComponents split_plane_components(const core::Plane& plane, const core::Clo
       break;
     }
   }
-  const detail::PlaneGrid grid(PlaneFrame(plane, anchor), cloud, inliers, cell_m);
+  detail::PlaneGrid grid(PlaneFrame(plane, anchor), cloud, inliers, cell_m);
   PlaneComponents out;
   out.cell_used_m = grid.size() > 0 ? grid.cell_m() : cell_m;
   for (const auto& slots : grid.components()) {

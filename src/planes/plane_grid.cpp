@@ -53,7 +53,7 @@ PlaneGridStorage& claim(std::unique_ptr<PlaneGridStorage>& own) {
 PlaneGrid::~PlaneGrid() {
   if (own_) return;
   store_.busy = false;
-  if (store_.u.capacity() * sizeof(double) > core::kMaxKeptScratchBytes) store_ = PlaneGridStorage{};
+  if (store_.u.capacity() * sizeof(float) > core::kMaxKeptScratchBytes) store_ = PlaneGridStorage{};
 }
 
 PlaneGrid::PlaneGrid(const PlaneFrame& frame)
@@ -62,8 +62,8 @@ PlaneGrid::PlaneGrid(const PlaneFrame& frame)
       index_(store_.index),
       u_(store_.u),
       v_(store_.v),
-      cx_(store_.cx),
-      cy_(store_.cy) {
+      cell_of_(store_.cell),
+      label_of_(store_.label) {
   index_.clear(), u_.clear(), v_.clear();
 }
 
@@ -71,10 +71,10 @@ PlaneGrid::PlaneGrid(const PlaneFrame& frame, const core::Cloud& cloud, std::spa
                      double cell_m)
     : PlaneGrid(frame) {
   index_.resize(indices.size()), u_.resize(indices.size()), v_.resize(indices.size());
-  // Raw loops over preallocated arrays: this runs over every inlier of every plane.
   const double ox = frame_.origin.x(), oy = frame_.origin.y(), oz = frame_.origin.z();
   const double ux = frame_.u.x(), uy = frame_.u.y(), uz = frame_.u.z();
   const double vx = frame_.v.x(), vy = frame_.v.y(), vz = frame_.v.z();
+  float ulo = INFINITY, uhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
   std::size_t n = 0;
   for (std::uint32_t i : indices) {
     if (i >= cloud.size()) {
@@ -83,46 +83,49 @@ PlaneGrid::PlaneGrid(const PlaneFrame& frame, const core::Cloud& cloud, std::spa
     const Eigen::Vector3f& p = cloud.positions[i];
     if (!p.allFinite()) continue;
     const double dx = p.x() - ox, dy = p.y() - oy, dz = p.z() - oz;
-    index_[n] = i, u_[n] = dx * ux + dy * uy + dz * uz, v_[n] = dx * vx + dy * vy + dz * vz;
+    const auto u = static_cast<float>(dx * ux + dy * uy + dz * uz), v = static_cast<float>(dx * vx + dy * vy + dz * vz);
+    index_[n] = i, u_[n] = u, v_[n] = v;
+    ulo = std::min(ulo, u), uhi = std::max(uhi, u), vlo = std::min(vlo, v), vhi = std::max(vhi, v);
     ++n;
   }
   index_.resize(n), u_.resize(n), v_.resize(n);
-  bin(cell_m);
+  bin(cell_m, ulo, uhi, vlo, vhi);
 }
 
 PlaneGrid::PlaneGrid(const PlaneFrame& frame, std::span<const Eigen::Vector3d> points, double cell_m)
     : PlaneGrid(frame) {
+  float ulo = INFINITY, uhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) continue;
     const Eigen::Vector2d q = frame_.to_2d(points[i]);
-    index_.push_back(static_cast<std::uint32_t>(i)), u_.push_back(q.x()), v_.push_back(q.y());
+    const auto u = static_cast<float>(q.x()), v = static_cast<float>(q.y());
+    index_.push_back(static_cast<std::uint32_t>(i)), u_.push_back(u), v_.push_back(v);
+    ulo = std::min(ulo, u), uhi = std::max(uhi, u), vlo = std::min(vlo, v), vhi = std::max(vhi, v);
   }
-  bin(cell_m);
+  bin(cell_m, ulo, uhi, vlo, vhi);
 }
 
-void PlaneGrid::bin(double cell_m) {
+void PlaneGrid::bin(double cell_m, float ulo, float uhi, float vlo, float vhi) {
   if (index_.empty()) return;
   const std::size_t n = index_.size();
-  double ulo = INFINITY, uhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
-  for (std::size_t s = 0; s < n; ++s) {
-    ulo = std::min(ulo, u_[s]), uhi = std::max(uhi, u_[s]), vlo = std::min(vlo, v_[s]), vhi = std::max(vhi, v_[s]);
-  }
   lo_ = Eigen::Vector2d(ulo, vlo);
-  const Eigen::Vector2d extent(uhi - ulo, vhi - vlo);
+  const Eigen::Vector2d extent(static_cast<double>(uhi) - ulo, static_cast<double>(vhi) - vlo);
   cell_ = cell_m > 0 ? cell_m : std::max(extent.maxCoeff() / 64, 1e-9);
   auto cells_along = [&](double e) { return std::floor(e / cell_) + 1; };
   while (cells_along(extent.x()) * cells_along(extent.y()) > 4194304.0) cell_ *= 2;
   w_ = static_cast<std::int32_t>(cells_along(extent.x()));
   h_ = static_cast<std::int32_t>(cells_along(extent.y()));
-  cx_.resize(n), cy_.resize(n);
-  const double inv = 1 / cell_;
+  cell_of_.resize(n);
+  const auto inv = static_cast<float>(1 / cell_);
+  const std::int32_t wl = w_ - 1, hl = h_ - 1;
   for (std::size_t s = 0; s < n; ++s) {
-    cx_[s] = std::min(w_ - 1, static_cast<std::int32_t>((u_[s] - ulo) * inv));
-    cy_[s] = std::min(h_ - 1, static_cast<std::int32_t>((v_[s] - vlo) * inv));
+    const std::int32_t cx = std::min(wl, static_cast<std::int32_t>((u_[s] - ulo) * inv));
+    const std::int32_t cy = std::min(hl, static_cast<std::int32_t>((v_[s] - vlo) * inv));
+    cell_of_[s] = cy * w_ + cx;
   }
 }
 
-PlaneGrid::Labels PlaneGrid::label_components() const {
+PlaneGrid::Labels PlaneGrid::label_components() {
   Labels out;
   if (index_.empty()) return out;
   constexpr std::int32_t empty = -1, unlabelled = -2;
@@ -131,7 +134,7 @@ PlaneGrid::Labels PlaneGrid::label_components() const {
   core::Scratch<std::int32_t> label_scratch(label_pool);
   std::vector<std::int32_t>& label = label_scratch.get();
   label.assign(w * h, empty);
-  auto cell_of = [&](std::size_t s) { return static_cast<std::size_t>(cy_[s]) * w + static_cast<std::size_t>(cx_[s]); };
+  auto cell_of = [&](std::size_t s) { return static_cast<std::size_t>(cell_of_[s]); };
   for (std::size_t s = 0; s < size(); ++s) label[cell_of(s)] = unlabelled;
   std::int32_t count = 0;
   std::vector<std::size_t> stack;
@@ -152,25 +155,17 @@ PlaneGrid::Labels PlaneGrid::label_components() const {
     }
     ++count;
   }
-  out.of_slot.resize(size());
+  label_of_.resize(size());
   out.size.assign(static_cast<std::size_t>(count), 0);
   for (std::size_t s = 0; s < size(); ++s) {
-    out.of_slot[s] = label[cell_of(s)];
-    ++out.size[static_cast<std::size_t>(out.of_slot[s])];
+    label_of_[s] = label[cell_of(s)];
+    ++out.size[static_cast<std::size_t>(label_of_[s])];
   }
+  out.of_slot = label_of_;
   return out;
 }
 
-std::vector<std::uint32_t> PlaneGrid::slots_with(const Labels& labels, std::int32_t l) const {
-  std::vector<std::uint32_t> slots;
-  slots.reserve(labels.size[static_cast<std::size_t>(l)]);
-  for (std::uint32_t s = 0; s < size(); ++s) {
-    if (labels.of_slot[s] == l) slots.push_back(s);
-  }
-  return slots;
-}
-
-std::vector<std::vector<std::uint32_t>> PlaneGrid::components() const {
+std::vector<std::vector<std::uint32_t>> PlaneGrid::components() {
   const Labels labels = label_components();
   std::vector<std::vector<std::uint32_t>> groups(labels.size.size());
   for (std::size_t l = 0; l < groups.size(); ++l) groups[l].reserve(labels.size[l]);
@@ -179,18 +174,21 @@ std::vector<std::vector<std::uint32_t>> PlaneGrid::components() const {
   return groups;
 }
 
-core::PlaneBounds PlaneGrid::bounds(const std::vector<std::uint32_t>* subset, const Eigen::Vector2d& axis) const {
+core::PlaneBounds PlaneGrid::bounds(const Labels* labels, std::int32_t label, const Eigen::Vector2d& axis) const {
   core::PlaneBounds b;
-  const std::size_t count = subset ? subset->size() : size();
+  // The set: all slots, or those of one label (visited in ascending order, k counting them).
+  const std::size_t count = labels ? labels->size[static_cast<std::size_t>(label)] : size();
   if (count == 0) return b;
-  auto slot = [&](std::size_t k) { return subset ? (*subset)[k] : static_cast<std::uint32_t>(k); };
+  auto in_set = [&](std::size_t s) { return !labels || labels->of_slot[s] == label; };
   // Hull candidates on a fine grid of its own (256 columns across the set's cells, square
   // cells): the fewer points per cell, the fewer candidates near the border.
   std::int32_t cx0 = 0, cx1 = w_ - 1, cy0 = 0, cy1 = h_ - 1;
-  if (subset) {
+  if (labels) {
     cx0 = w_, cx1 = -1, cy0 = h_, cy1 = -1;
-    for (std::uint32_t s : *subset) {
-      cx0 = std::min(cx0, cx_[s]), cx1 = std::max(cx1, cx_[s]), cy0 = std::min(cy0, cy_[s]), cy1 = std::max(cy1, cy_[s]);
+    for (std::size_t s = 0; s < size(); ++s) {
+      if (!in_set(s)) continue;
+      const std::int32_t cx = cell_of_[s] % w_, cy = cell_of_[s] / w_;
+      cx0 = std::min(cx0, cx), cx1 = std::max(cx1, cx), cy0 = std::min(cy0, cy), cy1 = std::max(cy1, cy);
     }
   }
   const double u0 = lo_.x() + cx0 * cell_, v0 = lo_.y() + cy0 * cell_;
@@ -203,11 +201,12 @@ core::PlaneBounds PlaneGrid::bounds(const std::vector<std::uint32_t>* subset, co
   fine_cell.resize(2 * count);
   std::vector<std::int32_t> col_min(cols, std::numeric_limits<std::int32_t>::max()), col_max(cols, -1);
   const auto last_col = static_cast<std::int32_t>(cols - 1);
-  for (std::size_t k = 0; k < count; ++k) {
-    const std::uint32_t s = slot(k);
+  for (std::size_t s = 0, k = 0; s < size(); ++s) {
+    if (!in_set(s)) continue;
     const std::int32_t c = std::clamp(static_cast<std::int32_t>((u_[s] - u0) * inv_fine), 0, last_col);
     const auto y = static_cast<std::int32_t>((v_[s] - v0) * inv_fine);
     fine_cell[2 * k] = c, fine_cell[2 * k + 1] = y;
+    ++k;
     col_min[c] = std::min(col_min[c], y), col_max[c] = std::max(col_max[c], y);
   }
   // Highest / lowest occupied row strictly left and strictly right of each column.
@@ -223,11 +222,12 @@ core::PlaneBounds PlaneGrid::bounds(const std::vector<std::uint32_t>* subset, co
   // strict hull vertex: for any direction, the quadrant it points into holds a point at least
   // as far along it. The rest are bucketed by column (columns are x-ordered) and sorted within.
   std::vector<std::pair<std::uint32_t, Eigen::Vector2d>> candidates;
-  for (std::size_t k = 0; k < count; ++k) {
+  for (std::size_t s = 0, k = 0; s < size(); ++s) {
+    if (!in_set(s)) continue;
     const auto c = static_cast<std::size_t>(fine_cell[2 * k]);
     const std::int32_t y = fine_cell[2 * k + 1];
+    ++k;
     if (left_max[c] > y && right_max[c] > y && left_min[c] < y && right_min[c] < y) continue;
-    const std::uint32_t s = slot(k);
     candidates.emplace_back(static_cast<std::uint32_t>(c), Eigen::Vector2d(u_[s], v_[s]));
   }
   std::sort(candidates.begin(), candidates.end(), [](const auto& p, const auto& q) {
@@ -241,16 +241,25 @@ core::PlaneBounds PlaneGrid::bounds(const std::vector<std::uint32_t>* subset, co
   // Box axes from the covariance of a stride sample of at most ~16k points (seed 001 §III).
   Eigen::Vector2d major = axis;
   if (major.squaredNorm() == 0) {
-    const std::size_t stride = std::max<std::size_t>(1, count / 16384);
-    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    // Every stride-th point of the set (slots of other labels skipped: a stride over slots).
+    const std::size_t stride = std::max<std::size_t>(1, size() / 16384);
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d outer = Eigen::Matrix2d::Zero();
     std::size_t used = 0;
-    for (std::size_t i = 0; i < count; i += stride) mean += Eigen::Vector2d(u_[slot(i)], v_[slot(i)]), ++used;
-    mean /= static_cast<double>(used);
-    Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
-    for (std::size_t i = 0; i < count; i += stride) {
-      const Eigen::Vector2d d = Eigen::Vector2d(u_[slot(i)], v_[slot(i)]) - mean;
-      cov += d * d.transpose();
+    for (std::size_t s = 0; s < size(); s += stride) {
+      if (!in_set(s)) continue;
+      const Eigen::Vector2d q(u_[s], v_[s]);
+      sum += q, outer += q * q.transpose(), ++used;
     }
+    if (used == 0) {  // a small set between the strides: all of it
+      for (std::size_t s = 0; s < size(); ++s) {
+        if (!in_set(s)) continue;
+        const Eigen::Vector2d q(u_[s], v_[s]);
+        sum += q, outer += q * q.transpose(), ++used;
+      }
+    }
+    const Eigen::Vector2d mean = sum / static_cast<double>(used);
+    const Eigen::Matrix2d cov = outer / static_cast<double>(used) - mean * mean.transpose();
     major = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(cov).eigenvectors().col(1);
   }
   if (!major.allFinite() || major.squaredNorm() == 0) major = Eigen::Vector2d::UnitX();

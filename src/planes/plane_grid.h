@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Points of a plane binned in a 2D grid on it: the one structure behind connected components
-// and bounds (OBB, hull), so a plane's inliers are projected once.
+// and bounds (OBB, hull), so a plane's inliers are projected once. This runs over every inlier
+// of every plane, so it keeps few passes and little memory per point: float offsets from an
+// origin near the data (micrometres over tens of metres) and one cell index.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -19,9 +21,10 @@ namespace wsm::planes::detail {
 /// cost more in page faults than the work: wsm/core/scratch.h); a second grid alive at the same
 /// time on the same thread gets its own.
 struct PlaneGridStorage {
-  std::vector<std::uint32_t> index;   ///< slot → index into the input
-  std::vector<double> u, v;           ///< slot → 2D coordinates
-  std::vector<std::int32_t> cx, cy;   ///< slot → cell
+  std::vector<std::uint32_t> index;  ///< slot → index into the input
+  std::vector<float> u, v;           ///< slot → 2D coordinates
+  std::vector<std::int32_t> cell;    ///< slot → cell, row-major
+  std::vector<std::int32_t> label;   ///< slot → component (label_components)
   bool busy = false;
 };
 
@@ -33,7 +36,6 @@ class PlaneGrid {
   PlaneGrid(const PlaneFrame& frame, const core::Cloud& cloud, std::span<const std::uint32_t> indices, double cell_m);
   /// The same for 3D points (non-finite ones skipped); index(slot) is the position in `points`.
   PlaneGrid(const PlaneFrame& frame, std::span<const Eigen::Vector3d> points, double cell_m);
-
   ~PlaneGrid();
   PlaneGrid(const PlaneGrid&) = delete;
   PlaneGrid& operator=(const PlaneGrid&) = delete;
@@ -45,33 +47,31 @@ class PlaneGrid {
   /// The 8-connected components of occupied cells: a label per slot, labels numbered in raster
   /// order of the cells (deterministic), and each label's size.
   struct Labels {
-    std::vector<std::int32_t> of_slot;
+    std::span<const std::int32_t> of_slot;  ///< valid while the grid lives (its storage)
     std::vector<std::size_t> size;
   };
-  [[nodiscard]] Labels label_components() const;
-  /// The slots of one label, ascending input index when the input was ascending.
-  [[nodiscard]] std::vector<std::uint32_t> slots_with(const Labels& labels, std::int32_t label) const;
+  [[nodiscard]] Labels label_components();
   /// Slots of every component, largest first.
-  [[nodiscard]] std::vector<std::vector<std::uint32_t>> components() const;
+  [[nodiscard]] std::vector<std::vector<std::uint32_t>> components();
 
-  /// Bounds of the points in `slots` (all of one component): hull (exact; only points in cells
-  /// without occupied cells in all four diagonal quadrants are candidates, sorted column by
-  /// column), box axes from the covariance of a stride sample (or `axis`, 2D, when non-zero),
-  /// box extents from the hull.
-  /// `slots` null: all points.
-  [[nodiscard]] core::PlaneBounds bounds(const std::vector<std::uint32_t>* slots,
+  /// Bounds of the points of one component (`labels` and `label`), or of all points when
+  /// `labels` is null: hull (exact; only points in cells without occupied cells in all four
+  /// diagonal quadrants are candidates, sorted column by column), box axes from the covariance
+  /// of a stride sample (or `axis`, 2D, when non-zero), box extents from the hull.
+  [[nodiscard]] core::PlaneBounds bounds(const Labels* labels = nullptr, std::int32_t label = 0,
                                          const Eigen::Vector2d& axis = Eigen::Vector2d::Zero()) const;
 
  private:
   explicit PlaneGrid(const PlaneFrame& frame);  ///< claims the storage, empty
-  void bin(double cell_m);
+  void bin(double cell_m, float ulo, float uhi, float vlo, float vhi);
 
   std::unique_ptr<PlaneGridStorage> own_;  ///< when this thread's shared storage is busy
   PlaneGridStorage& store_;
   PlaneFrame frame_;
   std::vector<std::uint32_t>& index_;
-  std::vector<double>&u_, &v_;
-  std::vector<std::int32_t>&cx_, &cy_;
+  std::vector<float>&u_, &v_;
+  std::vector<std::int32_t>& cell_of_;
+  std::vector<std::int32_t>& label_of_;
   Eigen::Vector2d lo_ = Eigen::Vector2d::Zero();
   double cell_ = 0;
   std::int32_t w_ = 0, h_ = 0;
