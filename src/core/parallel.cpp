@@ -14,6 +14,16 @@ namespace wsm::core {
 
 namespace {
 
+// True on a thread while it runs chunks of a parallel job (callers and workers alike): a nested
+// call then runs inline instead of locking the pool's mutex again from the thread that holds it.
+thread_local bool in_job = false;
+
+struct InJob {
+  bool previous = in_job;
+  InJob() { in_job = true; }
+  ~InJob() { in_job = previous; }
+};
+
 // Worker threads kept for the life of the process: starting threads per call cost more than
 // the per-frame loops they run (tens of microseconds each, many calls per frame). One job at a
 // time; a call while a job runs (from a worker, or another thread) runs its chunks inline.
@@ -75,7 +85,10 @@ class Pool {
       seen = generation_;
       ++joined_, ++running_;
       lock.unlock();
-      run_chunks();
+      {
+        const InJob mark;
+        run_chunks();
+      }
       lock.lock();
       if (--running_ == 0 && joined_ == wanted_) finished_.notify_all();
     }
@@ -110,6 +123,7 @@ Pool& pool() {
   return p;
 }
 
+
 }  // namespace
 
 int resolve_threads(int threads) {
@@ -119,7 +133,9 @@ int resolve_threads(int threads) {
 
 void parallel_chunks(std::size_t chunks, int threads, const std::function<void(std::size_t)>& fn) {
   const std::size_t workers = std::min<std::size_t>(chunks, static_cast<std::size_t>(resolve_threads(threads)));
-  if (workers > 1 && pool().run(chunks, workers - 1, fn)) return;
+  const bool nested = in_job;
+  const InJob mark;
+  if (workers > 1 && !nested && pool().run(chunks, workers - 1, fn)) return;
   for (std::size_t c = 0; c < chunks; ++c) fn(c);
 }
 

@@ -4,6 +4,8 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <stdexcept>
@@ -65,10 +67,41 @@ double sample_support_area(const std::vector<float>& sx, const std::vector<float
   return 12 * std::sqrt(std::max(0.0, cov.determinant()));
 }
 
+// True (after merging) when `part` is the twin of a plane found before: the points of a noisy
+// surface just beyond τ of its plane form a second, parallel plane a few millimetres away over
+// the same area. Such a part (within 3° and 2τ of an earlier plane, its box centre inside that
+// plane's hull) joins it: inliers added, hull and box extended; the earlier fit is kept.
+bool merge_into_twin(std::vector<ExtractedPlane>& found, ExtractedPlane& part, double tau) {
+  const Eigen::Vector3d centre = part.plane.bounds.T_frame_box.translation();
+  for (ExtractedPlane& q : found) {
+    if (!q.plane.has_bounds || q.plane.bounds.hull.size() < 3) continue;
+    if (std::abs(q.plane.normal.dot(part.plane.normal)) < std::cos(3.0 * std::numbers::pi / 180)) continue;
+    if (std::abs(q.plane.signed_distance(centre)) > 2 * tau) continue;
+    // Inside q's counter-clockwise hull (seen from its normal).
+    const auto& hull = q.plane.bounds.hull;
+    bool inside = true;
+    for (std::size_t k = 0; k < hull.size() && inside; ++k) {
+      const Eigen::Vector3d e = hull[(k + 1) % hull.size()] - hull[k];
+      inside = e.cross(centre - hull[k]).dot(q.plane.normal) >= 0;
+    }
+    if (!inside) continue;
+    std::vector<std::uint32_t> merged;
+    merged.reserve(q.inliers.size() + part.inliers.size());
+    std::merge(q.inliers.begin(), q.inliers.end(), part.inliers.begin(), part.inliers.end(), std::back_inserter(merged));
+    q.inliers = std::move(merged);
+    std::vector<Eigen::Vector3d> outline = hull;
+    outline.insert(outline.end(), part.plane.bounds.hull.begin(), part.plane.bounds.hull.end());
+    q.plane.bounds = plane_bounds(q.plane, outline, q.plane.bounds.T_frame_box.linear().col(0));
+    return true;
+  }
+  return false;
+}
+
 // Work split for the parallel parts, fixed so results do not depend on the thread count.
 constexpr std::size_t kVerifyChunk = 32768;
 constexpr std::size_t kSampleChunk = 512;
 constexpr std::size_t kRefitStride = 4;
+constexpr std::size_t kRefitRun = 256;
 
 }  // namespace
 
@@ -188,7 +221,8 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
   std::vector<std::uint8_t>& mask = mask_scratch.get();
   // Candidates that turn out smaller than a global plane are dropped, and their points with
   // them; so that a scene of many small faces ends, attempts are bounded too.
-  for (int attempt = 0; attempt < 2 * p.max_planes && static_cast<int>(out.planes.size()) < p.max_planes &&
+  const long long max_attempts = 2LL * p.max_planes;
+  for (long long attempt = 0; attempt < max_attempts && static_cast<int>(out.planes.size()) < p.max_planes &&
                         idx.size() >= p.min_inliers;
        ++attempt) {
     const std::size_t n = idx.size();
@@ -276,8 +310,11 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
         // Adaptive bound: draws needed to see one all-inlier triple with `confidence`.
         const double w = static_cast<double>(support) / static_cast<double>(m);
         const double miss = 1.0 - w * w * w;
+        // In double and clamped before the cast: a tiny support ratio gives estimates beyond
+        // the range of int.
+        const double estimate = miss <= 0 ? 0.0 : std::ceil(std::log(1.0 - p.confidence) / std::log(miss));
         bound = miss <= 0 ? iterations + 1
-                          : std::min(p.max_iterations, static_cast<int>(std::ceil(std::log(1.0 - p.confidence) / std::log(miss))));
+                          : static_cast<int>(std::min(static_cast<double>(p.max_iterations), estimate));
       }
     }
     if (best_support < need) break;
@@ -292,23 +329,28 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     mask.resize(n);
     const std::size_t chunks = (n + kVerifyChunk - 1) / kVerifyChunk;
     std::vector<Moments> chunk_moments(chunks);
-    // Marks the points within τ of (nrm, d) in `mask`. With `refit`, only the first
-    // 1/kRefitStride of every chunk (a stratified sample across the image) is marked and its
-    // inliers summed for the least-squares refit: tens of thousands of points fit a plane as
-    // well as all of them, at a quarter of the cost; the final marking covers every point.
-    auto verify = [&](bool refit) {
+    // Marks the points within τ of (nrm, d) in `mask`. With `sampled`, only one run of
+    // kRefitRun points in every kRefitStride runs is marked (runs of 256 points are a fraction
+    // of an image row: a sample interleaved across the whole image) and its inliers summed for
+    // the least-squares refit: tens of thousands of points fit a plane as well as all of them,
+    // at a quarter of the cost. Without it every point is marked (and summed when `sum`).
+    auto verify = [&](bool sampled, bool sum) {
       core::parallel_chunks(chunks, p.threads, [&](std::size_t c) {
         const std::size_t lo = c * kVerifyChunk, hi = std::min(n, lo + kVerifyChunk);
-        const std::size_t end = refit ? lo + (hi - lo + kRefitStride - 1) / kRefitStride : hi;
+        const std::size_t step = sampled ? kRefitRun * kRefitStride : hi - lo;
+        const std::size_t run = sampled ? kRefitRun : hi - lo;
         const kernels::PlaneF plane{nrm.x(), nrm.y(), nrm.z(), d};
-        const std::size_t marked = kernels::mark_inliers(X.data(), Y.data(), Z.data(), lo, end, plane, tau, mask.data());
         Moments part;
-        if (refit) {
-          double sums[10];
-          kernels::sum_moments(X.data(), Y.data(), Z.data(), mask.data(), lo, end, sums);
-          part = Moments::from_sums(sums);
-        } else {
-          part.n = static_cast<double>(marked);
+        for (std::size_t b = lo; b < hi; b += step) {
+          const std::size_t e = std::min(hi, b + run);
+          const std::size_t marked = kernels::mark_inliers(X.data(), Y.data(), Z.data(), b, e, plane, tau, mask.data());
+          if (sum) {
+            double sums[10];
+            kernels::sum_moments(X.data(), Y.data(), Z.data(), mask.data(), b, e, sums);
+            part.merge(Moments::from_sums(sums));
+          } else {
+            part.n += static_cast<double>(marked);
+          }
         }
         chunk_moments[c] = part;
       });
@@ -324,19 +366,24 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     const bool small_face = p.compute_bounds && p.min_plane_area_m2 > 0 &&
                             sample_support_area(sx, sy, sz, snx, sny, snz, use_normals, best_n, best_d, tau, sigma) <
                                 0.5 * p.min_plane_area_m2;
+    bool sampled = true;
     for (int pass = 0; pass < 2 && !small_face; ++pass) {
-      const Moments mom = verify(true);
-      if (count * kRefitStride < p.min_inliers) break;
+      Moments mom = verify(sampled, true);
+      if (sampled && count * kRefitStride < p.min_inliers) {  // a plane in few rows: refit on all points
+        sampled = false;
+        mom = verify(false, true);
+      }
+      if (count < (sampled ? p.min_inliers / kRefitStride : p.min_inliers)) break;
       fitted = mom.fit(fit_n, fit_d, rmse);
       if (!fitted) break;
       nrm = fit_n.cast<float>();
       d = static_cast<float>(fit_d);
     }
-    if (!fitted && !small_face) break;
     // Mark every point against the refitted plane: the inliers are exactly those of the
-    // reported plane. Then split them off.
-    static_cast<void>(verify(false));
-    if (count < p.min_inliers && !small_face) break;
+    // reported plane. A candidate that could not be fitted, or has too few inliers, is not a
+    // plane: its marked points are removed like an object face's, and the next candidate tried.
+    static_cast<void>(verify(false, false));
+    const bool reject = small_face || !fitted || count < p.min_inliers;
     // Split off the marked points, branch-free (the mask is too irregular to predict): every
     // point is written to both sides and only the side it belongs to advances.
     std::vector<std::uint32_t> inliers(count + 1);
@@ -359,7 +406,7 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     if (!keypoints.empty()) {
       for (std::size_t t = 0; t < taken; ++t) in_plane[inliers[t]] = 1;
     }
-    inliers.resize(small_face ? 0 : taken);
+    inliers.resize(reject ? 0 : taken);
     idx.resize(keep), X.resize(keep), Y.resize(keep), Z.resize(keep);
     // Drop the removed points from the sample, by the same test that removed them.
     {
@@ -376,7 +423,7 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       }
       sx.resize(kept), sy.resize(kept), sz.resize(kept), snx.resize(kept), sny.resize(kept), snz.resize(kept);
     }
-    if (small_face) continue;
+    if (reject) continue;
     // Back to the cloud's frame: n·(x − origin) + d = 0  ⇔  n·x + (d − n·origin) = 0.
     ExtractedPlane whole;
     whole.plane.normal = fit_n;
@@ -431,6 +478,7 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       if (p.compute_bounds) {
         part.plane.bounds = on_plane(single ? grid.bounds() : grid.bounds(&labels, label), part.plane);
         part.plane.has_bounds = true;
+        if (merge_into_twin(out.planes, part, tau)) continue;
         if (part.plane.bounds.area_m2 < p.min_plane_area_m2) continue;  // an object's face, not a global plane
       }
       out.planes.push_back(std::move(part));

@@ -110,7 +110,7 @@ void PlaneGrid::bin(double cell_m, float ulo, float uhi, float vlo, float vhi) {
   const std::size_t n = index_.size();
   lo_ = Eigen::Vector2d(ulo, vlo);
   const Eigen::Vector2d extent(static_cast<double>(uhi) - ulo, static_cast<double>(vhi) - vlo);
-  cell_ = cell_m > 0 ? cell_m : std::max(extent.maxCoeff() / 64, 1e-9);
+  cell_ = std::max(cell_m > 0 ? cell_m : extent.maxCoeff() / 64, 1e-9);  // ≥ 1 nm: finite 1/cell
   auto cells_along = [&](double e) { return std::floor(e / cell_) + 1; };
   while (cells_along(extent.x()) * cells_along(extent.y()) > 4194304.0) cell_ *= 2;
   w_ = static_cast<std::int32_t>(cells_along(extent.x()));

@@ -241,6 +241,48 @@ TEST(ExtractPlanes, TwoEquallyGoodPlanesAreBothFoundTheSameWayEveryTime) {
   EXPECT_NEAR(std::abs(a.planes[0].plane.offset - a.planes[1].plane.offset), 0.3, 1e-5);
 }
 
+TEST(ExtractPlanes, AFloorAmongManyFarOutliersIsFoundForEverySeed) {
+  // 40 000 points of a 4 x 4 m floor among 60 000 outliers spread over a 200 m cube: early
+  // candidates have a support ratio so small that the adaptive bound's estimate exceeds the
+  // range of int (it once wrapped and ended stage 1 at once).
+  sim::Random rng(11);
+  core::Cloud c = core::Cloud::unorganized(0);
+  for (int i = 0; i < 40000; ++i) {
+    c.positions.emplace_back(static_cast<float>(rng.uniform(-2, 2)), static_cast<float>(rng.uniform(-2, 2)), 0.f);
+  }
+  for (int i = 0; i < 60000; ++i) {
+    c.positions.emplace_back(static_cast<float>(rng.uniform(-100, 100)), static_cast<float>(rng.uniform(-100, 100)),
+                             static_cast<float>(rng.uniform(-100, 100)));
+  }
+  c.width = c.size();
+  c.T_cloud_sensor.translation() = Eigen::Vector3d(0, 0, 3);
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const PlaneExtraction r = extract_planes(c, {}, {.max_planes = 1, .seed = seed});
+    ASSERT_EQ(r.planes.size(), 1u) << "seed " << seed;
+    EXPECT_NEAR(std::abs(r.planes[0].plane.normal.z()), 1.0, 1e-3) << "seed " << seed;
+  }
+  // "Unlimited" plane counts are accepted.
+  EXPECT_EQ(extract_planes(c, {}, {.max_planes = std::numeric_limits<int>::max()}).status, core::StatusCode::ok);
+}
+
+TEST(ExtractPlanes, APlaneInAFewImageRowsIsFound) {
+  // Clutter everywhere but rows 64-100, which see a wall 2 m away: the refit's interleaved
+  // sample must still reach it (a sample of whole row bands once missed it).
+  sim::Random rng(12);
+  core::ImageF32 depth(640, 480, 1);
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) depth.at(u, v) = v >= 64 && v <= 100 ? 2.0f : static_cast<float>(rng.uniform(0.5, 6.0));
+  }
+  const core::Cloud cloud = core::cloud_from_depth(depth, kCam);
+  const PlaneExtraction r = extract_planes(cloud, {});
+  ASSERT_EQ(r.status, core::StatusCode::ok);
+  const ExtractedPlane* wall = closest(r, {0, 0, -1});
+  ASSERT_TRUE(wall);
+  EXPECT_LT(angle_deg(wall->plane.normal, {0, 0, -1}), 0.5);
+  EXPECT_NEAR(wall->plane.offset, 2.0, 0.003);
+  EXPECT_GT(wall->inliers.size(), 0.95 * 37 * 640);
+}
+
 TEST(KnnNormals, MatchTheAnalyticPlanesOfAnUnorganizedCloud) {
   core::Cloud organized = floor_and_wall(0.0, 1);
   core::Cloud cloud = core::Cloud::unorganized(0);

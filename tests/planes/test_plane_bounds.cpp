@@ -111,6 +111,15 @@ TEST(PlaneComponents, TwoTablesAtTheSameHeightAreTwoComponents) {
   EXPECT_TRUE(split_plane_components(kTable, c, {}, 0.03).components.empty());
 }
 
+TEST(PlaneComponents, ATinyCellIsHeldAtOneNanometre) {
+  const core::Cloud c = rectangles({{{0, 0, 0.7}, 0.0, 0.0, 0.0}, {{0, 0, 0.7}, 0.0, 0.0, 0.0}});  // coincident
+  const PlaneComponents split = split_plane_components(kTable, c, all_indices(c), 1e-40);
+  EXPECT_GE(split.cell_used_m, 1e-9);
+  EXPECT_EQ(split.components.size(), 1u);
+  EXPECT_THROW(static_cast<void>(split_plane_components(kTable, c, std::vector<std::uint32_t>{99}, 0.03)),
+               std::out_of_range);
+}
+
 TEST(PlaneComponents, HugePlanesUseCoarserCells) {
   const core::Cloud c = rectangles({{{0, 0, 0.7}, 0.1, 0.1, 0.0}, {{5000, 5000, 0.7}, 0.1, 0.1, 0.0}});
   const PlaneComponents split = split_plane_components(kTable, c, all_indices(c), 0.01);

@@ -44,8 +44,9 @@ struct PlaneExtractionParams {
   bool use_normals = true;
   OrganizedNormalParams normal_params{};
   /// Split each plane's inliers into connected components on the plane (split_plane_components
-  /// with this cell), each its own bounded plane, refitted to its own points; components with
-  /// fewer than `min_component_inliers` points are dropped (their points are still removed).
+  /// with this cell), each its own bounded plane, refitted to its own points unless it holds
+  /// nine tenths of them; when there are several, components with fewer than
+  /// `min_component_inliers` points are dropped (their points are still removed).
   bool split_components = true;
   double component_cell_m = 0.03;
   std::size_t min_component_inliers = 1000;

@@ -13,9 +13,9 @@
 namespace wsm::planes {
 
 /// The bounds of a plane's points (seed 001 §III): the points projected on `plane`, their 2D
-/// oriented bounding box with axes from their covariance, and their convex hull (Andrew's
-/// monotone chain, after discarding the points inside the octagon of their extreme points, so
-/// only the few near the border are sorted). Non-finite points are skipped. Fewer than three
+/// oriented bounding box with axes from their covariance, and their exact convex hull (Andrew's
+/// monotone chain over the few points near the border: a point with points strictly on all four
+/// diagonal sides of it, found on a grid, cannot be a hull vertex and is not sorted). Non-finite points are skipped. Fewer than three
 /// distinct points give a degenerate box and a hull of those points with zero area.
 [[nodiscard]] WSM_PLANES_EXPORT core::PlaneBounds plane_bounds(const core::Plane& plane,
                                                                std::span<const Eigen::Vector3d> points);
@@ -35,8 +35,9 @@ namespace wsm::planes {
 /// cells of `cell_m` on the plane and 8-connected occupied cells form a component, so gaps
 /// wider than 2·√2·cell_m always separate and gaps narrower than cell_m never do. When the
 /// inliers span more than 2^22 cells the cells grow until they do not (reported in
-/// `cell_used_m`). Components are ordered by size, largest first, indices ascending within.
-/// Throws std::invalid_argument for cell_m ≤ 0 or an index out of range.
+/// `cell_used_m`; cells below 1 nm are taken as 1 nm). Components are ordered by size, largest
+/// first, indices ascending within. Throws std::invalid_argument for cell_m ≤ 0, and
+/// std::out_of_range for an index out of range.
 struct PlaneComponents {
   std::vector<std::vector<std::uint32_t>> components;
   double cell_used_m = 0;
