@@ -283,6 +283,24 @@ TEST(ExtractPlanes, APlaneInAFewImageRowsIsFound) {
   EXPECT_GT(wall->inliers.size(), 0.95 * 37 * 640);
 }
 
+TEST(ExtractPlanes, AParallelTwinOfANoisyPlaneJoinsIt) {
+  // A 2 x 2 m floor, and 5000 of its points measured 1.3 cm high (beyond τ = 1 cm) over the
+  // middle of it, as a noisy carpet gives: one plane with all the points, not two.
+  core::Cloud c = core::Cloud::unorganized(0);
+  for (int i = 0; i < 200; ++i) {
+    for (int j = 0; j < 200; ++j) c.positions.emplace_back(0.01f * static_cast<float>(i) - 1, 0.01f * static_cast<float>(j) - 1, 0.f);
+  }
+  for (int i = 0; i < 100; ++i) {
+    for (int j = 0; j < 50; ++j) c.positions.emplace_back(0.01f * static_cast<float>(i) - 0.5f, 0.02f * static_cast<float>(j) - 0.5f, 0.013f);
+  }
+  c.width = c.size();
+  c.T_cloud_sensor.translation() = Eigen::Vector3d(0, 0, 2);
+  const PlaneExtraction r = extract_planes(c, {});
+  ASSERT_EQ(r.planes.size(), 1u);
+  EXPECT_EQ(r.planes[0].inliers.size(), c.size());
+  EXPECT_NEAR(r.planes[0].plane.offset, 0.0, 1e-3);
+}
+
 TEST(KnnNormals, MatchTheAnalyticPlanesOfAnUnorganizedCloud) {
   core::Cloud organized = floor_and_wall(0.0, 1);
   core::Cloud cloud = core::Cloud::unorganized(0);
