@@ -69,6 +69,14 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm> ${milk})
   set_tests_properties(cli_segment_milk_scene PROPERTIES SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "table: +plane 0.*clusters: [0-9]+.*0: 1[0-9][0-9][0-9][0-9] points")
+  # Search-space reduction: every point of the milk carton (25 cm tall, on the floor) is within
+  # 30 cm above the support plane.
+  set(milk_model "${WSM_TEST_DATA_DIR}/pcl_table_scenes/milk.pcd")
+  add_test(NAME cli_segment_search_space
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" segment \"$1\" --keypoints \"$2\" --object-height 0.3"
+            $<TARGET_FILE:wsm> ${milk} ${milk_model})
+  set_tests_properties(cli_segment_search_space PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "search: +13704 of 13704 keypoints within 0.30 m above the table")
   # A simulated view in the world frame: the table is found with up = +z and objects stand on it.
   add_test(NAME cli_segment_sim_world
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 -q && \"$0\" segment \"$d\" --world --json; rc=$?; rm -rf \"$d\"; exit $rc"

@@ -10,6 +10,7 @@
 #include "json_out.h"
 #include "plane_options.h"
 #include "wsm/core/status.h"
+#include "wsm/segment/search_space.h"
 #include "wsm/segment/table_scene.h"
 
 namespace wsm::cli {
@@ -20,6 +21,8 @@ struct SegmentOptions {
   PlaneOptions planes;
   std::vector<double> up;
   segment::TableSceneParams params{};
+  std::string keypoints;  ///< a cloud file of 3D keypoints, for the search-space reduction
+  segment::SearchSpaceParams search{};
 };
 
 nlohmann::json segment_json(const PlaneRun& run, const segment::TableScene& scene, const std::string& input) {
@@ -67,6 +70,11 @@ void print_text(const nlohmann::json& j) {
                 t["plane_index"].get<int>(), n[0].get<double>(), n[1].get<double>(), n[2].get<double>(),
                 t["d"].get<double>(), t.value("area_m2", 0.0), t["inliers"].get<int>());
   }
+  if (j.contains("search_space")) {
+    const auto& k = j["search_space"];
+    std::printf("search:   %d of %d keypoints within %.2f m above the table\n", k["kept"].get<int>(),
+                k["keypoints"].get<int>(), k["object_height_m"].get<double>());
+  }
   std::printf("clusters: %zu (from %d points above the table)\n", j["clusters"].size(), j["candidate_points"].get<int>());
   int k = 0;
   for (const auto& c : j["clusters"]) {
@@ -100,6 +108,12 @@ void add_segment_command(CLI::App& app, const GlobalOptions& global) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--min-cluster-points", objects.clustering.min_points, "Smaller clusters are dropped")
       ->capture_default_str();
+  cmd->add_option("--keypoints", opt->keypoints,
+                  "A .pcd/.ply of 3D keypoints in the input's sensor frame: report how many lie within "
+                  "--object-height above the table (the recognition search space, seed 000 3.2)");
+  cmd->add_option("--object-height", opt->search.max_height_m, "Height of the target object, metres")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->footer(
       "Clusters: points above the table (by 1 cm to --max-height), inside its hull, grouped\n"
       "by Euclidean distance; each with centroid, boxes and image region (roi: x y w h).\n"
@@ -121,6 +135,19 @@ void add_segment_command(CLI::App& app, const GlobalOptions& global) {
       scene = segment::segment_table_scene(run.cloud, run.extraction.planes, params, camera);
     }
     nlohmann::json j = segment_json(run, scene, opt->planes.rgbd.given() ? opt->planes.rgbd.depth : opt->planes.input);
+    if (!opt->keypoints.empty()) {
+      core::Cloud keys = load_input(opt->keypoints, {}).cloud;
+      if (run.in_world) keys = core::transformed(keys, *run.input.first_frame.T_world_camera);
+      std::vector<core::Plane> tables;
+      if (scene.table.index >= 0) tables.push_back(run.extraction.planes[static_cast<std::size_t>(scene.table.index)].plane);
+      segment::SearchSpace space;
+      {
+        auto stage = timer.scope("search_space");
+        space = segment::reduce_search_space(keys.positions, tables, opt->search);
+      }
+      j["search_space"] = {{"keypoints", space.total}, {"kept", space.kept.size()},
+                           {"object_height_m", opt->search.max_height_m}};
+    }
     j["timing_ms"] = timings_json(timer);
     if (global.json) std::cout << j.dump(2) << '\n';
     else if (!global.quiet) print_text(j);
