@@ -44,14 +44,20 @@ core::PlaneBounds on_plane(core::PlaneBounds b, const core::Plane& plane) {
 // The area over which a candidate's support in the stage-1 sample is spread: 12·sqrt(det Σ)
 // of the support's 2D covariance on the plane (exact for a uniform rectangle, 4/π·... ≈ 1.05×
 // for a disc).
-double sample_support_area(const std::vector<float>& sx, const std::vector<float>& sy, const std::vector<float>& sz,
-                           const std::vector<float>& snx, const std::vector<float>& sny, const std::vector<float>& snz,
-                           bool use_normals, const Eigen::Vector3f& n, float d, float tau, float sigma) {
+struct SupportSpread {
+  double area_m2 = 0;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< local frame
+};
+SupportSpread sample_support_spread(const std::vector<float>& sx, const std::vector<float>& sy,
+                                    const std::vector<float>& sz, const std::vector<float>& snx,
+                                    const std::vector<float>& sny, const std::vector<float>& snz, bool use_normals,
+                                    const Eigen::Vector3f& n, float d, float tau, float sigma) {
   Eigen::Index axis = 0;
   n.cwiseAbs().minCoeff(&axis);
   const Eigen::Vector3d u = n.cast<double>().cross(Eigen::Vector3d::Unit(axis)).normalized();
   const Eigen::Vector3d v = n.cast<double>().cross(u);
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  Eigen::Vector3d sum3 = Eigen::Vector3d::Zero();
   Eigen::Matrix2d outer = Eigen::Matrix2d::Zero();
   double count = 0;
   for (std::size_t i = 0; i < sx.size(); ++i) {
@@ -59,42 +65,49 @@ double sample_support_area(const std::vector<float>& sx, const std::vector<float
     if (!(std::abs(n.dot(x) + d) < tau)) continue;
     if (use_normals && !(std::abs(n.dot(Eigen::Vector3f(snx[i], sny[i], snz[i]))) > sigma)) continue;
     const Eigen::Vector2d q(u.dot(x.cast<double>()), v.dot(x.cast<double>()));
-    sum += q, outer += q * q.transpose(), count += 1;
+    sum += q, outer += q * q.transpose(), sum3 += x.cast<double>(), count += 1;
   }
-  if (count < 3) return 0;
+  SupportSpread out;
+  if (count < 3) return out;
   const Eigen::Vector2d mean = sum / count;
   const Eigen::Matrix2d cov = outer / count - mean * mean.transpose();
-  return 12 * std::sqrt(std::max(0.0, cov.determinant()));
+  out.area_m2 = 12 * std::sqrt(std::max(0.0, cov.determinant()));
+  out.centre = sum3 / count;
+  return out;
 }
 
-// True (after merging) when `part` is the twin of a plane found before: the points of a noisy
-// surface just beyond τ of its plane form a second, parallel plane a few millimetres away over
-// the same area. Such a part (within 3° and 2τ of an earlier plane, its box centre inside that
-// plane's hull) joins it: inliers added, hull and box extended; the earlier fit is kept.
-bool merge_into_twin(std::vector<ExtractedPlane>& found, ExtractedPlane& part, double tau) {
-  const Eigen::Vector3d centre = part.plane.bounds.T_frame_box.translation();
+// The earlier plane that a plane (normal n, through `centre`) is a twin of, or null: the points
+// of a noisy surface just beyond τ of its plane form a second, parallel plane a few millimetres
+// away over the same area. A twin is within 3° and 2τ of an earlier plane, its centre inside
+// that plane's hull.
+ExtractedPlane* twin_of(std::vector<ExtractedPlane>& found, const Eigen::Vector3d& n, const Eigen::Vector3d& centre,
+                        double tau) {
   for (ExtractedPlane& q : found) {
     if (!q.plane.has_bounds || q.plane.bounds.hull.size() < 3) continue;
-    if (std::abs(q.plane.normal.dot(part.plane.normal)) < std::cos(3.0 * std::numbers::pi / 180)) continue;
+    if (std::abs(q.plane.normal.dot(n.normalized())) < std::cos(3.0 * std::numbers::pi / 180)) continue;
     if (std::abs(q.plane.signed_distance(centre)) > 2 * tau) continue;
-    // Inside q's counter-clockwise hull (seen from its normal).
-    const auto& hull = q.plane.bounds.hull;
+    const auto& hull = q.plane.bounds.hull;  // counter-clockwise seen from the normal
     bool inside = true;
     for (std::size_t k = 0; k < hull.size() && inside; ++k) {
       const Eigen::Vector3d e = hull[(k + 1) % hull.size()] - hull[k];
       inside = e.cross(centre - hull[k]).dot(q.plane.normal) >= 0;
     }
-    if (!inside) continue;
-    std::vector<std::uint32_t> merged;
-    merged.reserve(q.inliers.size() + part.inliers.size());
-    std::merge(q.inliers.begin(), q.inliers.end(), part.inliers.begin(), part.inliers.end(), std::back_inserter(merged));
-    q.inliers = std::move(merged);
-    std::vector<Eigen::Vector3d> outline = hull;
-    outline.insert(outline.end(), part.plane.bounds.hull.begin(), part.plane.bounds.hull.end());
-    q.plane.bounds = plane_bounds(q.plane, outline, q.plane.bounds.T_frame_box.linear().col(0));
-    return true;
+    if (inside) return &q;
   }
-  return false;
+  return nullptr;
+}
+
+// A twin's inliers join the earlier plane (its fit is kept); with `outline`, the hull and box are
+// extended to cover it.
+void join_twin(ExtractedPlane& q, const std::vector<std::uint32_t>& inliers, const std::vector<Eigen::Vector3d>* outline) {
+  std::vector<std::uint32_t> merged;
+  merged.reserve(q.inliers.size() + inliers.size());
+  std::merge(q.inliers.begin(), q.inliers.end(), inliers.begin(), inliers.end(), std::back_inserter(merged));
+  q.inliers = std::move(merged);
+  if (!outline) return;
+  std::vector<Eigen::Vector3d> points = q.plane.bounds.hull;
+  points.insert(points.end(), outline->begin(), outline->end());
+  q.plane.bounds = plane_bounds(q.plane, points, q.plane.bounds.T_frame_box.linear().col(0));
 }
 
 // Work split for the parallel parts, fixed so results do not depend on the thread count.
@@ -363,11 +376,15 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     // the sample (area ≈ 12·sqrt(det Σ) for a uniform rectangle or disc). A candidate spread
     // over less than half the least area of a global plane is an object's face: its points are
     // marked and removed, without refits, components or bounds.
-    const bool small_face = p.compute_bounds && p.min_plane_area_m2 > 0 &&
-                            sample_support_area(sx, sy, sz, snx, sny, snz, use_normals, best_n, best_d, tau, sigma) <
-                                0.5 * p.min_plane_area_m2;
+    const SupportSpread spread =
+        sample_support_spread(sx, sy, sz, snx, sny, snz, use_normals, best_n, best_d, tau, sigma);
+    const bool small_face = p.compute_bounds && p.min_plane_area_m2 > 0 && spread.area_m2 < 0.5 * p.min_plane_area_m2;
+    // Likewise a twin of a plane already found is seen from the sample: its points are marked
+    // and join that plane, without refits, components or bounds of their own.
+    ExtractedPlane* twin = small_face ? nullptr
+                                      : twin_of(out.planes, best_n.cast<double>(), spread.centre + origin, p.inlier_threshold_m);
     bool sampled = true;
-    for (int pass = 0; pass < 2 && !small_face; ++pass) {
+    for (int pass = 0; pass < 2 && !small_face && !twin; ++pass) {
       Moments mom = verify(sampled, true);
       if (sampled && count * kRefitStride < p.min_inliers) {  // a plane in few rows: refit on all points
         sampled = false;
@@ -383,7 +400,7 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
     // reported plane. A candidate that could not be fitted, or has too few inliers, is not a
     // plane: its marked points are removed like an object face's, and the next candidate tried.
     static_cast<void>(verify(false, false));
-    const bool reject = small_face || !fitted || count < p.min_inliers;
+    const bool reject = small_face || (!twin && (!fitted || count < p.min_inliers));
     // Split off the marked points, branch-free (the mask is too irregular to predict): every
     // point is written to both sides and only the side it belongs to advances.
     std::vector<std::uint32_t> inliers(count + 1);
@@ -424,6 +441,10 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       sx.resize(kept), sy.resize(kept), sz.resize(kept), snx.resize(kept), sny.resize(kept), snz.resize(kept);
     }
     if (reject) continue;
+    if (twin) {
+      join_twin(*twin, inliers, nullptr);
+      continue;
+    }
     // Back to the cloud's frame: n·(x − origin) + d = 0  ⇔  n·x + (d − n·origin) = 0.
     ExtractedPlane whole;
     whole.plane.normal = fit_n;
@@ -478,7 +499,10 @@ PlaneExtraction extract_planes(const core::Cloud& cloud, std::span<const Eigen::
       if (p.compute_bounds) {
         part.plane.bounds = on_plane(single ? grid.bounds() : grid.bounds(&labels, label), part.plane);
         part.plane.has_bounds = true;
-        if (merge_into_twin(out.planes, part, tau)) continue;
+        if (ExtractedPlane* q = twin_of(out.planes, part.plane.normal, part.plane.bounds.T_frame_box.translation(), tau)) {
+          join_twin(*q, part.inliers, &part.plane.bounds.hull);
+          continue;
+        }
         if (part.plane.bounds.area_m2 < p.min_plane_area_m2) continue;  // an object's face, not a global plane
       }
       out.planes.push_back(std::move(part));
