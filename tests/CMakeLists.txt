@@ -77,12 +77,13 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm> ${milk} ${milk_model})
   set_tests_properties(cli_segment_search_space PROPERTIES SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "search: +13704 of 13704 keypoints within 0.30 m above the table")
-  # A simulated view in the world frame: the table is found with up = +z and objects stand on it.
+  # A simulated view in the world frame: the table (z = 0.74 m, not the floor around it) is found
+  # with up = +z and objects stand on it.
   add_test(NAME cli_segment_sim_world
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 -q && \"$0\" segment \"$d\" --world --json; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_segment_sim_world PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"clusters\": \\[.*\"roi\": \\[.*\"frame\": \"world\".*\"table\": {.*\"up\": \\[[^]]*1.0")
+    PASS_REGULAR_EXPRESSION "\"clusters\": \\[.*\"roi\": \\[.*\"frame\": \"world\".*\"table\": {[^}]*\"d\": -0\\.7[34].*\"up\": \\[[^]]*1.0")
   add_test(NAME cli_planes_world_needs_a_pose
     COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" planes \"$1\" --world"
             $<TARGET_FILE:wsm> ${mug})

@@ -12,22 +12,33 @@
 
 namespace wsm::segment {
 
-TableChoice select_table(std::span<const planes::ExtractedPlane> planes, const TableParams& p) {
+TableChoice select_table(std::span<const planes::ExtractedPlane> planes, const Eigen::Vector3d& viewpoint,
+                         const TableParams& p) {
   TableChoice choice;
   const bool given = p.up.has_value();
   choice.up = given ? p.up->normalized() : Eigen::Vector3d(0, -1, 0);
   const double max_tilt = (given ? p.max_tilt_deg : p.max_tilt_deg_assumed_up) * std::numbers::pi / 180;
   if (!choice.up.allFinite()) return choice;
+  std::vector<double> score(planes.size(), 0.0);
+  double best = 0;
   for (std::size_t k = 0; k < planes.size(); ++k) {
     const planes::ExtractedPlane& e = planes[k];
     if (e.inliers.size() < p.min_inliers) continue;
     // The normal faces the sensor: a table the sensor looks down on has it along up.
     if (!(e.plane.normal.dot(choice.up) >= std::cos(max_tilt))) continue;
-    const double area = e.plane.has_bounds && e.plane.bounds.area_m2 > 0 ? e.plane.bounds.area_m2 : 1.0;
-    const double score = static_cast<double>(e.inliers.size()) * area;
-    if (score > choice.score) {
-      choice.score = score;
+    const double area = e.plane.has_bounds ? e.plane.bounds.area_m2 : 1.0;
+    if (e.plane.has_bounds && area < p.min_area_m2) continue;
+    score[k] = static_cast<double>(e.inliers.size()) * area;
+    best = std::max(best, score[k]);
+  }
+  double nearest = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < planes.size(); ++k) {
+    if (!(score[k] > 0) || score[k] < p.score_fraction * best) continue;
+    const double distance = std::abs(planes[k].plane.signed_distance(viewpoint));
+    if (distance < nearest) {
+      nearest = distance;
       choice.index = static_cast<int>(k);
+      choice.score = score[k];
     }
   }
   if (choice.index >= 0) choice.status = core::StatusCode::ok;
@@ -75,7 +86,7 @@ TableScene segment_table_scene(const core::Cloud& cloud, std::span<const planes:
                                const TableSceneParams& p, const core::PinholeCamera* camera) {
   cloud.check_consistent("wsm::segment::segment_table_scene");
   TableScene scene;
-  scene.table = select_table(planes, p.table);
+  scene.table = select_table(planes, cloud.T_cloud_sensor.translation(), p.table);
   if (scene.table.index < 0) return scene;
   scene.status = core::StatusCode::ok;
   const planes::ExtractedPlane& chosen = planes[static_cast<std::size_t>(scene.table.index)];

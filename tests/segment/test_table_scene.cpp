@@ -59,26 +59,36 @@ TEST(SearchSpace, KeepsKeypointsWithinTheObjectHeightAboveATable) {
   EXPECT_THROW(static_cast<void>(reduce_search_space(keypoints, tables, {.max_height_m = -1})), std::invalid_argument);
 }
 
-planes::ExtractedPlane fake_plane(const Eigen::Vector3d& normal, std::size_t inliers, double area) {
+planes::ExtractedPlane fake_plane(const Eigen::Vector3d& normal, double d, std::size_t inliers, double area) {
   planes::ExtractedPlane e;
   e.plane.normal = normal.normalized();
+  e.plane.offset = d;
   e.inliers.resize(inliers);
   e.plane.has_bounds = true;
   e.plane.bounds.area_m2 = area;
   return e;
 }
 
-TEST(SelectTable, HorizontalPlanesScoredByInliersAndArea) {
-  const std::vector<planes::ExtractedPlane> ps{fake_plane({1, 0, 0}, 90000, 3.0),  // a wall
-                                               fake_plane({0, 0, 1}, 20000, 0.9),  // the table
-                                               fake_plane({0, 0, 1}, 30000, 0.2),  // a small shelf
-                                               fake_plane({0, 0, -1}, 50000, 2.0)};  // a ceiling
-  const TableChoice c = select_table(ps, {.up = Eigen::Vector3d::UnitZ()});
+TEST(SelectTable, TheNearestWellSupportedHorizontalPlane) {
+  // Sensor at z = 1.6 m looking down: floor z = 0, table z = 0.74, a box top z = 0.9.
+  const Eigen::Vector3d sensor(0, 0, 1.6);
+  const std::vector<planes::ExtractedPlane> ps{fake_plane({1, 0, 0}, 1.0, 90000, 3.0),   // a wall
+                                               fake_plane({0, 0, 1}, 0.0, 80000, 4.0),   // the floor
+                                               fake_plane({0, 0, 1}, -0.74, 20000, 0.9), // the table
+                                               fake_plane({0, 0, 1}, -0.9, 3000, 0.06),  // a box top
+                                               fake_plane({0, 0, -1}, 2.5, 50000, 2.0)}; // a ceiling
+  const TableChoice c = select_table(ps, sensor, {.up = Eigen::Vector3d::UnitZ()});
   EXPECT_EQ(c.status, core::StatusCode::ok);
-  EXPECT_EQ(c.index, 1);
+  EXPECT_EQ(c.index, 2);  // nearer than the floor, larger than the box top
+  // A floor alone is the support.
+  const std::vector<planes::ExtractedPlane> floor_only{ps[0], ps[1]};
+  EXPECT_EQ(select_table(floor_only, sensor, {.up = Eigen::Vector3d::UnitZ()}).index, 1);
+  // A table too small against the floor (under 5 % of its score) loses to it.
+  const std::vector<planes::ExtractedPlane> tiny_table{ps[1], fake_plane({0, 0, 1}, -0.74, 1500, 0.12)};
+  EXPECT_EQ(select_table(tiny_table, sensor, {.up = Eigen::Vector3d::UnitZ()}).index, 0);
   // Up assumed from an upright camera (−y): the +z planes are walls then.
-  EXPECT_EQ(select_table(ps).index, -1);
-  EXPECT_EQ(select_table({}).status, core::StatusCode::not_found);
+  EXPECT_EQ(select_table(ps, sensor).index, -1);
+  EXPECT_EQ(select_table({}, sensor).status, core::StatusCode::not_found);
 }
 
 TEST(SegmentTableScene, NoTableAndBadInputs) {

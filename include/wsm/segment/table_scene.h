@@ -29,6 +29,8 @@ struct TableParams {
   /// steeply and still rejects walls.
   double max_tilt_deg_assumed_up = 75;
   std::size_t min_inliers = 1000;
+  double min_area_m2 = 0.1;       ///< a support for objects, not a box's top
+  double score_fraction = 0.05;   ///< of the best score, for the nearest candidate to win
 };
 
 /// The support plane chosen among extracted planes (seed 003 §IV-A).
@@ -39,11 +41,16 @@ struct TableChoice {
   core::StatusCode status = core::StatusCode::not_found;
 };
 
-/// Selects the table among `planes` (seed 003 §IV-A): horizontal planes — normal (which faces
-/// the sensor) within the tilt tolerance of up, so the sensor looks down on them — with at least
-/// min_inliers points, scored as the seed weighs them, by inlier count and the area they cover
-/// (score = inliers × hull area); the best score wins. Planes without bounds score by inliers.
+/// Selects the table among `planes` (seed 003 §IV-A). Candidates are horizontal planes — normal
+/// (which faces the sensor) within the tilt tolerance of up, so the sensor looks down on them —
+/// with at least min_inliers points and min_area_m2 of hull. Each is weighed as the seed does,
+/// by inlier count and covered area (score = inliers × area). Among the candidates whose score
+/// is at least score_fraction of the best, the one nearest the sensor (`viewpoint`, in the
+/// planes' frame) wins: the table the objects stand on, not the floor around it, even when the
+/// floor fills more of the view (a floor alone, as in the PCL milk scene, is chosen). Planes
+/// without bounds count with area 1.
 [[nodiscard]] WSM_SEGMENT_EXPORT TableChoice select_table(std::span<const planes::ExtractedPlane> planes,
+                                                          const Eigen::Vector3d& viewpoint,
                                                           const TableParams& params = {});
 
 struct ObjectClusterParams {
