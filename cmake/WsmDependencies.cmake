@@ -22,8 +22,9 @@ macro(wsm_find_dependencies)
   find_package(assimp QUIET)
   wsm_require(assimp_FOUND libassimp-dev "Assimp")
 
-  find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs)
-  wsm_require(OpenCV_FOUND libopencv-dev "OpenCV 4 (core, imgproc, imgcodecs)")
+  # features2d: SIFT; flann: descriptor kd-trees; calib3d: StereoSGBM (sensing, features, recognize).
+  find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs features2d flann calib3d)
+  wsm_require(OpenCV_FOUND libopencv-dev "OpenCV 4 (core, imgproc, imgcodecs, features2d, flann, calib3d)")
 
   find_package(OpenGL QUIET COMPONENTS OpenGL EGL)
   wsm_require(OpenGL_EGL_FOUND "libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri"
