@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "wsm/planes/normals.h"
+#include "wsm/core/organized_normals.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "wsm/core/format.h"
 #include "wsm/core/parallel.h"
 
-namespace wsm::planes {
+namespace wsm::core {
 
 namespace {
 
@@ -61,16 +61,16 @@ Eigen::Vector3f fan_normal(const core::Cloud& cloud, int u, int v, const Organiz
 }  // namespace
 
 Eigen::Vector3f organized_normal(const core::Cloud& cloud, int u, int v, const OrganizedNormalParams& p) {
-  check(cloud, p, "wsm::planes::organized_normal");
+  check(cloud, p, "wsm::core::organized_normal");
   if (u < 0 || v < 0 || u >= static_cast<int>(cloud.width) || v >= static_cast<int>(cloud.height)) {
-    throw std::invalid_argument(core::format_message("wsm::planes::organized_normal", "pixel (", u, ", ", v,
+    throw std::invalid_argument(core::format_message("wsm::core::organized_normal", "pixel (", u, ", ", v,
                                                      ") is outside the ", cloud.width, "x", cloud.height, " cloud"));
   }
   return fan_normal(cloud, u, v, p);
 }
 
 std::vector<Eigen::Vector3f> organized_normals(const core::Cloud& cloud, const OrganizedNormalParams& p) {
-  constexpr const char* where = "wsm::planes::organized_normals";
+  constexpr const char* where = "wsm::core::organized_normals";
   cloud.check_consistent(where);
   check(cloud, p, where);
   std::vector<Eigen::Vector3f> normals(cloud.size());
@@ -85,4 +85,4 @@ std::vector<Eigen::Vector3f> organized_normals(const core::Cloud& cloud, const O
   return normals;
 }
 
-}  // namespace wsm::planes
+}  // namespace wsm::core
