@@ -30,6 +30,8 @@ add_subdirectory(src/core)
 add_subdirectory(src/io)
 add_subdirectory(src/render)
 add_subdirectory(src/sim)
+add_subdirectory(src/sensing)
+add_subdirectory(src/features)
 add_subdirectory(src/planes)
 add_subdirectory(src/segment)
 
