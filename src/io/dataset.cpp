@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <stdexcept>
 
 #include "io/text_scan.h"
@@ -374,6 +375,7 @@ class WsmSimReader final : public DatasetReader {
     f.name = v.filename().string();
     f.color = read_image(fs::exists(v / "color.png") ? v / "color.png" : v / "left.png");
     if (fs::exists(v / "depth.png")) f.depth = read_depth_image(v / "depth.png", {.metres_per_unit = 0.001});
+    if (fs::exists(v / "stereo.json")) read_stereo(v, f);
     f.camera = camera_ ? *camera_ : read_intrinsics(v / "intrinsics.json").camera;
     if (fs::exists(v / "pose.txt")) f.T_world_camera = parse_pose_matrix(read_file(v / "pose.txt", 1 << 16), (v / "pose.txt").string());
     for (const auto& o : objects_) {
@@ -385,6 +387,29 @@ class WsmSimReader final : public DatasetReader {
   }
 
  private:
+  // A rectified stereo view: right.png, and the baseline from stereo.json (the left camera's
+  // intrinsics are intrinsics.json's).
+  static void read_stereo(const fs::path& v, Frame& f) {
+    const fs::path calib = v / "stereo.json";
+    const nlohmann::json j = read_json(calib);
+    double b = 0;
+    try {
+      b = j.at("baseline_m").get<double>();
+    } catch (const nlohmann::json::exception& e) {
+      throw FileError(calib.string(), std::string("has no numeric baseline_m: ") + e.what());
+    }
+    if (!(std::isfinite(b) && b > 0)) {
+      std::ostringstream msg;
+      msg << "baseline_m=" << b << " must be finite and > 0";
+      throw FileError(calib.string(), msg.str());
+    }
+    f.right = read_image(v / "right.png");
+    if (f.right.width != f.color.width || f.right.height != f.color.height || f.right.channels != f.color.channels) {
+      throw FileError((v / "right.png").string(), "differs in size or channels from the left image");
+    }
+    f.baseline_m = b;
+  }
+
   std::vector<fs::path> views_;
   std::optional<core::PinholeCamera> camera_;
   std::vector<GroundTruthObject> objects_;  // T_camera_object holds T_world_object here

@@ -6,6 +6,7 @@
 #include "wsm/io/file_access.h"
 #include "wsm/io/file_error.h"
 #include "wsm/io/image_io.h"
+#include "wsm/io/intrinsics.h"
 
 namespace wsm::io {
 namespace {
@@ -63,6 +64,35 @@ TEST(Dataset, TumSequenceAssociatesByTimestamp) {
   EXPECT_EQ(a.camera->width, 4);
   write_file_atomic(dir / "depth.txt", "1.0\n");
   EXPECT_THROW_WITH(open_dataset(dir.path()), FileError, "line 1 is not 'timestamp' + 1 values");
+}
+
+TEST(Dataset, SimStereoViewHasTheRightImageAndBaseline) {
+  // A lone `wsm sim --sensor stereo` view folder as scene_writer.cpp lays it out.
+  test::ScratchDir dir;
+  CameraInfo info;
+  info.camera = core::PinholeCamera{525, 525, 3.5, 2.5, 8, 6};
+  write_intrinsics(dir / "intrinsics.json", info);
+  write_image(dir / "left.png", core::ImageU8(8, 6, 3, 40));
+  write_image(dir / "right.png", core::ImageU8(8, 6, 3, 90));
+  write_file_atomic(dir / "stereo.json", R"({"fx": 525, "baseline_m": 0.12, "rectified": true})");
+  const auto ds = open_dataset(dir.path());
+  EXPECT_EQ(ds->kind(), DatasetKind::wsm_sim);
+  const Frame f = ds->read(0);
+  EXPECT_EQ(f.color.at(7, 5, 2), 40);
+  ASSERT_EQ(f.right.width, 8);
+  EXPECT_EQ(f.right.at(7, 5, 2), 90);
+  EXPECT_DOUBLE_EQ(f.baseline_m, 0.12);
+  EXPECT_TRUE(f.depth.empty());
+  ASSERT_TRUE(f.camera);
+  EXPECT_EQ(f.camera->width, 8);
+
+  write_file_atomic(dir / "stereo.json", R"({"baseline_m": -0.12})");
+  EXPECT_THROW_WITH(ds->read(0), FileError, "baseline_m=-0.12");
+  write_file_atomic(dir / "stereo.json", R"({"fx": 525})");
+  EXPECT_THROW_WITH(ds->read(0), FileError, "has no numeric baseline_m");
+  write_file_atomic(dir / "stereo.json", R"({"baseline_m": 0.12})");
+  write_image(dir / "right.png", core::ImageU8(4, 6, 3, 90));
+  EXPECT_THROW_WITH(ds->read(0), FileError, "differs in size");
 }
 
 TEST(DatasetData, SevenScenesFramesCarryTheirGroundTruthPose) {

@@ -25,7 +25,9 @@ struct GroundTruthObject {
 /// One frame of a dataset. Images and cloud are empty when the layout has none.
 struct Frame {
   std::string name;                            ///< e.g. "frame-000007", BOP image id "000003"
-  core::ImageU8 color;                         ///< RGB (or grey when the source is grey)
+  core::ImageU8 color;                         ///< RGB (or grey when the source is grey); stereo: the left image
+  core::ImageU8 right;                         ///< stereo only: the rectified right image
+  double baseline_m = 0;                       ///< stereo only: the right camera's offset along the left's +x
   core::ImageF32 depth;                        ///< metres, NaN = no measurement
   core::Cloud cloud;                           ///< for PCD sequences
   std::optional<core::PinholeCamera> camera;   ///< intrinsics of color/depth
@@ -74,7 +76,8 @@ class WSM_IO_EXPORT DatasetReader {
 /// - BOP scene: scene_camera.json, scene_gt.json, rgb/ (and depth/ when present);
 /// - PCD sequence: *.pcd files in name order, intrinsics from a .xml of the same stem;
 /// - `wsm sim` output: scene.json + view_XX/ folders (colour or left image, depth.png in mm,
-///   intrinsics.json, pose.txt; object poses from scene.json), or one such view folder.
+///   intrinsics.json, pose.txt; object poses from scene.json), or one such view folder; stereo
+///   views (left.png, right.png, stereo.json) give `right` and `baseline_m`, and no depth.
 /// Throws FileError naming the folder when no layout fits or its index files are malformed.
 [[nodiscard]] WSM_IO_EXPORT std::unique_ptr<DatasetReader> open_dataset(
     const std::filesystem::path& folder, const DatasetParams& params = {});
