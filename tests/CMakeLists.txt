@@ -34,6 +34,7 @@ wsm_add_test(test_render
   SOURCES render/test_renderer.cpp core/test_mesh_primitives.cpp
   LIBS wsm::render)
 wsm_add_test(test_sim SOURCES sim/test_sim.cpp LIBS wsm::sim)
+wsm_add_test(test_features SOURCES features/test_keypoints.cpp LIBS wsm::features wsm::sim)
 wsm_add_test(test_planes SOURCES planes/test_extract_planes.cpp planes/test_plane_bounds.cpp planes/test_update_planes.cpp LIBS wsm::planes wsm::sim)
 
 # The renderer must work with no display and a bare environment, as CI runs it.

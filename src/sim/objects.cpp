@@ -158,4 +158,13 @@ std::vector<ObjectModel> make_object_library(int known, int clutter, Random& rng
   return lib;
 }
 
+const std::vector<ObjectModel>& known_catalog() {
+  // Built once (thread-safe static): the catalog's seed is part of its definition.
+  static const std::vector<ObjectModel> catalog = [] {
+    Random rng(0x5eed'ca7a'1095ULL);
+    return make_object_library(kCatalogSize, 0, rng);
+  }();
+  return catalog;
+}
+
 }  // namespace wsm::sim

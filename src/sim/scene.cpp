@@ -76,7 +76,14 @@ Scene generate_scene(const SceneParams& p) {
     const std::string stem = f.path.stem().string();
     models.push_back(load_object_model(f.path, f.scale, stem + "_" + std::to_string(models.size()), f.known));
   }
-  for (ObjectModel& m : make_object_library(p.known_objects, p.clutter_objects, model_rng)) models.push_back(std::move(m));
+  // Known objects come from the fixed catalog (so one object database serves every scene): a
+  // random order of its entries, repeated when more are asked for (several instances of one model).
+  const std::vector<ObjectModel>& catalog = known_catalog();
+  std::vector<std::size_t> order(catalog.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[model_rng.index(i)]);
+  for (int i = 0; i < p.known_objects; ++i) models.push_back(catalog[order[static_cast<std::size_t>(i) % order.size()]]);
+  for (ObjectModel& m : make_object_library(0, p.clutter_objects, model_rng)) models.push_back(std::move(m));
   std::vector<Eigen::Vector3d> placed;  // (x, y, footprint radius)
   for (std::size_t i = 0; i < models.size(); ++i) {
     const double r = models[i].footprint_radius_m;

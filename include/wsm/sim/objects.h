@@ -51,4 +51,11 @@ WSM_SIM_EXPORT void canonicalize(ObjectModel& model);
 /// sizes, randomised within ±15 %) and `clutter` unknown shapes (plain boxes, cylinders, blobs).
 [[nodiscard]] WSM_SIM_EXPORT std::vector<ObjectModel> make_object_library(int known, int clutter, Random& rng);
 
+/// The fixed catalog of known objects that `generate_scene` places and whose object database
+/// `wsm db build --sim-catalog` makes: kCatalogSize textured objects (cereal boxes, cans, mugs,
+/// in that rotation) built from one constant seed, so they are the same in every scene and
+/// every run.
+inline constexpr int kCatalogSize = 6;
+[[nodiscard]] WSM_SIM_EXPORT const std::vector<ObjectModel>& known_catalog();
+
 }  // namespace wsm::sim

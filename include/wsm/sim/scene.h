@@ -26,7 +26,7 @@ struct ModelFile {
 
 struct SceneParams {
   std::uint64_t seed = 1;
-  int known_objects = 3;   ///< M: textured database objects on the table
+  int known_objects = 3;   ///< M: textured objects from known_catalog() (repeats beyond its size)
   int clutter_objects = 3; ///< C: unknown obstacles
   Eigen::Vector2d table_size_m{1.2, 0.8};
   double table_height_m = 0.74;
