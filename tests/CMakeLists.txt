@@ -95,3 +95,4 @@ if(WSM_BUILD_CLI)
 endif()
 wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/test_table_scene.cpp
              LIBS wsm::segment wsm::io wsm::sim)
+wsm_add_test(test_sensing SOURCES sensing/test_stereo.cpp LIBS wsm::sensing wsm::io wsm::sim)
