@@ -15,6 +15,11 @@ target_link_libraries(bench_planes PRIVATE wsm::segment wsm::sim wsm::io benchma
 target_compile_definitions(bench_planes PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
 wsm_set_warnings(bench_planes)
 
+add_executable(bench_stereo sensing/bench_stereo.cpp)
+target_link_libraries(bench_stereo PRIVATE wsm::sensing wsm::sim wsm::io benchmark::benchmark)
+target_compile_definitions(bench_stereo PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
+wsm_set_warnings(bench_stereo)
+
 # Side-by-side with PCL, built only when scripts/install-peers has installed it. PCL's config
 # pulls in VTK, whose MPI part needs the C language enabled.
 find_file(WSM_PCL_CONFIG PCLConfig.cmake PATH_SUFFIXES cmake/pcl lib/x86_64-linux-gnu/cmake/pcl)
