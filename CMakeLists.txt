@@ -34,6 +34,7 @@ add_subdirectory(src/sensing)
 add_subdirectory(src/features)
 add_subdirectory(src/planes)
 add_subdirectory(src/segment)
+add_subdirectory(src/recognize)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

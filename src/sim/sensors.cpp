@@ -143,20 +143,6 @@ SensorFrame simulate_view(SceneRenderer& scene, const core::PinholeCamera& camer
   return f;
 }
 
-core::Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
-  const Eigen::Vector3d z = (target - eye).normalized();
-  Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());
-  if (x.norm() < 1e-9) x = Eigen::Vector3d::UnitX();  // looking straight down or up
-  x.normalize();
-  const Eigen::Vector3d y = z.cross(x);
-  core::Pose T = core::Pose::Identity();
-  T.linear().col(0) = x;
-  T.linear().col(1) = y;
-  T.linear().col(2) = z;
-  T.translation() = eye;
-  return T;
-}
-
 std::vector<core::Pose> views_around(const Eigen::Vector3d& target, int count, double distance_m,
                                      double elevation_rad, double spread_rad, const Eigen::Vector3d& toward) {
   if (count < 1 || !(distance_m > 0)) {

@@ -34,4 +34,8 @@ using Pose = Eigen::Isometry3d;
 /// entries are finite.
 [[nodiscard]] WSM_CORE_EXPORT bool is_rigid(const Pose& pose, double tolerance = 1e-6);
 
+/// A camera at `eye` looking at `target` with world +z up (OpenCV axes: x right, y down); looking
+/// straight down or up, camera x is world +x.
+[[nodiscard]] WSM_CORE_EXPORT Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
+
 }  // namespace wsm::core

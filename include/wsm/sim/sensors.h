@@ -102,7 +102,7 @@ class WSM_SIM_EXPORT SceneRenderer {
                                                                   double distance_m, double elevation_rad,
                                                                   double spread_rad, const Eigen::Vector3d& toward);
 
-/// A camera at `eye` looking at `target` with world +z up (OpenCV axes: x right, y down).
-[[nodiscard]] WSM_SIM_EXPORT core::Pose look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
+/// A camera at `eye` looking at `target` with world +z up (now in core; kept here for callers).
+using core::look_at;
 
 }  // namespace wsm::sim

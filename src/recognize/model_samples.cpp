@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "model_samples.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+namespace wsm::recognize {
+
+namespace {
+
+// SplitMix64: a tiny fixed generator, so the samples are the same on every platform.
+struct SplitMix {
+  std::uint64_t s;
+  double next() {
+    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    z ^= z >> 31;
+    return static_cast<double>(z >> 11) * 0x1.0p-53;
+  }
+};
+
+}  // namespace
+
+ModelSamples sample_model(const core::Mesh& mesh, std::size_t target) {
+  ModelSamples m;
+  double area = 0;
+  std::vector<double> areas(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Eigen::Vector3d a = mesh.vertices[tri[0]].cast<double>(), b = mesh.vertices[tri[1]].cast<double>(),
+                          c = mesh.vertices[tri[2]].cast<double>();
+    areas[t] = 0.5 * (b - a).cross(c - a).norm();
+    area += areas[t];
+  }
+  SplitMix rng{0x5a3b1e5ULL};
+  // Each triangle gets floor(expected) samples plus one more with the fractional probability.
+  const double per_area = area > 0 ? static_cast<double>(target) / area : 0;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const double expected = areas[t] * per_area;
+    auto count = static_cast<std::size_t>(expected);
+    if (rng.next() < expected - static_cast<double>(count)) ++count;
+    if (count == 0) continue;
+    const auto& tri = mesh.triangles[t];
+    const Eigen::Vector3f a = mesh.vertices[tri[0]], b = mesh.vertices[tri[1]], c = mesh.vertices[tri[2]];
+    const Eigen::Vector3f n = (b - a).cross(c - a).normalized();
+    for (std::size_t k = 0; k < count; ++k) {
+      double r1 = rng.next(), r2 = rng.next();
+      if (r1 + r2 > 1) {
+        r1 = 1 - r1;
+        r2 = 1 - r2;
+      }
+      m.samples->points.push_back(a + static_cast<float>(r1) * (b - a) + static_cast<float>(r2) * (c - a));
+      m.normals.push_back(n);
+    }
+  }
+  const core::Bounds3 bounds = mesh.bounds();
+  m.centre = 0.5 * (bounds.min + bounds.max);
+  m.radius = 0.5 * (bounds.max - bounds.min).norm();
+  m.tree = std::make_unique<SampleTree>(3, *m.samples, nanoflann::KDTreeSingleIndexAdaptorParams(12));
+  m.tree->buildIndex();
+  return m;
+}
+
+}  // namespace wsm::recognize

@@ -1,0 +1,366 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsm/recognize/recognizer.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "descriptor_index.h"
+#include "model_samples.h"
+#include "verify_matches.h"
+#include "wsm/core/format.h"
+#include "wsm/core/parallel.h"
+#include "wsm/recognize/pose_fit.h"
+
+namespace wsm::recognize {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+void check_params(const RecognizeParams& p) {
+  if (!(p.ratio > 0 && p.ratio <= 1) || !(p.max_descriptor_distance > 0) || p.kd_trees < 1 || p.kd_checks < 1 ||
+      !(p.length_tolerance_m >= 0) || !(p.length_tolerance_rel >= 0) || !(p.min_triangle_height_m > 0) ||
+      !(p.inlier_distance_m > 0) || p.min_matches < 3 || p.icp_iterations < 0 || !(p.icp_max_distance_m > 0) ||
+      p.icp_max_points < 10 || !(p.depth_tolerance_m > 0) || !(p.min_visible_fraction >= 0 && p.min_visible_fraction <= 1) ||
+      !(p.explain_distance_m > 0) || p.threads < 0 || !(p.noise_per_m2 >= 0)) {
+    throw std::invalid_argument(core::format_message(
+        "wsm::recognize::Recognizer", "bad parameters: ratio in (0, 1] (got ", p.ratio, "), min_matches >= 3 (got ",
+        p.min_matches, "), tolerances and distances > 0, min_visible_fraction in [0, 1]"));
+  }
+}
+
+// Scene points (scene frame) within the model's bounding sphere at T, subsampled evenly.
+std::vector<Eigen::Vector3f> points_near(const core::Cloud& cloud, const ModelSamples& ms, const core::Pose& T,
+                                         double margin, int max_points) {
+  const Eigen::Vector3f c = (T * ms.centre).cast<float>();
+  const float r = static_cast<float>(ms.radius + margin), r2 = r * r;
+  std::vector<Eigen::Vector3f> near;
+  for (const Eigen::Vector3f& x : cloud.positions) {
+    if ((x - c).squaredNorm() <= r2) near.push_back(x);  // false for NaN
+  }
+  if (near.size() > static_cast<std::size_t>(max_points)) {
+    std::vector<Eigen::Vector3f> sub;
+    const double step = static_cast<double>(near.size()) / max_points;
+    for (int i = 0; i < max_points; ++i) sub.push_back(near[static_cast<std::size_t>(i * step)]);
+    near = std::move(sub);
+  }
+  return near;
+}
+
+struct IcpResult {
+  core::Pose T = core::Pose::Identity();
+  double rmse = 0;
+  int points = 0, iterations = 0;
+  bool converged = false;
+  std::vector<Eigen::Vector3d> model, scene;  // final pairs, for the covariance
+};
+
+// Point-to-point ICP of the scene points near the model onto the model's surface samples
+// (model-side kd-tree, built once), using only samples facing the sensor; pairs beyond twice the
+// mean distance are dropped and the pose re-estimated (seed 002 §IV-A).
+IcpResult icp(const std::vector<Eigen::Vector3f>& scene, const ModelSamples& ms, core::Pose T,
+              const Eigen::Vector3d& sensor, const RecognizeParams& p) {
+  IcpResult r;
+  r.T = T;
+  const float max2 = static_cast<float>(p.icp_max_distance_m * p.icp_max_distance_m);
+  for (int it = 0; it < p.icp_iterations; ++it) {
+    const core::Pose Tinv = r.T.inverse();
+    const Eigen::Vector3f view_obj = (Tinv * sensor).cast<float>();
+    std::vector<std::pair<std::uint32_t, float>> nn(scene.size());
+    double sum = 0;
+    int used = 0;
+    for (std::size_t i = 0; i < scene.size(); ++i) {
+      const Eigen::Vector3f x = (Tinv * scene[i].cast<double>()).cast<float>();
+      nn[i] = ms.nearest(x);
+      const bool facing = ms.normals[nn[i].first].dot(view_obj - ms.samples->points[nn[i].first]) > 0;
+      if (nn[i].second > max2 || !facing) {
+        nn[i].second = -1;
+        continue;
+      }
+      sum += std::sqrt(nn[i].second);
+      ++used;
+    }
+    if (used < 10) return r;
+    const double limit = 2 * sum / used;
+    std::vector<Eigen::Vector3d> a, b;
+    double s2 = 0;
+    for (std::size_t i = 0; i < scene.size(); ++i) {
+      if (nn[i].second < 0 || std::sqrt(nn[i].second) > limit) continue;
+      a.push_back(ms.samples->points[nn[i].first].cast<double>());
+      b.push_back(scene[i].cast<double>());
+      s2 += nn[i].second;
+    }
+    const auto next = horn_pose(a, b);
+    if (!next) return r;
+    const double dt = (next->translation() - r.T.translation()).norm();
+    const double dr = Eigen::AngleAxisd(next->linear() * r.T.linear().transpose()).angle();
+    r.T = *next;
+    r.iterations = it + 1;
+    r.points = static_cast<int>(a.size());
+    r.rmse = std::sqrt(s2 / static_cast<double>(a.size()));
+    r.model = std::move(a);
+    r.scene = std::move(b);
+    if (dt < 1e-5 && dr < 1e-5) {
+      r.converged = true;
+      break;
+    }
+  }
+  return r;
+}
+
+// Depth verification: the model's surface samples facing the camera, projected into the
+// organized cloud. Where the scene is measured behind the model surface, the model cannot be
+// there (free space seen through it); in front, something occludes it (neutral).
+struct DepthCheck {
+  int consistent = 0, violated = 0;
+  [[nodiscard]] double fraction() const {
+    return consistent + violated > 0 ? static_cast<double>(consistent) / (consistent + violated) : 0;
+  }
+};
+
+DepthCheck check_depth(const core::Cloud& cloud, const core::PinholeCamera& cam, const ModelSamples& ms,
+                       const core::Pose& T_scene_object, double tol) {
+  DepthCheck d;
+  const core::Pose T_sensor_object = cloud.T_cloud_sensor.inverse() * T_scene_object;
+  const Eigen::Matrix3d R = T_sensor_object.linear();
+  for (std::size_t i = 0; i < ms.samples->points.size(); ++i) {
+    const Eigen::Vector3d x = T_sensor_object * ms.samples->points[i].cast<double>();
+    if (!(x.z() > 0) || (R * ms.normals[i].cast<double>()).dot(x) >= 0) continue;  // behind or back-facing
+    const double u = cam.fx * x.x() / x.z() + cam.cx, v = cam.fy * x.y() / x.z() + cam.cy;
+    const auto iu = static_cast<long>(std::lround(u)), iv = static_cast<long>(std::lround(v));
+    if (iu < 0 || iv < 0 || iu >= static_cast<long>(cloud.width) || iv >= static_cast<long>(cloud.height)) continue;
+    const Eigen::Vector3f& s = cloud.positions[cloud.index(static_cast<std::size_t>(iu), static_cast<std::size_t>(iv))];
+    if (!s.allFinite()) continue;
+    const double zs = (cloud.T_cloud_sensor.inverse() * s.cast<double>()).z();
+    if (std::fabs(zs - x.z()) <= tol) {
+      ++d.consistent;
+    } else if (zs > x.z() + tol) {
+      ++d.violated;
+    }
+  }
+  return d;
+}
+
+}  // namespace
+
+struct Recognizer::Impl {
+  ObjectDatabase db;
+  RecognizeParams params;
+  std::unique_ptr<DescriptorIndex> index;
+  std::vector<ModelSamples> samples;
+};
+
+Recognizer::Recognizer(ObjectDatabase db, const RecognizeParams& params) : impl_(std::make_unique<Impl>()) {
+  check_params(params);
+  for (const ObjectEntry& e : db.objects) {
+    e.features.check_consistent("wsm::recognize::Recognizer");
+    if (e.mesh.empty() || e.mesh.triangles.empty()) {
+      throw std::invalid_argument(core::format_message("wsm::recognize::Recognizer", "object '", e.name,
+                                                       "' has no mesh"));
+    }
+  }
+  impl_->db = std::move(db);
+  impl_->params = params;
+  impl_->index = std::make_unique<DescriptorIndex>(impl_->db, params.kd_trees, static_cast<unsigned>(params.seed));
+  for (const ObjectEntry& e : impl_->db.objects) impl_->samples.push_back(sample_model(e.mesh));
+}
+
+Recognizer::~Recognizer() = default;
+Recognizer::Recognizer(Recognizer&&) noexcept = default;
+Recognizer& Recognizer::operator=(Recognizer&&) noexcept = default;
+
+const ObjectDatabase& Recognizer::database() const { return impl_->db; }
+const RecognizeParams& Recognizer::params() const { return impl_->params; }
+
+std::vector<std::string> Recognizer::featureless() const {
+  std::vector<std::string> out;
+  for (const ObjectEntry& e : impl_->db.objects) {
+    if (e.features.empty()) out.push_back(e.name);
+  }
+  return out;
+}
+
+Recognition Recognizer::recognize(const SceneInput& in) const {
+  constexpr const char* where = "wsm::recognize::Recognizer::recognize";
+  const RecognizeParams& p = impl_->params;
+  if (in.keypoints == nullptr) throw std::invalid_argument(core::format_message(where, "no keypoint set given"));
+  in.keypoints->check_consistent(where);
+  for (const std::uint32_t i : in.search) {
+    if (i >= in.keypoints->size()) {
+      throw std::invalid_argument(core::format_message(where, "search index ", i, " is past the ", in.keypoints->size(),
+                                                       " keypoints"));
+    }
+  }
+  if (in.cloud != nullptr) in.cloud->check_consistent(where);
+  if (in.camera) in.camera->validate(where);
+  Recognition out;
+  out.stats.keypoints = in.search.empty() ? in.keypoints->size() : in.search.size();
+  if (in.cloud != nullptr) out.explained.assign(in.cloud->size(), 0);
+  if (out.stats.keypoints == 0) {
+    out.status = {core::StatusCode::too_few_points, "no scene keypoints to match"};
+    return out;
+  }
+
+  // 1. Matching.
+  auto t0 = Clock::now();
+  const std::vector<std::vector<FeatureMatch>> matches = impl_->index->match(
+      *in.keypoints, in.search, {p.ratio, p.max_descriptor_distance, p.kd_trees, p.kd_checks, 0.01});
+  for (const auto& m : matches) out.stats.matches += m.size();
+  out.stats.match_ms = ms_since(t0);
+  if (out.stats.matches < 3) {
+    out.status = {core::StatusCode::too_few_points,
+                  core::format_message("", out.stats.matches, " descriptor matches (at least 3 are needed for a pose)")};
+    return out;
+  }
+
+  // 2. Verification per model (models are independent: in parallel, results in model order).
+  t0 = Clock::now();
+  const Eigen::Vector3d sensor =
+      in.cloud != nullptr ? Eigen::Vector3d(in.cloud->T_cloud_sensor.translation()) : Eigen::Vector3d::Zero();
+  const VerifyParams vp{p.length_tolerance_m, p.length_tolerance_rel, p.noise_per_m2, p.min_triangle_height_m,
+                        p.inlier_distance_m,  p.min_matches,          24};
+  const std::size_t models = impl_->db.objects.size();
+  std::vector<std::vector<MatchPoint>> points(models);
+  std::vector<std::vector<Hypothesis>> hyps(models);
+  std::vector<std::size_t> tried(models, 0);
+  core::parallel_chunks(models, p.threads, [&](std::size_t m) {
+    const ObjectEntry& e = impl_->db.objects[m];
+    std::vector<MatchPoint>& pts = points[m];
+    for (const FeatureMatch& fm : matches[m]) {
+      const Eigen::Vector3d s = in.keypoints->keypoints[fm.scene].position.cast<double>();
+      pts.push_back({e.features.keypoints[fm.feature].position.cast<double>(), s, (s - sensor).norm()});
+    }
+    if (pts.size() < 3) return;
+    if (p.triangle_constraint) {
+      std::vector<std::uint32_t> order(pts.size());
+      std::iota(order.begin(), order.end(), 0U);
+      std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return matches[m][a].distance2 < matches[m][b].distance2;
+      });
+      hyps[m] = verify_by_triangles(pts, order, vp, &tried[m]);
+    } else {
+      hyps[m] = fit_all_matches(pts, vp);
+    }
+  });
+  for (std::size_t m = 0; m < models; ++m) {
+    out.stats.hypotheses += tried[m];
+    for (const Hypothesis& h : hyps[m]) out.stats.verified += h.inliers.size();
+  }
+  out.stats.verify_ms = ms_since(t0);
+
+  // 3. Pose: ICP on the scene points, depth verification, detections.
+  t0 = Clock::now();
+  struct Job {
+    std::size_t model, hyp;
+  };
+  std::vector<Job> jobs;
+  for (std::size_t m = 0; m < models; ++m) {
+    for (std::size_t h = 0; h < hyps[m].size(); ++h) jobs.push_back({m, h});
+  }
+  std::vector<std::optional<Detection>> dets(jobs.size());
+  std::vector<std::uint8_t> depth_rejected(jobs.size(), 0);
+  core::parallel_chunks(jobs.size(), p.threads, [&](std::size_t j) {
+    const std::size_t m = jobs[j].model;
+    const Hypothesis& h = hyps[m][jobs[j].hyp];
+    const ModelSamples& ms = impl_->samples[m];
+    Detection d;
+    d.model = impl_->db.objects[m].name;
+    d.model_index = static_cast<int>(m);
+    d.T_scene_object = h.T_scene_object;
+    d.rmse_m = h.rmse_m;
+    std::vector<Eigen::Vector3d> cm, cs;
+    for (const std::uint32_t i : h.inliers) {
+      cm.push_back(points[m][i].model);
+      cs.push_back(points[m][i].scene);
+    }
+    d.covariance = pose_covariance(d.T_scene_object, cm, cs);
+    if (p.icp && in.cloud != nullptr) {
+      const std::vector<Eigen::Vector3f> near = points_near(*in.cloud, ms, h.T_scene_object, p.icp_max_distance_m,
+                                                            p.icp_max_points);
+      IcpResult r = icp(near, ms, h.T_scene_object, sensor, p);
+      // Keep the refined pose only while the verified features still agree with it.
+      if (r.points >= 10 &&
+          inliers_of(points[m], r.T, vp).size() * 10 >= h.inliers.size() * 8) {
+        d.T_scene_object = r.T;
+        d.rmse_m = r.rmse;
+        d.icp_points = r.points;
+        d.icp_iterations = r.iterations;
+        d.icp_converged = r.converged;
+        d.covariance = pose_covariance(r.T, r.model, r.scene);
+      }
+    }
+    const std::vector<std::uint32_t> final_in = inliers_of(points[m], d.T_scene_object, vp);
+    d.matches = static_cast<int>(final_in.size());
+    double s2 = 0;
+    for (const std::uint32_t i : final_in) {
+      d.keypoints.push_back(matches[m][i].scene);
+      s2 += (d.T_scene_object * points[m][i].model - points[m][i].scene).squaredNorm();
+    }
+    d.feature_rmse_m = final_in.empty() ? 0 : std::sqrt(s2 / static_cast<double>(final_in.size()));
+    if (d.matches < p.min_matches) return;
+    if (in.cloud != nullptr && in.camera && in.cloud->is_organized()) {
+      const DepthCheck dc = check_depth(*in.cloud, *in.camera, ms, d.T_scene_object, p.depth_tolerance_m);
+      d.visible_fraction = dc.fraction();
+      if (dc.consistent < 20 || d.visible_fraction < p.min_visible_fraction) {
+        depth_rejected[j] = 1;
+        return;
+      }
+    }
+    d.score = d.matches * d.visible_fraction;
+    dets[j] = std::move(d);
+  });
+  for (const std::uint8_t r : depth_rejected) out.stats.rejected_by_depth += r;
+
+  // One detection per object: best score first; a detection whose keypoints mostly belong to a
+  // better one, or whose centre lies within half a radius of a better one of the same model, is
+  // the same object seen twice.
+  std::vector<Detection> all;
+  for (auto& d : dets) {
+    if (d) all.push_back(std::move(*d));
+  }
+  std::stable_sort(all.begin(), all.end(), [](const Detection& a, const Detection& b) { return a.score > b.score; });
+  std::vector<std::uint8_t> used(in.keypoints->size(), 0);
+  for (Detection& d : all) {
+    std::size_t taken = 0;
+    for (const std::uint32_t k : d.keypoints) taken += used[k];
+    if (taken * 2 > d.keypoints.size()) continue;
+    bool duplicate = false;
+    for (const Detection& o : out.detections) {
+      const double r = impl_->samples[static_cast<std::size_t>(o.model_index)].radius;
+      if (o.model_index == d.model_index &&
+          (o.T_scene_object.translation() - d.T_scene_object.translation()).norm() < 0.5 * r) {
+        duplicate = true;
+      }
+    }
+    if (duplicate) continue;
+    for (const std::uint32_t k : d.keypoints) used[k] = 1;
+    out.detections.push_back(std::move(d));
+  }
+
+  // 4. Substitution: points on a placed model are explained by it.
+  if (in.cloud != nullptr) {
+    const float e2 = static_cast<float>(p.explain_distance_m * p.explain_distance_m);
+    for (const Detection& d : out.detections) {
+      const ModelSamples& ms = impl_->samples[static_cast<std::size_t>(d.model_index)];
+      const core::Pose Tinv = d.T_scene_object.inverse();
+      const Eigen::Vector3f c = (d.T_scene_object * ms.centre).cast<float>();
+      const float r = static_cast<float>(ms.radius + p.explain_distance_m), r2 = r * r;
+      for (std::size_t i = 0; i < in.cloud->size(); ++i) {
+        const Eigen::Vector3f& x = in.cloud->positions[i];
+        if (!((x - c).squaredNorm() <= r2)) continue;
+        if (ms.nearest((Tinv * x.cast<double>()).cast<float>()).second <= e2) out.explained[i] = 1;
+      }
+    }
+  }
+  out.stats.pose_ms = ms_since(t0);
+  out.status = out.detections.empty()
+                   ? core::Status{core::StatusCode::not_found, "no model passed verification"}
+                   : core::Status{};
+  return out;
+}
+
+}  // namespace wsm::recognize
