@@ -146,14 +146,19 @@ core::ImageF32 disparity(const char* where, const core::ImageU8& left, const cor
 
   core::ImageF32 out(left.width, left.height, 1);
   const float nan = std::numeric_limits<float>::quiet_NaN();
-  const int invalid_below = p.min_disparity_px * static_cast<int>(cv::StereoMatcher::DISP_SCALE);
+  const int scale = static_cast<int>(cv::StereoMatcher::DISP_SCALE);
+  const int invalid_below = p.min_disparity_px * scale;
+  // Winners at the ends of the range carry no sub-pixel fit, so their values are exact.
+  const int lowest = p.reject_range_ends ? p.min_disparity_px * scale : invalid_below - 1;
+  const int highest = p.reject_range_ends ? (max_disparity - 1) * scale : max_disparity * scale;
   constexpr float kScale = 1.0f / static_cast<float>(static_cast<int>(cv::StereoMatcher::DISP_SCALE));
   for (int v = 0; v < left.height; ++v) {
     const std::int16_t* row = raw.ptr<std::int16_t>(v) + pad;
     float* dst = out.data.data() + static_cast<std::size_t>(v) * left.width;
     for (int u = 0; u < left.width; ++u) {
       // OpenCV marks invalid pixels with (min_disparity - 1) × 16.
-      dst[u] = row[u] < invalid_below ? nan : static_cast<float>(row[u]) * kScale;
+      const int d = row[u];
+      dst[u] = (d < invalid_below || d == lowest || d == highest) ? nan : static_cast<float>(d) * kScale;
     }
   }
   return out;
@@ -219,10 +224,40 @@ core::ImageF32 disparity_to_depth(const core::ImageF32& disparity, double fx_px,
   return depth("wsm::sensing::disparity_to_depth", disparity, fx_px, baseline_m);
 }
 
+namespace {
+
+core::Cloud cloud(const char* where, const core::ImageF32& disp, const core::ImageU8& left,
+                  const core::PinholeCamera& camera, double baseline_m) {
+  camera.validate(where);
+  check_image(where, "left", left);
+  if (left.width != camera.width || left.height != camera.height || disp.width != camera.width ||
+      disp.height != camera.height) {
+    throw std::invalid_argument(format_message(where, "left is ", left.width, "x", left.height,
+                                               ", disparity ", disp.width, "x", disp.height,
+                                               " but the camera is ", camera.width, "x",
+                                               camera.height));
+  }
+  const core::ImageF32 z = depth(where, disp, camera.fx, baseline_m);
+  if (left.channels == 3) return core::cloud_from_rgbd(z, left, camera);
+  core::ImageU8 rgb(left.width, left.height, 3);
+  for (std::size_t i = 0; i < left.data.size(); ++i) {
+    rgb.data[3 * i] = rgb.data[3 * i + 1] = rgb.data[3 * i + 2] = left.data[i];
+  }
+  return core::cloud_from_rgbd(z, rgb, camera);
+}
+
+}  // namespace
+
+core::Cloud disparity_to_cloud(const core::ImageF32& disparity, const core::ImageU8& left,
+                               const core::PinholeCamera& camera, double baseline_m) {
+  return cloud("wsm::sensing::disparity_to_cloud", disparity, left, camera, baseline_m);
+}
+
 core::Cloud stereo_to_cloud(const core::ImageU8& left, const core::ImageU8& right,
                             const core::PinholeCamera& camera, double baseline_m,
                             const StereoParams& params) {
   constexpr const char* where = "wsm::sensing::stereo_to_cloud";
+  // Cheap checks before the matching.
   camera.validate(where);
   check_positive(where, "baseline_m", baseline_m);
   check_pair(where, left, right);
@@ -231,14 +266,7 @@ core::Cloud stereo_to_cloud(const core::ImageU8& left, const core::ImageU8& righ
                                                " but the camera is ", camera.width, "x",
                                                camera.height));
   }
-  const core::ImageF32 z = depth(where, disparity(where, left, right, params), camera.fx,
-                                 baseline_m);
-  if (left.channels == 3) return core::cloud_from_rgbd(z, left, camera);
-  core::ImageU8 rgb(left.width, left.height, 3);
-  for (std::size_t i = 0; i < left.data.size(); ++i) {
-    rgb.data[3 * i] = rgb.data[3 * i + 1] = rgb.data[3 * i + 2] = left.data[i];
-  }
-  return core::cloud_from_rgbd(z, rgb, camera);
+  return cloud(where, disparity(where, left, right, params), left, camera, baseline_m);
 }
 
 }  // namespace wsm::sensing

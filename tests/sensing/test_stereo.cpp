@@ -200,6 +200,10 @@ TEST(Stereo, BadInputsThrowNamingTheArgument) {
   core::PinholeCamera small = cam;
   small.width = 32;
   EXPECT_THROW_WITH(stereo_to_cloud(img, img, small, 0.1), E, "images are 64x48 but the camera is 32x48");
+  EXPECT_THROW_WITH(disparity_to_cloud(core::ImageF32(64, 40, 1), img, cam, 0.1), E,
+                    "[wsm::sensing::disparity_to_cloud] left is 64x48, disparity 64x40 but the camera is 64x48");
+  EXPECT_THROW_WITH(disparity_to_cloud(core::ImageF32(64, 48, 1), img, cam, 0), E,
+                    "[wsm::sensing::disparity_to_cloud] baseline_m=0");
   core::PinholeCamera bad = cam;
   bad.fx = NAN;
   EXPECT_THROW(stereo_to_cloud(img, img, bad, 0.1), E);
@@ -282,6 +286,21 @@ TEST(StereoData, MiddleburyConesBadPixelRates) {
   EXPECT_GT(off.nonocc.bad2, 0.5);
   const ConesScore no_border = score_cones(compute_disparity(left, right, {.match_left_border = false}), gt, occl);
   EXPECT_GT(no_border.nonocc.bad2, 0.075);
+
+  // Winners at the end of the range (63 px; the truth is at most 55 px) are all wrong, and
+  // reject_range_ends removes them.
+  const core::ImageF32 kept = compute_disparity(left, right, {.reject_range_ends = false});
+  const core::ImageF32 rejected = compute_disparity(left, right);
+  std::size_t at_end = 0, at_end_right = 0, rejected_at_end = 0;
+  for (std::size_t i = 0; i < kept.data.size(); ++i) {
+    if (kept.data[i] != 63.0f) continue;
+    ++at_end;
+    at_end_right += std::abs(gt.data[i] - 63.0f) <= 2 ? 1 : 0;
+    rejected_at_end += std::isnan(rejected.data[i]) ? 1 : 0;
+  }
+  EXPECT_GT(at_end, 100u);
+  EXPECT_EQ(at_end_right, 0u);
+  EXPECT_EQ(rejected_at_end, at_end);
 }
 
 // ---- wsm sim stereo views against the rendered depth -----------------------------------------

@@ -63,6 +63,10 @@ struct StereoParams {
   /// there. With this set, both images are padded on the left so that those columns get the
   /// disparities that fit (the pixel's match lies inside the right image).
   bool match_left_border = true;
+  /// Invalidate pixels whose best disparity is the smallest or the largest one searched: their
+  /// cost minimum lies at the end of the range, most often because the true disparity is
+  /// beyond it (on the cones pair, every such pixel is wrong).
+  bool reject_range_ends = true;
 
   /// The defaults with the disparity range covering depths [z_min_m, z_max_m] of a rectified
   /// pair with focal length `fx_px` and baseline `baseline_m`: d = fx · b / z, so the range is
@@ -89,12 +93,19 @@ struct StereoParams {
 [[nodiscard]] WSM_SENSING_EXPORT core::ImageF32 disparity_to_depth(const core::ImageF32& disparity,
                                                                    double fx_px, double baseline_m);
 
-/// The organized cloud (camera.width × camera.height) of a rectified pair in the left camera's
-/// frame, coloured from the left image (grey repeated in R, G, B): compute_disparity, then
+/// The organized cloud (camera.width × camera.height) in the left camera's frame of a disparity
+/// image of the left camera, coloured from the left image (grey repeated in R, G, B):
 /// disparity_to_depth with camera.fx, then core::cloud_from_rgbd (depths outside
-/// [camera.near_m, camera.far_m] are invalid). `camera` is the left camera, the size of the
-/// images; the right camera sits `baseline_m` along its +x. Throws std::invalid_argument as
-/// the functions it calls, and when the images' size differs from the camera's.
+/// [camera.near_m, camera.far_m] are invalid, NaN). Throws std::invalid_argument for an invalid
+/// camera or baseline, and when the images' sizes differ from the camera's.
+[[nodiscard]] WSM_SENSING_EXPORT core::Cloud disparity_to_cloud(const core::ImageF32& disparity,
+                                                                const core::ImageU8& left,
+                                                                const core::PinholeCamera& camera,
+                                                                double baseline_m);
+
+/// The organized cloud of a rectified pair: compute_disparity, then disparity_to_cloud.
+/// `camera` is the left camera, the size of the images; the right camera sits `baseline_m`
+/// along its +x. Throws std::invalid_argument as those functions do.
 [[nodiscard]] WSM_SENSING_EXPORT core::Cloud stereo_to_cloud(const core::ImageU8& left,
                                                              const core::ImageU8& right,
                                                              const core::PinholeCamera& camera,
