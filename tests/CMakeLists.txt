@@ -92,6 +92,23 @@ if(WSM_BUILD_CLI)
     PASS_REGULAR_EXPRESSION "has no camera pose; drop --world")
   add_test(NAME cli_help COMMAND wsm info --help)
   set_tests_properties(cli_help PROPERTIES PASS_REGULAR_EXPRESSION "--intrinsics")
+  # wsm stereo on a simulated stereo view: a cloud written, most pixels matched.
+  add_test(NAME cli_stereo_sim_view
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --sensor stereo --views 1 --objects 2 --clutter 1 -q && \"$0\" stereo \"$d/view_00\" --out \"$d/cloud.pcd\" --json && \"$0\" info \"$d/cloud.pcd\"; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_stereo_sim_view PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"baseline_m\": 0\\.12,.*\"depth_m\": {.*\"out\": [^\n]*cloud\\.pcd\".*\"points\": [0-9]+,.*\"timing_ms\".*\"valid_fraction\": 0\\.[6-9].*size: +640 x 480 \\(organized\\)")
+  add_test(NAME cli_stereo_needs_a_stereo_view
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --objects 1 --clutter 0 -q && \"$0\" stereo \"$d/view_00\"; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_stereo_needs_a_stereo_view PROPERTIES PASS_REGULAR_EXPRESSION "is not a stereo view")
+  # An uncalibrated pair (the Middlebury cones, TIFF files named .png): disparity only.
+  set(cones "${WSM_TEST_DATA_DIR}/middlebury_cones_stereo")
+  add_test(NAME cli_stereo_cones_disparity
+    COMMAND sh -c "test -f \"$1/left.png\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" stereo \"$1/left.png\" \"$1/right.png\" --num-disparities 64"
+            $<TARGET_FILE:wsm> ${cones})
+  set_tests_properties(cli_stereo_cones_disparity PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "450x375x1.*disparities 0 \\.\\.\\. 63 px.*disparity: 8[0-9]\\.[0-9] % of pixels valid")
 endif()
 wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/test_table_scene.cpp
              LIBS wsm::segment wsm::io wsm::sim)

@@ -19,5 +19,6 @@ void add_convert_command(CLI::App& app, const GlobalOptions& global);
 void add_sim_command(CLI::App& app, const GlobalOptions& global);
 void add_planes_command(CLI::App& app, const GlobalOptions& global);
 void add_segment_command(CLI::App& app, const GlobalOptions& global);
+void add_stereo_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli
