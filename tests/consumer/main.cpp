@@ -1,16 +1,23 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Links wsm::io from an installed tree, writes a cloud and reads it back.
+// Links wsm::io and wsm::sensing (OpenCV's calib3d, privately) from an installed tree, writes a
+// cloud and reads it back, and turns a disparity into depth.
 #include <cstdio>
 #include <filesystem>
 
 #include "wsm/io/pcd.h"
+#include "wsm/sensing/stereo.h"
 
 int main() {
   wsm::core::Cloud cloud = wsm::core::Cloud::unorganized(2);
   cloud.positions[1] = {1, 2, 3};
   const std::string bytes = wsm::io::encode_pcd(cloud);
   const wsm::core::Cloud back = wsm::io::parse_pcd(bytes, "consumer.pcd");
-  const bool ok = back.size() == 2 && back.positions[1] == cloud.positions[1];
+  // The matcher (OpenCV calib3d inside wsm_sensing) links and runs.
+  const wsm::core::ImageU8 grey(32, 8, 1, 128);
+  const wsm::core::ImageF32 disparity = wsm::sensing::compute_disparity(grey, grey, {.num_disparities = 16});
+  const wsm::core::ImageF32 depth = wsm::sensing::disparity_to_depth(wsm::core::ImageF32(1, 1, 1, 10.0f), 500, 0.1);
+  const bool ok = back.size() == 2 && back.positions[1] == cloud.positions[1] && disparity.width == 32 &&
+                  depth.data[0] == 5.0f;
   std::printf("wsm consumer: %s\n", ok ? "ok" : "MISMATCH");
   return ok ? 0 : 1;
 }
