@@ -47,12 +47,13 @@ core::ImageU8 texture(int w, int h, int channels, std::uint32_t seed) {
 }
 
 // The right image of a fronto-parallel plane at disparity `d` (may be fractional): right(u) =
-// left(u + d), linearly interpolated; columns whose source is outside `left` repeat its edge.
+// left(u + d), linearly interpolated; columns whose source is outside `left` repeat its edge
+// column (d may be negative).
 core::ImageU8 shifted(const core::ImageU8& left, double d) {
   core::ImageU8 right(left.width, left.height, left.channels);
   for (int v = 0; v < left.height; ++v) {
     for (int u = 0; u < left.width; ++u) {
-      const double x = std::min(u + d, left.width - 1.0);
+      const double x = std::clamp(u + d, 0.0, left.width - 1.0);
       const int x0 = static_cast<int>(std::floor(x));
       const int x1 = std::min(x0 + 1, left.width - 1);
       const double t = x - x0;
