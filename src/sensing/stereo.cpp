@@ -27,6 +27,8 @@ namespace {
 
 using core::format_message;
 
+constexpr int kMaxDisparity = 2047;  // |d| × 16 fits in the matcher's int16 output
+
 void check_positive(const char* where, const char* name, double value) {
   if (!(std::isfinite(value) && value > 0)) {
     throw std::invalid_argument(format_message(where, name, "=", value, " must be finite and > 0"));
@@ -40,10 +42,13 @@ void check_params(const char* where, const StereoParams& p) {
   if (p.num_disparities <= 0 || p.num_disparities % 16 != 0) {
     fail("num_disparities", p.num_disparities, "must be a positive multiple of 16");
   }
-  // Keeps min_disparity_px + num_disparities and the padded width far from int overflow.
-  if (p.num_disparities > 4096) fail("num_disparities", p.num_disparities, "must be <= 4096");
-  if (p.min_disparity_px < -4096 || p.min_disparity_px > 4096) {
-    fail("min_disparity_px", p.min_disparity_px, "must be in [-4096, 4096]");
+  // The matcher writes disparity × 16 in 16 bits (and min_disparity − 1 for invalid pixels):
+  // every disparity searched must lie in [-2047, 2047].
+  if (p.min_disparity_px < -kMaxDisparity || p.min_disparity_px > kMaxDisparity) {
+    fail("min_disparity_px", p.min_disparity_px, "must be in [-2047, 2047]");
+  }
+  if (p.min_disparity_px + p.num_disparities - 1 > kMaxDisparity) {
+    fail("num_disparities", p.num_disparities, "takes the largest disparity beyond 2047 px");
   }
   // Larger blocks overflow the matcher's 16-bit costs with the recommended P2.
   if (p.block_size_px < 1 || p.block_size_px > 11 || p.block_size_px % 2 == 0) {
@@ -151,14 +156,15 @@ core::ImageF32 disparity(const char* where, const core::ImageU8& left, const cor
   // Winners at the ends of the range carry no sub-pixel fit, so their values are exact.
   const int lowest = p.reject_range_ends ? p.min_disparity_px * scale : invalid_below - 1;
   const int highest = p.reject_range_ends ? (max_disparity - 1) * scale : max_disparity * scale;
-  constexpr float kScale = 1.0f / static_cast<float>(static_cast<int>(cv::StereoMatcher::DISP_SCALE));
+  const float to_px = 1.0f / static_cast<float>(scale);
   for (int v = 0; v < left.height; ++v) {
     const std::int16_t* row = raw.ptr<std::int16_t>(v) + pad;
     float* dst = out.data.data() + static_cast<std::size_t>(v) * left.width;
     for (int u = 0; u < left.width; ++u) {
       // OpenCV marks invalid pixels with (min_disparity - 1) × 16.
       const int d = row[u];
-      dst[u] = (d < invalid_below || d == lowest || d == highest) ? nan : static_cast<float>(d) * kScale;
+      const bool invalid = d < invalid_below || d == lowest || d == highest;
+      dst[u] = invalid ? nan : static_cast<float>(d) * to_px;
     }
   }
   return out;
@@ -202,10 +208,10 @@ StereoParams StereoParams::for_depth_range(double fx_px, double baseline_m, doub
   const double fb = fx_px * baseline_m;
   const double d_min = std::floor(fb / z_max_m);
   const double d_max = std::ceil(fb / z_min_m);
-  if (d_max > 4096) {
+  if (d_max > kMaxDisparity) {
     throw std::invalid_argument(format_message(where, "z_min_m=", z_min_m,
-                                               " needs disparities up to ", d_max,
-                                               " px (at most 4096)"));
+                                               " needs disparities up to ", d_max, " px (at most ",
+                                               kMaxDisparity, ")"));
   }
   StereoParams p;
   p.min_disparity_px = static_cast<int>(d_min);

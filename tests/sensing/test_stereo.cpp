@@ -128,7 +128,7 @@ TEST(Stereo, DisparityRangeFromDepthRange) {
   EXPECT_THROW_WITH(StereoParams::for_depth_range(-1, 0.1, 0.3, 3), std::invalid_argument, "fx_px=-1");
   EXPECT_THROW_WITH(StereoParams::for_depth_range(525, 0.1, 0, 3), std::invalid_argument, "z_min_m=0");
   EXPECT_THROW_WITH(StereoParams::for_depth_range(525, 0.1, 1e-6, 3), std::invalid_argument,
-                    "at most 4096");
+                    "at most 2047");
 }
 
 TEST(Stereo, CloudIsOrganizedAndColouredFromTheLeftImage) {
@@ -173,6 +173,10 @@ TEST(Stereo, BadInputsThrowNamingTheArgument) {
   EXPECT_THROW_WITH(compute_disparity(img, img, {.num_disparities = 0}), E, "params.num_disparities=0 must be a positive multiple of 16");
   EXPECT_THROW_WITH(compute_disparity(img, img, {.num_disparities = 17}), E, "num_disparities=17");
   EXPECT_THROW_WITH(compute_disparity(img, img, {.num_disparities = -16}), E, "num_disparities=-16");
+  EXPECT_THROW_WITH(compute_disparity(img, img, {.min_disparity_px = 2000, .num_disparities = 64}), E,
+                    "num_disparities=64 takes the largest disparity beyond 2047 px");
+  EXPECT_THROW_WITH(compute_disparity(img, img, {.min_disparity_px = -3000}), E,
+                    "min_disparity_px=-3000 must be in [-2047, 2047]");
   EXPECT_THROW_WITH(compute_disparity(img, img, {.block_size_px = 4}), E, "block_size_px=4 must be odd");
   EXPECT_THROW_WITH(compute_disparity(img, img, {.block_size_px = 13}), E, "block_size_px=13");
   EXPECT_THROW_WITH(compute_disparity(img, img, {.p1 = -1}), E, "params.p1=-1");

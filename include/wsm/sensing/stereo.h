@@ -34,7 +34,8 @@ struct StereoParams {
   /// Smallest disparity searched, pixels (may be negative for converging cameras).
   int min_disparity_px = 0;
   /// Number of disparities searched: [min_disparity_px, min_disparity_px + num_disparities);
-  /// a positive multiple of 16.
+  /// a positive multiple of 16. Every disparity searched lies within ±2047 px (the matcher's
+  /// 16-bit fixed-point output).
   int num_disparities = 64;
   /// Side of the matched block, pixels: odd, 1 ... 11 (OpenCV recommends 3 ... 11).
   int block_size_px = 5;
@@ -72,7 +73,8 @@ struct StereoParams {
   /// pair with focal length `fx_px` and baseline `baseline_m`: d = fx · b / z, so the range is
   /// [floor(fx·b/z_max), ceil(fx·b/z_min)] rounded up to a multiple of 16 disparities.
   /// z_max_m may be infinite (minimum disparity 0). Throws std::invalid_argument unless fx_px
-  /// and baseline_m are finite and > 0 and 0 < z_min_m < z_max_m.
+  /// and baseline_m are finite and > 0 and 0 < z_min_m < z_max_m, and when z_min_m needs
+  /// disparities beyond 2047 px.
   [[nodiscard]] static StereoParams for_depth_range(double fx_px, double baseline_m,
                                                     double z_min_m, double z_max_m);
 };
@@ -80,9 +82,9 @@ struct StereoParams {
 /// Dense disparity of the left image of a rectified pair: pixel (u, v) of the left image
 /// matches (u − d, v) of the right one. Inputs are grey (1 channel) or RGB (3 channels), both the
 /// same size and channel count. Sub-pixel values (1/16 px steps), NaN where no disparity
-/// passed the checks. Throws std::invalid_argument for empty or mismatched images, images
-/// narrower than the disparity range needs, or invalid parameters. Thread-safe (no shared
-/// state); the stripes of `sgbm_3way` run on OpenCV's thread pool.
+/// passed the checks. Throws std::invalid_argument for empty or mismatched images or invalid
+/// parameters. Thread-safe (no shared state); `sgbm_3way` runs its stripes on OpenCV's thread
+/// pool, with the same result at any thread count.
 [[nodiscard]] WSM_SENSING_EXPORT core::ImageF32 compute_disparity(const core::ImageU8& left,
                                                                   const core::ImageU8& right,
                                                                   const StereoParams& params = {});
