@@ -1,10 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
 add_executable(wsm main.cpp load_input.cpp json_out.cpp plane_options.cpp info_command.cpp convert_command.cpp
-                   sim_command.cpp planes_command.cpp segment_command.cpp)
-target_link_libraries(wsm PRIVATE wsm::io wsm::sim wsm::segment CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
-# wsm stereo
-target_sources(wsm PRIVATE stereo_command.cpp)
-target_link_libraries(wsm PRIVATE wsm::sensing)
+                   sim_command.cpp planes_command.cpp segment_command.cpp stereo_command.cpp db_command.cpp
+                   recognize_command.cpp)
+target_link_libraries(wsm PRIVATE wsm::io wsm::sim wsm::segment wsm::sensing wsm::features wsm::recognize
+                                  CLI11::CLI11 spdlog::spdlog nlohmann_json::nlohmann_json)
 target_compile_definitions(wsm PRIVATE WSM_VERSION="${PROJECT_VERSION}")
 wsm_set_warnings(wsm)
 wsm_set_sanitizers(wsm)

@@ -19,6 +19,8 @@ void add_convert_command(CLI::App& app, const GlobalOptions& global);
 void add_sim_command(CLI::App& app, const GlobalOptions& global);
 void add_planes_command(CLI::App& app, const GlobalOptions& global);
 void add_segment_command(CLI::App& app, const GlobalOptions& global);
+void add_db_command(CLI::App& app, const GlobalOptions& global);
+void add_recognize_command(CLI::App& app, const GlobalOptions& global);
 void add_stereo_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli

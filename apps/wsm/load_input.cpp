@@ -67,6 +67,25 @@ LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd) {
   return in;
 }
 
+LoadedInput load_input_frame(const std::string& path, const RgbdOptions& rgbd, std::size_t frame) {
+  LoadedInput in = load_input(path, rgbd);
+  if (in.kind != InputKind::dataset) {
+    if (frame > 0) throw std::invalid_argument("--frame is for dataset folders; " + path + " is one frame");
+    return in;
+  }
+  if (frame >= in.dataset->size()) {
+    throw std::invalid_argument("--frame " + std::to_string(frame) + ": " + path + " has " +
+                                std::to_string(in.dataset->size()) + " frames");
+  }
+  if (frame > 0) {
+    in.first_frame = in.dataset->read(frame);
+    const io::Frame& f = in.first_frame;
+    in.cloud = (!f.cloud.empty() || (!f.depth.empty() && f.camera)) ? frame_to_cloud(f) : core::Cloud{};
+    apply_scale(in, rgbd.scale);
+  }
+  return in;
+}
+
 namespace {
 
 LoadedInput load_input_untimed(const std::string& path, const RgbdOptions& rgbd) {

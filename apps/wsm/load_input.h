@@ -39,6 +39,11 @@ struct LoadedInput {
 /// std::invalid_argument with a message for the user.
 [[nodiscard]] LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd);
 
+/// As load_input, with frame `frame` of a dataset folder in `first_frame` and `cloud` (frames
+/// without depth, such as stereo views, leave `cloud` empty). Throws std::invalid_argument for a
+/// frame past the end.
+[[nodiscard]] LoadedInput load_input_frame(const std::string& path, const RgbdOptions& rgbd, std::size_t frame);
+
 /// An organized cloud from a dataset frame (its cloud, or its depth + colour + camera).
 [[nodiscard]] core::Cloud frame_to_cloud(const io::Frame& frame);
 

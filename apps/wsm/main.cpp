@@ -27,6 +27,8 @@ int run(int argc, char** argv) {
   wsm::cli::add_sim_command(app, global);
   wsm::cli::add_planes_command(app, global);
   wsm::cli::add_segment_command(app, global);
+  wsm::cli::add_db_command(app, global);
+  wsm::cli::add_recognize_command(app, global);
   wsm::cli::add_stereo_command(app, global);
 
   auto logger = spdlog::stderr_color_mt("wsm");

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: BSD-3-Clause
 wsm_add_module(features
-  SOURCES keypoint_set.cpp sift.cpp lift_with_depth.cpp stereo_match.cpp
+  SOURCES keypoint_pipelines.cpp keypoint_set.cpp lift_with_depth.cpp sift.cpp stereo_match.cpp
   PUBLIC_DEPS wsm::core
   PRIVATE_DEPS opencv_core opencv_features2d)

@@ -3,6 +3,7 @@
 #include "wsm/io/dataset.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -284,7 +285,12 @@ class BopSceneReader final : public DatasetReader {
         }
         if (gts.contains(key)) {
           for (const auto& o : gts.at(key)) {
-            e.objects.push_back({o.at("obj_id").get<int>(), bop_pose(o.at("cam_R_m2c"), o.at("cam_t_m2c"), gt_path)});
+            {
+            const int obj_id = o.at("obj_id").get<int>();
+            char model[32];
+            std::snprintf(model, sizeof model, "obj_%06d", obj_id);
+            e.objects.push_back({obj_id, model, bop_pose(o.at("cam_R_m2c"), o.at("cam_t_m2c"), gt_path)});
+          }
           }
         }
       } catch (const nlohmann::json::exception& ex) {
@@ -356,7 +362,7 @@ class WsmSimReader final : public DatasetReader {
         const auto& rows = o.at("T_world_object");
         Eigen::Matrix4d m;
         for (int r = 0; r < 4; ++r) for (int c = 0; c < 4; ++c) m(r, c) = rows.at(r).at(c).get<double>();
-        objects_.push_back({o.at("id").get<int>(), core::make_pose(Eigen::Matrix3d(m.topLeftCorner<3, 3>()),
+        objects_.push_back({o.at("id").get<int>(), o.value("model", std::string()), core::make_pose(Eigen::Matrix3d(m.topLeftCorner<3, 3>()),
                                                                    Eigen::Vector3d(m.topRightCorner<3, 1>()))});
       }
     } catch (const nlohmann::json::exception& e) {

@@ -1,10 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsm/segment/search_space.h"
 
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
 #include "wsm/core/format.h"
+#include "wsm/planes/normals.h"
 #include "wsm/segment/table_region.h"
 
 namespace wsm::segment {
@@ -32,6 +34,30 @@ SearchSpace reduce_search_space(std::span<const Eigen::Vector3f> keypoints, std:
       }
     }
   }
+  return out;
+}
+
+TableSearch table_search_space(const core::Cloud& cloud, std::span<const Eigen::Vector3f> keypoints,
+                               const TableSearchParams& p) {
+  using Clock = std::chrono::steady_clock;
+  TableSearch out;
+  auto t0 = Clock::now();
+  std::vector<Eigen::Vector3f> normals;
+  if (!cloud.is_organized() && p.planes.use_normals) normals = planes::knn_normals(cloud, {.threads = p.planes.threads});
+  const planes::PlaneExtraction ex = planes::extract_planes(cloud, normals, p.planes);
+  out.table = select_table(ex.planes, cloud.T_cloud_sensor.translation(), p.table);
+  out.planes_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  t0 = Clock::now();
+  if (out.table.index >= 0) {
+    out.table_plane = ex.planes[static_cast<std::size_t>(out.table.index)].plane;
+    out.space = reduce_search_space(keypoints, std::span<const core::Plane>(&*out.table_plane, 1), p.search);
+  } else {
+    out.space.total = keypoints.size();
+    for (std::uint32_t i = 0; i < keypoints.size(); ++i) {
+      if (keypoints[i].allFinite()) out.space.kept.push_back(i);
+    }
+  }
+  out.search_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
   return out;
 }
 

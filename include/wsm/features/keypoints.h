@@ -107,6 +107,19 @@ struct StereoMatchParams {
                                                            const StereoMatchParams& params = {},
                                                            const core::Cloud* dense = nullptr);
 
+/// RGB-D keypoints: SIFT on `color`, lifted with the registered organized `cloud`.
+[[nodiscard]] WSM_FEATURES_EXPORT KeypointSet rgbd_keypoints(const core::ImageU8& color, const core::Cloud& cloud,
+                                                             const SiftParams& sift = {},
+                                                             const DepthLiftParams& lift = {});
+
+/// Stereo-sis keypoints: SIFT on both images of a rectified pair (concurrently), matched and
+/// triangulated by match_stereo.
+[[nodiscard]] WSM_FEATURES_EXPORT KeypointSet stereo_keypoints(const core::ImageU8& left, const core::ImageU8& right,
+                                                               const core::PinholeCamera& camera, double baseline_m,
+                                                               const SiftParams& sift = {},
+                                                               const StereoMatchParams& match = {},
+                                                               const core::Cloud* dense = nullptr);
+
 /// Squared Euclidean distance of two descriptors.
 [[nodiscard]] WSM_FEATURES_EXPORT std::uint32_t descriptor_distance2(std::span<const std::uint8_t> a,
                                                                      std::span<const std::uint8_t> b);

@@ -19,6 +19,7 @@ namespace wsm::io {
 /// The ground-truth pose of one object in a frame (BOP scene_gt.json).
 struct GroundTruthObject {
   int object_id = 0;
+  std::string model;  ///< model name: the `wsm sim` model, or BOP's model file stem "obj_000005"
   core::Pose T_camera_object = core::Pose::Identity();  ///< metres
 };
 

@@ -3,11 +3,15 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
+#include "wsm/core/cloud.h"
 #include "wsm/core/plane.h"
+#include "wsm/planes/extract_planes.h"
 #include "wsm/segment/export.h"
+#include "wsm/segment/table_scene.h"
 
 namespace wsm::segment {
 
@@ -30,5 +34,27 @@ struct SearchSpace {
 [[nodiscard]] WSM_SEGMENT_EXPORT SearchSpace reduce_search_space(std::span<const Eigen::Vector3f> keypoints,
                                                                  std::span<const core::Plane> tables,
                                                                  const SearchSpaceParams& params = {});
+
+struct TableSearchParams {
+  planes::PlaneExtractionParams planes{};
+  TableParams table{};
+  SearchSpaceParams search{};
+};
+
+/// The search space of one view, end to end: planes of the cloud, the table among them, and the
+/// keypoints within the object height above it.
+struct TableSearch {
+  SearchSpace space;          ///< all finite keypoints when no table was found
+  TableChoice table;          ///< status not_found when no plane qualifies
+  std::optional<core::Plane> table_plane;
+  double planes_ms = 0, search_ms = 0;
+};
+
+/// Extracts planes (organized clouds: triangle-fan normals; unorganized: k-NN normals), selects
+/// the table seen from the cloud's sensor and reduces `keypoints` (positions in the cloud's
+/// frame) to its search space. Throws as extract_planes and reduce_search_space do.
+[[nodiscard]] WSM_SEGMENT_EXPORT TableSearch table_search_space(const core::Cloud& cloud,
+                                                                std::span<const Eigen::Vector3f> keypoints,
+                                                                const TableSearchParams& params = {});
 
 }  // namespace wsm::segment

@@ -1,0 +1,251 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// `wsm recognize`: known objects and their 6D poses in one view (seeds 000 §3.2, 002 §IV-A).
+#include <spdlog/spdlog.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+#include "json_out.h"
+#include "load_input.h"
+#include "wsm/core/stage_timer.h"
+#include "wsm/features/keypoints.h"
+#include "wsm/recognize/recognizer.h"
+#include "wsm/segment/search_space.h"
+#include "wsm/sensing/stereo.h"
+
+namespace wsm::cli {
+
+namespace {
+
+struct RecognizeOptions {
+  std::string input;
+  RgbdOptions rgbd;
+  std::string db;
+  std::size_t frame = 0;
+  bool world = false;
+  bool no_search_space = false;
+  double object_height_m = 0;  ///< 0: the tallest database object
+  double min_depth_m = 0.3, max_depth_m = 3.0;
+  recognize::RecognizeParams params{};
+};
+
+/// What recognition needs from the input: an image, an organized cloud registered with it, and
+/// for stereo the right image.
+struct View {
+  core::ImageU8 image;
+  core::ImageU8 right;
+  double baseline_m = 0;
+  core::Cloud cloud;
+  std::optional<core::PinholeCamera> camera;
+  std::optional<core::Pose> T_world_camera;
+  std::vector<io::GroundTruthObject> truth;
+};
+
+// An organized coloured cloud (PCD/PLY) carries its image in its colours.
+core::ImageU8 image_of(const core::Cloud& c) {
+  core::ImageU8 img(static_cast<int>(c.width), static_cast<int>(c.height), 3);
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    img.data[3 * i] = c.colors[i].r;
+    img.data[3 * i + 1] = c.colors[i].g;
+    img.data[3 * i + 2] = c.colors[i].b;
+  }
+  return img;
+}
+
+View load_view(const RecognizeOptions& o, core::StageTimer& timer) {
+  auto stage = timer.scope("load");
+  LoadedInput in = load_input_frame(o.input, o.rgbd, o.frame);
+  View v;
+  if (in.kind == InputKind::mesh) throw std::invalid_argument(o.input + " is a mesh; recognize needs an image and depth");
+  if (in.kind == InputKind::dataset || in.kind == InputKind::rgbd) {
+    io::Frame& f = in.first_frame;
+    v.image = f.color;
+    v.right = f.right;
+    v.baseline_m = f.baseline_m;
+    v.camera = f.camera;
+    v.T_world_camera = f.T_world_camera;
+    v.truth = f.objects;
+    if (v.right.empty()) v.cloud = std::move(in.cloud);
+  } else {
+    if (!in.cloud.is_organized() || !in.cloud.has_colors()) {
+      throw std::invalid_argument(o.input + " is not an organized coloured cloud; recognize needs an image registered "
+                                  "with depth (an organized RGB cloud, an RGB-D pair, or a dataset folder)");
+    }
+    v.image = image_of(in.cloud);
+    v.cloud = std::move(in.cloud);
+  }
+  if (v.image.empty()) throw std::invalid_argument(o.input + " has no colour image to detect SIFT features in");
+  return v;
+}
+
+nlohmann::json pose_rows(const core::Pose& T) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) a.push_back(T.matrix()(r, c));
+  }
+  return a;
+}
+
+}  // namespace
+
+void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
+  auto* cmd = app.add_subcommand("recognize", "Recognize known objects and their 6D poses (3D SIFT + triangle constraint)");
+  auto opt = std::make_shared<RecognizeOptions>();
+  cmd->add_option("input", opt->input, "An organized RGB cloud (.pcd), an RGB-D pair (--depth/--color), a dataset or "
+                                       "`wsm sim` folder (RGB-D or stereo views)");
+  opt->rgbd.add_to(*cmd);
+  cmd->add_option("--db", opt->db, "Object database folder (wsm db build)")->required();
+  cmd->add_option("--frame", opt->frame, "Frame of a dataset folder")->capture_default_str();
+  cmd->add_flag("--world", opt->world, "Report poses in the world frame (inputs with a camera pose)");
+  cmd->add_flag("--no-search-space", opt->no_search_space,
+                "Match every keypoint, not only those within the object height above the table");
+  cmd->add_option("--object-height", opt->object_height_m, "Search-space height above the table, metres (default: "
+                                                           "the tallest database object + 2 cm)");
+  cmd->add_flag("!--no-triangle", opt->params.triangle_constraint,
+                "Skip the 3D triangle constraint (ablation: all ratio-test matches fit one pose)");
+  cmd->add_flag("!--no-icp", opt->params.icp, "Keep the feature pose (no ICP refinement on the scene points)");
+  cmd->add_option("--min-matches", opt->params.min_matches, "Verified matches for a detection")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 1000));
+  cmd->add_option("--ratio", opt->params.ratio, "Descriptor ratio test")->capture_default_str()->check(CLI::Range(0.1, 1.0));
+  cmd->add_option("--threads", opt->params.threads, "Worker threads (0: all cores)")->capture_default_str();
+  cmd->footer(
+      "Prints each detection: model, pose T (4x4 row-major, camera frame or --world), verified\n"
+      "matches, ICP RMSE, score. Examples:\n"
+      "  wsm db build --sim-catalog --out db && wsm sim --out scene\n"
+      "  wsm recognize scene --db db --world\n"
+      "  wsm recognize scene_stereo --db db --json");
+  cmd->callback([opt, &global] {
+    core::StageTimer timer;
+    recognize::ObjectDatabase db;
+    {
+      auto stage = timer.scope("load_db");
+      db = recognize::load_database(opt->db);
+    }
+    View v = load_view(*opt, timer);
+    if (opt->world && !v.T_world_camera) {
+      throw std::invalid_argument(opt->input + " has no camera pose; drop --world");
+    }
+    features::KeypointSet keys;
+    if (!v.right.empty()) {
+      if (!v.camera) throw std::invalid_argument(opt->input + ": a stereo view needs its intrinsics");
+      {
+        auto stage = timer.scope("stereo");
+        v.cloud = sensing::stereo_to_cloud(v.image, v.right, *v.camera, v.baseline_m,
+                                           sensing::StereoParams::for_depth_range(v.camera->fx, v.baseline_m,
+                                                                                  opt->min_depth_m, opt->max_depth_m));
+      }
+      auto stage = timer.scope("keypoints");
+      keys = features::stereo_keypoints(v.image, v.right, *v.camera, v.baseline_m, {},
+                                        {.min_depth_m = opt->min_depth_m, .max_depth_m = opt->max_depth_m}, &v.cloud);
+    } else {
+      auto stage = timer.scope("keypoints");
+      keys = features::rgbd_keypoints(v.image, v.cloud);
+    }
+    std::vector<std::uint32_t> search;
+    nlohmann::json space_json = nullptr;
+    if (!opt->no_search_space) {
+      double height = opt->object_height_m;
+      if (!(height > 0)) {
+        for (const auto& e : db.objects) height = std::max(height, e.height_m + 0.02);
+      }
+      segment::TableSearchParams sp;
+      sp.planes.threads = opt->params.threads;
+      sp.search.max_height_m = height;
+      if (v.T_world_camera) sp.table.up = v.T_world_camera->linear().transpose() * Eigen::Vector3d::UnitZ();
+      std::vector<Eigen::Vector3f> positions;
+      for (const auto& k : keys.keypoints) positions.push_back(k.position);
+      const segment::TableSearch ts = segment::table_search_space(v.cloud, positions, sp);
+      timer.record("planes", ts.planes_ms / 1000.0);
+      timer.record("search_space", ts.search_ms / 1000.0);
+      search = ts.space.kept;
+      space_json = {{"table_found", ts.table_plane.has_value()}, {"keypoints", ts.space.total},
+                    {"kept", ts.space.kept.size()}, {"object_height_m", height}};
+    }
+    recognize::Recognition r;
+    {
+      auto index_stage = timer.scope("index");
+      const recognize::Recognizer rec(std::move(db), opt->params);
+      index_stage.stop();
+      const recognize::SceneInput scene{&keys, search, &v.cloud, v.camera};
+      if (!opt->no_search_space && search.empty()) {
+        r.status = {core::StatusCode::too_few_points, "no keypoints in the search space above the table"};
+        r.stats.keypoints = 0;
+      } else {
+        r = rec.recognize(scene);
+      }
+      timer.record("match", r.stats.match_ms / 1000.0);
+      timer.record("verify", r.stats.verify_ms / 1000.0);
+      timer.record("pose", r.stats.pose_ms / 1000.0);
+    }
+    const bool in_world = opt->world;
+    nlohmann::json dets = nlohmann::json::array();
+    for (const recognize::Detection& d : r.detections) {
+      const core::Pose T = in_world ? *v.T_world_camera * d.T_scene_object : d.T_scene_object;
+      nlohmann::json dj = {{"model", d.model},
+                           {"T", pose_rows(T)},
+                           {"matches", d.matches},
+                           {"rmse_m", d.rmse_m},
+                           {"feature_rmse_m", d.feature_rmse_m},
+                           {"score", d.score},
+                           {"visible_fraction", d.visible_fraction},
+                           {"icp_converged", d.icp_converged},
+                           {"sigma_rot_rad", std::sqrt(d.covariance.diagonal().head<3>().sum())},
+                           {"sigma_trans_m", std::sqrt(d.covariance.diagonal().tail<3>().sum())}};
+      // Inputs with ground truth (wsm sim, BOP): the error against the nearest true instance.
+      double best = 1e9;
+      for (const io::GroundTruthObject& g : v.truth) {
+        if (g.model != d.model) continue;
+        const double e = core::translation_error_m(d.T_scene_object, g.T_camera_object);
+        if (e < best) {
+          best = e;
+          dj["truth_error"] = {{"translation_m", e},
+                               {"rotation_deg", core::rotation_error_rad(d.T_scene_object, g.T_camera_object) * 180 / M_PI}};
+        }
+      }
+      dets.push_back(dj);
+    }
+    nlohmann::json j = {{"input", opt->input},
+                        {"frame", in_world ? "world" : "camera"},
+                        {"status", std::string(core::to_string(r.status.code))},
+                        {"status_detail", r.status.detail},
+                        {"keypoints", keys.size()},
+                        {"search_space", space_json},
+                        {"matches", r.stats.matches},
+                        {"verified", r.stats.verified},
+                        {"detections", dets},
+                        {"explained_points", std::count(r.explained.begin(), r.explained.end(), 1)},
+                        {"timing_ms", timings_json(timer)}};
+    if (global.json) {
+      std::cout << j.dump(2) << '\n';
+      return;
+    }
+    if (global.quiet) return;
+    std::printf("input:      %s (%s frame)\n", opt->input.c_str(), in_world ? "world" : "camera");
+    std::printf("keypoints:  %zu", keys.size());
+    if (!space_json.is_null()) {
+      std::printf(", %d in the search space (%s)", space_json["kept"].get<int>(),
+                  space_json["table_found"].get<bool>() ? "above the table" : "no table found: all");
+    }
+    std::printf("\nmatches:    %zu after the ratio test, %zu verified\n", r.stats.matches, r.stats.verified);
+    std::printf("detections: %zu (%s%s%s)\n", r.detections.size(), std::string(core::to_string(r.status.code)).c_str(),
+                r.status.detail.empty() ? "" : ": ", r.status.detail.c_str());
+    for (const auto& dj : dets) {
+      const auto& T = dj["T"];
+      std::printf("  %-16s t = (%+.3f, %+.3f, %+.3f) m  %d matches  rmse %.1f mm  score %.1f", dj["model"].get<std::string>().c_str(),
+                  T[3].get<double>(), T[7].get<double>(), T[11].get<double>(), dj["matches"].get<int>(),
+                  1e3 * dj["rmse_m"].get<double>(), dj["score"].get<double>());
+      if (dj.contains("truth_error")) {
+        std::printf("  truth: %.1f mm %.2f deg", 1e3 * dj["truth_error"]["translation_m"].get<double>(),
+                    dj["truth_error"]["rotation_deg"].get<double>());
+      }
+      std::printf("\n");
+    }
+    std::printf("timing:     %s\n", timing_text(j["timing_ms"]).c_str());
+  });
+}
+
+}  // namespace wsm::cli
