@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// All models' descriptors in one FLANN randomized kd-forest, and the ratio-test matching of
+// All models' descriptors in one randomized kd-forest (descriptor_forest.h), and the ratio-test matching of
 // scene keypoints against it (seed 002 §IV-A: kd-tree matching). Private to recognize.
 
 #include <Eigen/Core>
@@ -23,15 +23,15 @@ struct FeatureMatch {
 struct MatchParams {
   double ratio = 0.8;
   double max_distance = 300;
-  int trees = 4;
   int checks = 64;
   double same_point_m = 0.01;  ///< a second neighbour this close to the first, in the same model, is the same point
+  int threads = 0;
 };
 
 class DescriptorIndex {
  public:
-  /// `seed` fixes FLANN's random split dimensions (FLANN draws them from std::rand).
-  DescriptorIndex(const ObjectDatabase& db, int trees, unsigned seed);
+  /// `seed` fixes the forest's random split choices.
+  DescriptorIndex(const ObjectDatabase& db, int trees, std::uint64_t seed);
   ~DescriptorIndex();
   DescriptorIndex(const DescriptorIndex&) = delete;
   DescriptorIndex& operator=(const DescriptorIndex&) = delete;

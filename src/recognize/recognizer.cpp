@@ -104,7 +104,7 @@ IcpResult icp(const std::vector<Eigen::Vector3f>& scene, const ModelSamples& ms,
     r.rmse = std::sqrt(s2 / static_cast<double>(a.size()));
     r.model = std::move(a);
     r.scene = std::move(b);
-    if (dt < 1e-5 && dr < 1e-5) {
+    if (dt < 1e-4 && dr < 1e-4) {  // 0.1 mm, 0.006°: below the depth noise
       r.converged = true;
       break;
     }
@@ -165,7 +165,7 @@ Recognizer::Recognizer(ObjectDatabase db, const RecognizeParams& params) : impl_
   }
   impl_->db = std::move(db);
   impl_->params = params;
-  impl_->index = std::make_unique<DescriptorIndex>(impl_->db, params.kd_trees, static_cast<unsigned>(params.seed));
+  impl_->index = std::make_unique<DescriptorIndex>(impl_->db, params.kd_trees, params.seed);
   for (const ObjectEntry& e : impl_->db.objects) impl_->samples.push_back(sample_model(e.mesh));
 }
 
@@ -208,7 +208,7 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
   // 1. Matching.
   auto t0 = Clock::now();
   const std::vector<std::vector<FeatureMatch>> matches = impl_->index->match(
-      *in.keypoints, in.search, {p.ratio, p.max_descriptor_distance, p.kd_trees, p.kd_checks, 0.01});
+      *in.keypoints, in.search, {p.ratio, p.max_descriptor_distance, p.kd_checks, 0.01, p.threads});
   for (const auto& m : matches) out.stats.matches += m.size();
   out.stats.match_ms = ms_since(t0);
   if (out.stats.matches < 3) {

@@ -22,11 +22,11 @@
 namespace wsm::recognize {
 
 struct RecognizeParams {
-  // Matching (FLANN randomized kd-trees over all models' descriptors).
+  // Matching: a randomized kd-forest over all models' descriptors (FLANN's structure).
   double ratio = 0.8;              ///< Lowe's ratio test, second neighbour from another point
   double max_descriptor_distance = 300;  ///< L2 (descriptors have norm 512)
-  int kd_trees = 4;
-  int kd_checks = 64;              ///< leaves visited per query: speed against exactness
+  int kd_trees = 2;
+  int kd_checks = 128;             ///< descriptors scored per query: speed against exactness
   // 3D triangle constraint (seed 000 §3.2).
   bool triangle_constraint = true; ///< false: the ablation — every ratio-test match is used
   double length_tolerance_m = 0.006;   ///< two matched pairs agree when their lengths differ by
@@ -39,16 +39,16 @@ struct RecognizeParams {
   int min_matches = 4;             ///< verified matches for a detection (seed: >= 3)
   // Pose refinement (seed 002 §IV-A).
   bool icp = true;
-  int icp_iterations = 20;
+  int icp_iterations = 10;
   double icp_max_distance_m = 0.02;  ///< pairs farther are never used
-  int icp_max_points = 2000;         ///< scene points near the model, subsampled to this
+  int icp_max_points = 600;          ///< scene points near the model, subsampled to this
   // Depth verification against the scene's organized cloud (when it is given).
   double depth_tolerance_m = 0.015;
   double min_visible_fraction = 0.6;  ///< model surface seen where the scene says it is
   // Substitution: scene points within this of a placed model are "explained".
   double explain_distance_m = 0.01;
   int threads = 0;                 ///< 0: one per hardware thread; the result is the same at any count
-  std::uint64_t seed = 1;          ///< FLANN's randomized kd-trees
+  std::uint64_t seed = 1;          ///< the kd-forest's random split choices
 };
 
 struct Detection {
