@@ -58,3 +58,9 @@ if(PCL_FOUND OR Open3D_FOUND)
 else()
   message(STATUS "wsm: neither PCL nor Open3D installed (scripts/install-peers): no plane comparison benchmark")
 endif()
+
+# Recognition against the simulator's ground truth (not a Google Benchmark: prints the tables).
+add_executable(eval_recognition recognize/eval_recognition.cpp)
+target_link_libraries(eval_recognition PRIVATE wsm::recognize wsm::segment wsm::sensing wsm::sim)
+target_include_directories(eval_recognition PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+wsm_set_warnings(eval_recognition)

@@ -63,4 +63,26 @@ ModelSamples sample_model(const core::Mesh& mesh, std::size_t target) {
   return m;
 }
 
+void ModelSamples::build_near_grid(double cell_m) {
+  cell = cell_m;
+  constexpr int kDilate = 2;
+  const Eigen::Vector3d lo = centre - Eigen::Vector3d::Constant(radius + (kDilate + 1) * cell);
+  grid_origin = lo;
+  const int n = static_cast<int>(std::ceil(2 * (radius + (kDilate + 1) * cell) / cell)) + 1;
+  grid_size = Eigen::Vector3i::Constant(std::min(n, 1024));
+  near_grid.assign(static_cast<std::size_t>(grid_size.x()) * grid_size.y() * grid_size.z(), 0);
+  for (const Eigen::Vector3f& p : samples->points) {
+    const Eigen::Vector3i c = ((p.cast<double>() - lo) / cell).cast<int>();
+    for (int dz = -kDilate; dz <= kDilate; ++dz) {
+      for (int dy = -kDilate; dy <= kDilate; ++dy) {
+        for (int dx = -kDilate; dx <= kDilate; ++dx) {
+          const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
+          if ((q.array() < 0).any() || (q.array() >= grid_size.array()).any()) continue;
+          near_grid[(static_cast<std::size_t>(q.z()) * grid_size.y() + q.y()) * grid_size.x() + q.x()] = 1;
+        }
+      }
+    }
+  }
+}
+
 }  // namespace wsm::recognize

@@ -33,6 +33,22 @@ struct ModelSamples {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< bounds centre, object frame
   double radius = 0;                                 ///< bounding sphere about `centre`
 
+  /// Occupancy of the samples on a grid of `cell` (object frame), dilated by two cells: a point
+  /// within 2·cell of a sample is near the surface, and a point found near is within about
+  /// 5·cell of one. O(1) per point, for substitution.
+  double cell = 0;
+  Eigen::Vector3d grid_origin = Eigen::Vector3d::Zero();
+  Eigen::Vector3i grid_size = Eigen::Vector3i::Zero();
+  std::vector<std::uint8_t> near_grid;
+  void build_near_grid(double cell_m);
+  [[nodiscard]] bool near_surface(const Eigen::Vector3d& x) const {
+    const Eigen::Vector3d g = (x - grid_origin) / cell;
+    if (!(g.x() >= 0 && g.y() >= 0 && g.z() >= 0)) return false;
+    const Eigen::Vector3i i = g.cast<int>();
+    if ((i.array() >= grid_size.array()).any()) return false;
+    return near_grid[(static_cast<std::size_t>(i.z()) * grid_size.y() + i.y()) * grid_size.x() + i.x()] != 0;
+  }
+
   /// Nearest sample to `x` (object frame): index and squared distance.
   std::pair<std::uint32_t, float> nearest(const Eigen::Vector3f& x) const {
     std::uint32_t i = 0;

@@ -166,7 +166,10 @@ Recognizer::Recognizer(ObjectDatabase db, const RecognizeParams& params) : impl_
   impl_->db = std::move(db);
   impl_->params = params;
   impl_->index = std::make_unique<DescriptorIndex>(impl_->db, params.kd_trees, params.seed);
-  for (const ObjectEntry& e : impl_->db.objects) impl_->samples.push_back(sample_model(e.mesh));
+  for (const ObjectEntry& e : impl_->db.objects) {
+    impl_->samples.push_back(sample_model(e.mesh));
+    impl_->samples.back().build_near_grid(params.explain_distance_m / 2);
+  }
 }
 
 Recognizer::~Recognizer() = default;
@@ -298,6 +301,7 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     double s2 = 0;
     for (const std::uint32_t i : final_in) {
       d.keypoints.push_back(matches[m][i].scene);
+      d.features.push_back(matches[m][i].feature);
       s2 += (d.T_scene_object * points[m][i].model - points[m][i].scene).squaredNorm();
     }
     d.feature_rmse_m = final_in.empty() ? 0 : std::sqrt(s2 / static_cast<double>(final_in.size()));
@@ -343,7 +347,6 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
 
   // 4. Substitution: points on a placed model are explained by it.
   if (in.cloud != nullptr) {
-    const float e2 = static_cast<float>(p.explain_distance_m * p.explain_distance_m);
     for (const Detection& d : out.detections) {
       const ModelSamples& ms = impl_->samples[static_cast<std::size_t>(d.model_index)];
       const core::Pose Tinv = d.T_scene_object.inverse();
@@ -352,7 +355,7 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
       for (std::size_t i = 0; i < in.cloud->size(); ++i) {
         const Eigen::Vector3f& x = in.cloud->positions[i];
         if (!((x - c).squaredNorm() <= r2)) continue;
-        if (ms.nearest((Tinv * x.cast<double>()).cast<float>()).second <= e2) out.explained[i] = 1;
+        if (ms.near_surface(Tinv * x.cast<double>())) out.explained[i] = 1;
       }
     }
   }

@@ -45,7 +45,8 @@ struct RecognizeParams {
   // Depth verification against the scene's organized cloud (when it is given).
   double depth_tolerance_m = 0.015;
   double min_visible_fraction = 0.6;  ///< model surface seen where the scene says it is
-  // Substitution: scene points within this of a placed model are "explained".
+  // Substitution: scene points within this of a placed model's surface are "explained" (on a
+  // grid of half this size: points up to about 2.5 × this away may count too).
   double explain_distance_m = 0.01;
   int threads = 0;                 ///< 0: one per hardware thread; the result is the same at any count
   std::uint64_t seed = 1;          ///< the kd-forest's random split choices
@@ -65,6 +66,7 @@ struct Detection {
   double score = 0;            ///< matches × visible fraction
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();  ///< rot (rad), trans (m)
   std::vector<std::uint32_t> keypoints;  ///< scene keypoint indices of the verified matches
+  std::vector<std::uint32_t> features;   ///< the model feature each of them matched
 };
 
 struct RecognitionStats {
