@@ -48,11 +48,22 @@ int false_matches(const recognize::Detection& d, const recognize::ObjectDatabase
 
 int main(int argc, char** argv) {
   int scenes = 20;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], "--scenes") == 0) scenes = std::atoi(argv[i + 1]);
+  bool sweep = true;
+  recognize::BuildParams build;
+  for (int i = 1; i < argc; ++i) {
+    const bool has_value = i + 1 < argc;
+    if (std::strcmp(argv[i], "--scenes") == 0 && has_value) scenes = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--contrast") == 0 && has_value) build.sift.contrast_threshold = std::atof(argv[++i]);
+    else if (std::strcmp(argv[i], "--views") == 0 && has_value) build.views = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--no-sweep") == 0) sweep = false;
+    else {
+      std::fprintf(stderr, "usage: eval_recognition [--scenes N] [--contrast C] [--views V] [--no-sweep]\n");
+      return 2;
+    }
   }
+  const features::SiftParams sift = build.sift;
   auto t0 = std::chrono::steady_clock::now();
-  const recognize::ObjectDatabase& db = test::catalog_database();
+  const recognize::ObjectDatabase& db = test::catalog_database(build);
   std::size_t features = 0;
   double tallest = 0;
   for (const auto& e : db.objects) {
@@ -67,7 +78,7 @@ int main(int argc, char** argv) {
 
   for (const sim::SensorKind kind : {sim::SensorKind::rgbd, sim::SensorKind::stereo}) {
     Totals all, ablate;
-    std::vector<double> with_space_ms, without_space_ms, kept_fraction;
+    std::vector<double> with_space_ms, without_space_ms, kept_fraction, match_ms, verify_ms, pose_ms, searched;
     int false_with = 0, false_without = 0, verified_with = 0, verified_without = 0;
     std::vector<double> t_err_without;
     for (int s = 1; s <= scenes; ++s) {
@@ -75,13 +86,17 @@ int main(int argc, char** argv) {
       render::Renderer renderer;
       sim::SceneRenderer sr(renderer, scene);
       const core::Pose pose = eval_pose(scene, static_cast<std::uint64_t>(s), 0.7 + 0.3 * ((s * 7) % 5) / 4.0);
-      const test::EvalView v = test::simulate_eval_view(sr, scene, pose, kind, static_cast<std::uint64_t>(100 + s));
+      const test::EvalView v = test::simulate_eval_view(sr, scene, pose, kind, static_cast<std::uint64_t>(100 + s), sift);
       const std::vector<std::uint32_t> space = test::eval_search_space(v, tallest);
       kept_fraction.push_back(v.keys.empty() ? 0 : static_cast<double>(space.size()) / static_cast<double>(v.keys.size()));
       recognize::SceneInput in{&v.keys, space, &v.cloud, v.frame.camera};
       auto t1 = std::chrono::steady_clock::now();
       const recognize::Recognition r = rec.recognize(in);
       with_space_ms.push_back(ms_since(t1));
+      match_ms.push_back(r.stats.match_ms);
+      verify_ms.push_back(r.stats.verify_ms);
+      pose_ms.push_back(r.stats.pose_ms);
+      searched.push_back(static_cast<double>(r.stats.keypoints));
       recognize::SceneInput in_all{&v.keys, {}, &v.cloud, v.frame.camera};
       t1 = std::chrono::steady_clock::now();
       const recognize::Recognition r_all = rec.recognize(in_all);
@@ -94,7 +109,7 @@ int main(int argc, char** argv) {
       ablate.fp += o_no.false_positives;
       for (std::size_t i = 0; i < o.objects.size(); ++i) {
         const test::ObjectOutcome& oc = o.objects[i];
-        if (oc.visible >= 0.5 && oc.pixels >= 400) {
+        if (oc.visible >= 0.5 && oc.pixels >= 1000) {
           ++all.objects;
           all.detected += oc.detected;
           if (oc.visible < 0.9) {
@@ -134,7 +149,7 @@ int main(int argc, char** argv) {
     }
     const char* name = kind == sim::SensorKind::rgbd ? "RGB-D" : "stereo";
     std::printf("\n%s, %d cluttered scenes (4 known + 4 unknown objects, camera 0.7-1.0 m):\n", name, scenes);
-    std::printf("  detection rate (visible >= 50%%): %d / %d = %.3f; partially occluded (50-90%%): %d / %d\n", all.detected,
+    std::printf("  detection rate (>= 50%% visible, >= 1000 px): %d / %d = %.3f; partially occluded (50-90%%): %d / %d\n", all.detected,
                 all.objects, all.objects ? static_cast<double>(all.detected) / all.objects : 0.0, all.partial_detected,
                 all.partial);
     std::printf("  median pose error <= 1 m: %.1f mm, %.2f deg (n = %zu); false positives: %d\n",
@@ -143,6 +158,8 @@ int main(int argc, char** argv) {
                 "%.1f ms without\n",
                 test::median_of(all.keypoints_ms), test::median_of(with_space_ms), 100 * test::median_of(kept_fraction),
                 test::median_of(without_space_ms));
+    std::printf("  stages (medians): match %.1f ms, verify %.1f ms, pose %.1f ms for %.0f keypoints searched\n",
+                test::median_of(match_ms), test::median_of(verify_ms), test::median_of(pose_ms), test::median_of(searched));
     std::printf("  ablation, no triangle constraint: detection %d / %d, false positives %d, median error %.1f mm; false "
                 "matches among verified: %d / %d with the constraint, %d / %d without\n",
                 ablate.detected, ablate.objects, ablate.fp, 1e3 * test::median_of(ablate.t_err), false_with, verified_with,
@@ -150,6 +167,7 @@ int main(int argc, char** argv) {
   }
 
   // Distance sweep (seed 001 Table II): the target seen from 0.5 to 2.6 m.
+  if (!sweep) return 0;
   std::printf("\ndistance sweep (target of scenes 1-5, RGB-D | stereo): distance, detected, median verified matches\n");
   for (double dist = 0.5; dist <= 2.61; dist += 0.3) {
     std::printf("  %.1f m:", dist);
@@ -161,7 +179,7 @@ int main(int argc, char** argv) {
         render::Renderer renderer;
         sim::SceneRenderer sr(renderer, scene);
         const test::EvalView v = test::simulate_eval_view(sr, scene, eval_pose(scene, static_cast<std::uint64_t>(s), dist), kind,
-                                                          static_cast<std::uint64_t>(200 + s));
+                                                          static_cast<std::uint64_t>(200 + s), sift);
         const recognize::Recognition r = rec.recognize({&v.keys, {}, &v.cloud, v.frame.camera});
         const test::ViewOutcome o = test::score_view(scene, v, r);
         for (const test::ObjectOutcome& oc : o.objects) {

@@ -58,6 +58,10 @@ DescriptorForest::DescriptorForest(std::span<const std::uint8_t> descriptors, st
     for (std::uint32_t i = 0; i < count; ++i) ids[i] = i;
     roots_.push_back(build(ids, 0, count, rng));
   }
+  leaf_data_.resize(order_.size() * kDim);
+  for (std::size_t j = 0; j < order_.size(); ++j) {
+    std::copy_n(&data_[static_cast<std::size_t>(order_[j]) * kDim], kDim, &leaf_data_[j * kDim]);
+  }
 }
 
 std::int32_t DescriptorForest::build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
@@ -119,10 +123,11 @@ void DescriptorForest::knn(const std::uint8_t* q, int k, int checks, std::vector
   }
   s.heap.clear();
   const std::size_t kk = static_cast<std::size_t>(k);
-  auto consider = [&](std::uint32_t i) {
+  auto consider = [&](std::uint32_t j) {
+    const std::uint32_t i = order_[j];
     if (s.stamp[i] == s.query) return;
     s.stamp[i] = s.query;
-    const std::uint32_t d = distance2(q, &data_[static_cast<std::size_t>(i) * kDim]);
+    const std::uint32_t d = distance2(q, &leaf_data_[static_cast<std::size_t>(j) * kDim]);
     if (out.size() == kk && d >= out.back().distance2) return;
     Neighbour nb{i, d};
     auto pos = std::upper_bound(out.begin(), out.end(), nb, [](const Neighbour& a, const Neighbour& b) {
@@ -144,7 +149,7 @@ void DescriptorForest::knn(const std::uint8_t* q, int k, int checks, std::vector
       node = nd.child[near];
     }
     const Node& leaf = nodes_[static_cast<std::size_t>(node)];
-    for (std::uint32_t j = leaf.begin; j < leaf.end; ++j) consider(order_[j]);
+    for (std::uint32_t j = leaf.begin; j < leaf.end; ++j) consider(j);
     checked += static_cast<int>(leaf.end - leaf.begin);
   };
   for (const std::int32_t r : roots_) descend(r, 0);

@@ -47,6 +47,9 @@ class DescriptorForest {
   std::vector<Node> nodes_;
   std::vector<std::int32_t> roots_;
   std::vector<std::uint32_t> order_;  ///< leaf contents, tree after tree
+  /// The descriptors again in `order_`'s order: a leaf's descriptors are contiguous, so scoring
+  /// a leaf streams memory instead of jumping around the database.
+  std::vector<std::uint8_t> leaf_data_;
 };
 
 }  // namespace wsm::recognize

@@ -262,7 +262,19 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
   };
   std::vector<Job> jobs;
   for (std::size_t m = 0; m < models; ++m) {
-    for (std::size_t h = 0; h < hyps[m].size(); ++h) jobs.push_back({m, h});
+    // Hypotheses of one model whose centres lie within half its radius are one object found
+    // twice: only the one with most inliers is refined.
+    const ModelSamples& ms = impl_->samples[m];
+    for (std::size_t h = 0; h < hyps[m].size(); ++h) {
+      bool dominated = false;
+      for (std::size_t o = 0; o < hyps[m].size() && !dominated; ++o) {
+        if (o == h) continue;
+        const double dc = (hyps[m][o].T_scene_object * ms.centre - hyps[m][h].T_scene_object * ms.centre).norm();
+        const std::size_t no = hyps[m][o].inliers.size(), nh = hyps[m][h].inliers.size();
+        dominated = dc < 0.5 * ms.radius && (no > nh || (no == nh && o < h));
+      }
+      if (!dominated) jobs.push_back({m, h});
+    }
   }
   std::vector<std::optional<Detection>> dets(jobs.size());
   std::vector<std::uint8_t> depth_rejected(jobs.size(), 0);
@@ -281,6 +293,15 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
       cs.push_back(points[m][i].scene);
     }
     d.covariance = pose_covariance(d.T_scene_object, cm, cs);
+    const bool can_check_depth = in.cloud != nullptr && in.camera && in.cloud->is_organized();
+    if (can_check_depth) {
+      // A hypothesis the depth contradicts at its feature pose is dropped before ICP.
+      const DepthCheck dc = check_depth(*in.cloud, *in.camera, ms, d.T_scene_object, 2 * p.depth_tolerance_m);
+      if (dc.consistent < 20 || dc.fraction() < 0.5 * p.min_visible_fraction) {
+        depth_rejected[j] = 1;
+        return;
+      }
+    }
     if (p.icp && in.cloud != nullptr) {
       const std::vector<Eigen::Vector3f> near = points_near(*in.cloud, ms, h.T_scene_object, p.icp_max_distance_m,
                                                             p.icp_max_points);
@@ -306,7 +327,7 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     }
     d.feature_rmse_m = final_in.empty() ? 0 : std::sqrt(s2 / static_cast<double>(final_in.size()));
     if (d.matches < p.min_matches) return;
-    if (in.cloud != nullptr && in.camera && in.cloud->is_organized()) {
+    if (can_check_depth) {
       const DepthCheck dc = check_depth(*in.cloud, *in.camera, ms, d.T_scene_object, p.depth_tolerance_m);
       d.visible_fraction = dc.fraction();
       if (dc.consistent < 20 || d.visible_fraction < p.min_visible_fraction) {

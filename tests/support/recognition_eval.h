@@ -23,11 +23,14 @@ namespace wsm::test {
 
 inline const core::PinholeCamera kEvalCamera{525, 525, 319.5, 239.5, 640, 480, 0.1, 10.0};
 
-/// The simulator's catalog as a database (every scene's known objects), built once per process.
-inline const recognize::ObjectDatabase& catalog_database() {
-  static const recognize::ObjectDatabase db = [] {
+/// The simulator's catalog as a database (every scene's known objects), built once per process
+/// (with `params` of the first call).
+inline const recognize::ObjectDatabase& catalog_database(const recognize::BuildParams& params = {}) {
+  static const recognize::ObjectDatabase db = [&] {
     recognize::ObjectDatabase d;
-    for (const sim::ObjectModel& m : sim::known_catalog()) d.objects.push_back(recognize::build_object_entry(m.name, m.mesh));
+    for (const sim::ObjectModel& m : sim::known_catalog()) {
+      d.objects.push_back(recognize::build_object_entry(m.name, m.mesh, params));
+    }
     return d;
   }();
   return db;
@@ -43,7 +46,8 @@ struct EvalView {
 };
 
 inline EvalView simulate_eval_view(sim::SceneRenderer& sr, const sim::Scene& scene, const core::Pose& T_world_camera,
-                                   sim::SensorKind kind, std::uint64_t seed) {
+                                   sim::SensorKind kind, std::uint64_t seed,
+                                   const features::SiftParams& sift = {}) {
   EvalView v;
   sim::Random rng(seed);
   v.frame = sim::simulate_view(sr, kEvalCamera, T_world_camera, {.kind = kind}, rng);
@@ -52,15 +56,23 @@ inline EvalView simulate_eval_view(sim::SceneRenderer& sr, const sim::Scene& sce
     v.cloud = sensing::stereo_to_cloud(v.frame.color, v.frame.right, v.frame.camera, v.frame.baseline_m,
                                        sensing::StereoParams::for_depth_range(v.frame.camera.fx, v.frame.baseline_m, 0.3, 3.0));
     const auto t1 = std::chrono::steady_clock::now();
-    v.keys = features::stereo_keypoints(v.frame.color, v.frame.right, v.frame.camera, v.frame.baseline_m, {}, {}, &v.cloud);
+    v.keys = features::stereo_keypoints(v.frame.color, v.frame.right, v.frame.camera, v.frame.baseline_m, sift, {},
+                                        &v.cloud);
     v.keypoints_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   } else {
     v.cloud = core::cloud_from_depth(v.frame.depth, v.frame.camera);
-    v.keys = features::rgbd_keypoints(v.frame.color, v.cloud);
+    v.keys = features::rgbd_keypoints(v.frame.color, v.cloud, sift);
     v.keypoints_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
-  // Visibility: pixels of each object in the scene's label image over its pixels rendered alone.
-  const render::View view{kEvalCamera, T_world_camera};
+  // Visibility: pixels of each object in the scene's label image over its pixels rendered alone
+  // by a camera three times as wide and high with the same centre, so that the parts outside the
+  // image count as unseen too.
+  core::PinholeCamera wide = kEvalCamera;
+  wide.width *= 3;
+  wide.height *= 3;
+  wide.cx += kEvalCamera.width;
+  wide.cy += kEvalCamera.height;
+  const render::View view{wide, T_world_camera};
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const std::uint32_t label = scene.objects[i].label();
     const std::size_t seen = static_cast<std::size_t>(std::count(v.frame.labels.data.begin(), v.frame.labels.data.end(), label));

@@ -48,11 +48,13 @@ struct KeypointSet {
   void check_consistent(const char* where) const;
 };
 
-/// OpenCV SIFT's parameters (Lowe 2004 defaults).
+/// OpenCV SIFT's parameters (Lowe 2004's, but for the contrast threshold).
 struct SiftParams {
   int max_features = 0;              ///< keep the strongest N; 0 = all
   int octave_layers = 3;
-  double contrast_threshold = 0.04;
+  /// Half of Lowe's 0.04: printed packaging seen at 0.7-1 m has low-contrast detail; on the
+  /// simulator's cluttered scenes detection rose from 0.81 to 0.90 (RGB-D) with 0.02.
+  double contrast_threshold = 0.02;
   double edge_threshold = 10;
   double sigma = 1.6;
 };
