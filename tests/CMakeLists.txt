@@ -6,7 +6,7 @@ include(GoogleTest)
 get_filename_component(WSM_TEST_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
 
 function(wsm_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest_main GTest::gmock)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests)
@@ -15,7 +15,7 @@ function(wsm_add_test name)
   # Error-path tests call [[nodiscard]] functions only to see them throw.
   target_compile_options(${name} PRIVATE -Wno-unused-result)
   wsm_set_sanitizers(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${ARG_PROPERTIES})
 endfunction()
 
 wsm_add_test(test_core
@@ -113,3 +113,17 @@ endif()
 wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/test_table_scene.cpp
              LIBS wsm::segment wsm::io wsm::sim)
 wsm_add_test(test_sensing SOURCES sensing/test_stereo.cpp LIBS wsm::sensing wsm::io wsm::sim)
+
+# Recognition: the simulator catalog's database is rendered once by a fixture and loaded by
+# every test process (WSM_TEST_CATALOG_DB), instead of once per test.
+add_executable(build_catalog_db recognize/build_catalog_db.cpp)
+target_link_libraries(build_catalog_db PRIVATE wsm::recognize wsm::sim)
+wsm_set_warnings(build_catalog_db)
+wsm_set_sanitizers(build_catalog_db)
+set(WSM_TEST_CATALOG_DB "${CMAKE_CURRENT_BINARY_DIR}/catalog-db")
+add_test(NAME recognize_catalog_db COMMAND build_catalog_db ${WSM_TEST_CATALOG_DB})
+set_tests_properties(recognize_catalog_db PROPERTIES FIXTURES_SETUP catalog_db TIMEOUT 600)
+wsm_add_test(test_recognize
+  SOURCES recognize/test_pose_fit.cpp recognize/test_object_database.cpp recognize/test_recognizer.cpp
+  LIBS wsm::recognize wsm::segment wsm::sensing wsm::sim wsm::io
+  PROPERTIES FIXTURES_REQUIRED catalog_db ENVIRONMENT "WSM_TEST_CATALOG_DB=${WSM_TEST_CATALOG_DB}")

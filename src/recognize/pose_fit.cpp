@@ -50,13 +50,18 @@ Eigen::Matrix<double, 6, 6> pose_covariance(const core::Pose& T, std::span<const
   Eigen::Matrix<double, 6, 6> H = Eigen::Matrix<double, 6, 6>::Zero();
   double sum2 = 0;
   const std::size_t n = std::min(model.size(), scene.size());
+  // Rotations about the pairs' centroid: about the scene origin (a metre away) the rotation's
+  // lever arm would fold into the translation's uncertainty.
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < n; ++i) c += T * model[i];
+  if (n > 0) c /= static_cast<double>(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3d p = T * model[i];
+    const Eigen::Vector3d p = T * model[i] - c;
     Eigen::Matrix<double, 3, 6> J;
     J.leftCols<3>() << 0, p.z(), -p.y(), -p.z(), 0, p.x(), p.y(), -p.x(), 0;  // −[p]×
     J.rightCols<3>().setIdentity();
     H += J.transpose() * J;
-    sum2 += (p - scene[i]).squaredNorm();
+    sum2 += (p + c - scene[i]).squaredNorm();
   }
   const double dof = 3.0 * static_cast<double>(n) - 6.0;
   Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Zero();

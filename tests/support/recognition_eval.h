@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -23,10 +25,14 @@ namespace wsm::test {
 
 inline const core::PinholeCamera kEvalCamera{525, 525, 319.5, 239.5, 640, 480, 0.1, 10.0};
 
-/// The simulator's catalog as a database (every scene's known objects), built once per process
-/// (with `params` of the first call).
+/// The simulator's catalog as a database (every scene's known objects), once per process (with
+/// `params` of the first call). The test suite builds it once for all its processes (a CTest
+/// fixture writes it and sets WSM_TEST_CATALOG_DB); elsewhere it is built here.
 inline const recognize::ObjectDatabase& catalog_database(const recognize::BuildParams& params = {}) {
   static const recognize::ObjectDatabase db = [&] {
+    if (const char* dir = std::getenv("WSM_TEST_CATALOG_DB")) {
+      if (std::filesystem::exists(std::filesystem::path(dir) / "database.json")) return recognize::load_database(dir);
+    }
     recognize::ObjectDatabase d;
     for (const sim::ObjectModel& m : sim::known_catalog()) {
       d.objects.push_back(recognize::build_object_entry(m.name, m.mesh, params));

@@ -19,9 +19,10 @@ namespace wsm::recognize {
 [[nodiscard]] WSM_RECOGNIZE_EXPORT std::optional<core::Pose> horn_pose(std::span<const Eigen::Vector3d> model,
                                                                        std::span<const Eigen::Vector3d> scene);
 
-/// 6 × 6 covariance of a pose fitted to point pairs (rotation about the scene axes in rad, then
-/// translation in m): σ² (Σ JᵢᵀJᵢ)⁻¹ with Jᵢ = [−[T·mᵢ]ₓ, I] and σ² the residual variance per
-/// coordinate. Infinite diagonal when the pairs do not constrain the pose.
+/// 6 × 6 covariance of a pose fitted to point pairs (rotation in rad about the scene axes through
+/// the pairs' centroid c, then translation of c in m): σ² (Σ JᵢᵀJᵢ)⁻¹ with
+/// Jᵢ = [−[T·mᵢ − c]ₓ, I] and σ² the residual variance per coordinate. Infinite diagonal when
+/// the pairs do not constrain the pose.
 [[nodiscard]] WSM_RECOGNIZE_EXPORT Eigen::Matrix<double, 6, 6> pose_covariance(
     const core::Pose& T_scene_model, std::span<const Eigen::Vector3d> model, std::span<const Eigen::Vector3d> scene);
 

@@ -64,7 +64,8 @@ struct Detection {
   bool icp_converged = false;
   double visible_fraction = 1; ///< depth verification (1 when no organized cloud was given)
   double score = 0;            ///< matches × visible fraction
-  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();  ///< rot (rad), trans (m)
+  /// Pose covariance from the final pairs (pose_covariance: rotation about their centroid, rad; then m).
+  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   std::vector<std::uint32_t> keypoints;  ///< scene keypoint indices of the verified matches
   std::vector<std::uint32_t> features;   ///< the model feature each of them matched
 };
