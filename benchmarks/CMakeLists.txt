@@ -64,3 +64,11 @@ add_executable(eval_recognition recognize/eval_recognition.cpp)
 target_link_libraries(eval_recognition PRIVATE wsm::recognize wsm::segment wsm::sensing wsm::sim)
 target_include_directories(eval_recognition PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 wsm_set_warnings(eval_recognition)
+
+# Recognition timings (Google Benchmark): keypoints, recognizer, search space, kd-forest against
+# OpenCV's FLANN. The private kd-forest header lives in src/recognize.
+add_executable(bench_recognize recognize/bench_recognize.cpp)
+target_link_libraries(bench_recognize PRIVATE wsm::recognize wsm::segment wsm::sensing wsm::sim benchmark::benchmark
+                                              opencv_flann opencv_core)
+target_include_directories(bench_recognize PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
+wsm_set_warnings(bench_recognize)
