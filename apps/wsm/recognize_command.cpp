@@ -143,7 +143,7 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
                                         {.min_depth_m = opt->min_depth_m, .max_depth_m = opt->max_depth_m}, &v.cloud);
     } else {
       auto stage = timer.scope("keypoints");
-      keys = features::rgbd_keypoints(v.image, v.cloud);
+      keys = features::rgbd_keypoints(v.image, v.cloud, {}, {.focal_px = v.camera ? v.camera->fx : 0.0});
     }
     std::vector<std::uint32_t> search;
     nlohmann::json space_json = nullptr;
@@ -155,6 +155,7 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
       segment::TableSearchParams sp;
       sp.planes.threads = opt->params.threads;
       sp.search.max_height_m = height;
+      sp.search.min_height_m = 0.01;  // the table's own texture is not searched
       if (v.T_world_camera) sp.table.up = v.T_world_camera->linear().transpose() * Eigen::Vector3d::UnitZ();
       std::vector<Eigen::Vector3f> positions;
       for (const auto& k : keys.keypoints) positions.push_back(k.position);

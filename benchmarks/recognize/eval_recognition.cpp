@@ -33,13 +33,19 @@ struct Totals {
 
 // False matches among a detection's verified matches: the model feature, placed at the true
 // pose, lands more than 2 cm from the scene keypoint.
+std::vector<double> scale_ratios;  // metric scale scene / model of the true verified matches
+
 int false_matches(const recognize::Detection& d, const recognize::ObjectDatabase& db, const features::KeypointSet& keys,
                   const core::Pose& gt) {
   int bad = 0;
   const auto& f = db.objects[static_cast<std::size_t>(d.model_index)].features;
   for (std::size_t i = 0; i < d.keypoints.size(); ++i) {
     const Eigen::Vector3d q = gt * f.keypoints[d.features[i]].position.cast<double>();
-    if ((q - keys.keypoints[d.keypoints[i]].position.cast<double>()).norm() > 0.02) ++bad;
+    if ((q - keys.keypoints[d.keypoints[i]].position.cast<double>()).norm() > 0.02) {
+      ++bad;
+    } else if (f.keypoints[d.features[i]].metric_scale > 0) {
+      scale_ratios.push_back(keys.keypoints[d.keypoints[i]].metric_scale / f.keypoints[d.features[i]].metric_scale);
+    }
   }
   return bad;
 }
@@ -50,14 +56,17 @@ int main(int argc, char** argv) {
   int scenes = 20;
   bool sweep = true;
   recognize::BuildParams build;
+  recognize::RecognizeParams rp;
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
     if (std::strcmp(argv[i], "--scenes") == 0 && has_value) scenes = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--contrast") == 0 && has_value) build.sift.contrast_threshold = std::atof(argv[++i]);
     else if (std::strcmp(argv[i], "--views") == 0 && has_value) build.views = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--no-sweep") == 0) sweep = false;
+    else if (std::strcmp(argv[i], "--min-matches") == 0 && has_value) rp.min_matches = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--scale-ratio") == 0 && has_value) rp.max_scale_ratio = std::atof(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: eval_recognition [--scenes N] [--contrast C] [--views V] [--no-sweep]\n");
+      std::fprintf(stderr, "usage: eval_recognition [--scenes N] [--contrast C] [--views V] [--min-matches M] [--no-sweep]\n");
       return 2;
     }
   }
@@ -71,8 +80,8 @@ int main(int argc, char** argv) {
     tallest = std::max(tallest, e.height_m + 0.02);
   }
   std::printf("database: %zu objects, %zu features, built in %.1f s\n", db.objects.size(), features, ms_since(t0) / 1e3);
-  const recognize::Recognizer rec(db);
-  recognize::RecognizeParams no_tri;
+  const recognize::Recognizer rec(db, rp);
+  recognize::RecognizeParams no_tri = rp;
   no_tri.triangle_constraint = false;
   const recognize::Recognizer rec_no_tri(db, no_tri);
 
@@ -164,6 +173,13 @@ int main(int argc, char** argv) {
                 "matches among verified: %d / %d with the constraint, %d / %d without\n",
                 ablate.detected, ablate.objects, ablate.fp, 1e3 * test::median_of(ablate.t_err), false_with, verified_with,
                 false_without, verified_without);
+    if (!scale_ratios.empty()) {
+      std::sort(scale_ratios.begin(), scale_ratios.end());
+      auto q = [&](double f) { return scale_ratios[static_cast<std::size_t>(f * static_cast<double>(scale_ratios.size() - 1))]; };
+      std::printf("  metric scale ratio (scene / model) of true verified matches: 1%% %.2f, 5%% %.2f, 50%% %.2f, 95%% %.2f, "
+                  "99%% %.2f\n", q(0.01), q(0.05), q(0.5), q(0.95), q(0.99));
+      scale_ratios.clear();
+    }
   }
 
   // Distance sweep (seed 001 Table II): the target seen from 0.5 to 2.6 m.

@@ -14,6 +14,9 @@ KeypointSet lift_with_depth(const KeypointSet& keypoints, const core::Cloud& clo
   keypoints.check_consistent(where);
   cloud.check_consistent(where);
   if (!cloud.is_organized()) throw std::invalid_argument(core::format_message(where, "needs an organized cloud"));
+  if (!(p.focal_px >= 0) || !std::isfinite(p.focal_px)) {
+    throw std::invalid_argument(core::format_message(where, "focal_px must be finite and >= 0 (got ", p.focal_px, ")"));
+  }
   if (p.search_radius_px < 0 || p.search_radius_px > 8 || !(p.max_range_spread_m > 0) || p.normal_step_px < 1) {
     throw std::invalid_argument(core::format_message(where, "search_radius_px must be in [0, 8] (got ",
                                                      p.search_radius_px, "), max_range_spread_m > 0, normal_step_px >= 1"));
@@ -57,6 +60,7 @@ KeypointSet lift_with_depth(const KeypointSet& keypoints, const core::Cloud& clo
     Keypoint3D& o = out.keypoints.back();
     o.position = cloud.positions[cloud.index(best_u, best_v)];
     o.normal = core::organized_normal(cloud, best_u, best_v, {.step_px = p.normal_step_px});
+    if (p.focal_px > 0) o.metric_scale = static_cast<float>(k.scale * (o.position - sensor).norm() / p.focal_px);
   }
   return out;
 }

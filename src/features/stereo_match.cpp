@@ -133,6 +133,7 @@ KeypointSet match_stereo(const KeypointSet& left, const KeypointSet& right, cons
     o.position = Eigen::Vector3d((l.pixel.x() - camera.cx) * z / camera.fx, (v - camera.cy) * z / camera.fy, z)
                      .cast<float>();
     o.normal = normal;
+    o.metric_scale = static_cast<float>(l.scale * o.position.cast<double>().norm() / camera.fx);
   }
   return out;
 }

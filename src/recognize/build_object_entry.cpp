@@ -160,6 +160,7 @@ ObjectEntry build_object_entry(const std::string& name, const core::Mesh& mesh, 
       const double z = x.z();
       const Eigen::Vector3d xc((k.pixel.x() - camera.cx) * z / camera.fx, (k.pixel.y() - camera.cy) * z / camera.fy, z);
       o.position = (T_object_camera * xc).cast<float>();
+      o.metric_scale = static_cast<float>(k.scale * xc.norm() / camera.fx);
       const Eigen::Vector3f n = core::organized_normal(cloud, u, v, {.step_px = 1});
       o.normal = n.allFinite() ? (T_object_camera.linear().cast<float>() * n).eval() : n;
     }

@@ -22,7 +22,7 @@ namespace {
 
 constexpr char kMagic[4] = {'W', 'S', 'M', 'F'};
 constexpr std::uint32_t kFeatureFileVersion = 1;
-constexpr std::size_t kRecordBytes = 8 * sizeof(float) + sizeof(std::uint32_t);
+constexpr std::size_t kRecordBytes = 9 * sizeof(float) + sizeof(std::uint32_t);
 
 static_assert(std::endian::native == std::endian::little, "features.bin is little-endian");
 
@@ -72,6 +72,7 @@ std::string encode_features(const ObjectEntry& e) {
     for (int c = 0; c < 3; ++c) put(out, k.normal[c]);
     put(out, k.scale);
     put(out, k.orientation_rad);
+    put(out, k.metric_scale);
     put(out, i < e.feature_views.size() ? e.feature_views[i] : 1U);
   }
   out.append(reinterpret_cast<const char*>(e.features.descriptors.data()), e.features.descriptors.size());
@@ -106,6 +107,7 @@ void decode_features(const std::string& in, const std::string& file, std::size_t
     for (int c = 0; c < 3; ++c) k.normal[c] = get<float>(in, at);
     k.scale = get<float>(in, at);
     k.orientation_rad = get<float>(in, at);
+    k.metric_scale = get<float>(in, at);
     e.feature_views[i] = get<std::uint32_t>(in, at);
     if (!k.position.allFinite()) throw io::FileError(file, core::format_message("", "feature ", i, " is not finite"));
   }

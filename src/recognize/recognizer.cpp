@@ -210,7 +210,7 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
 
   // 1. Matching.
   auto t0 = Clock::now();
-  const std::vector<std::vector<FeatureMatch>> matches = impl_->index->match(
+  std::vector<std::vector<FeatureMatch>> matches = impl_->index->match(
       *in.keypoints, in.search, {p.ratio, p.max_descriptor_distance, p.kd_checks, 0.01, p.threads});
   for (const auto& m : matches) out.stats.matches += m.size();
   out.stats.match_ms = ms_since(t0);
@@ -233,7 +233,14 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
   core::parallel_chunks(models, p.threads, [&](std::size_t m) {
     const ObjectEntry& e = impl_->db.objects[m];
     std::vector<MatchPoint>& pts = points[m];
-    for (const FeatureMatch& fm : matches[m]) {
+    std::vector<FeatureMatch>& mm = matches[m];
+    if (p.max_scale_ratio > 0) {
+      std::erase_if(mm, [&](const FeatureMatch& fm) {
+        const double a = in.keypoints->keypoints[fm.scene].metric_scale, b = e.features.keypoints[fm.feature].metric_scale;
+        return a > 0 && b > 0 && (a > p.max_scale_ratio * b || b > p.max_scale_ratio * a);
+      });
+    }
+    for (const FeatureMatch& fm : mm) {
       const Eigen::Vector3d s = in.keypoints->keypoints[fm.scene].position.cast<double>();
       pts.push_back({e.features.keypoints[fm.feature].position.cast<double>(), s, (s - sensor).norm()});
     }

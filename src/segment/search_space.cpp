@@ -13,14 +13,16 @@ namespace wsm::segment {
 
 SearchSpace reduce_search_space(std::span<const Eigen::Vector3f> keypoints, std::span<const core::Plane> tables,
                                 const SearchSpaceParams& p) {
-  if (!(p.max_height_m >= 0) || !(p.below_table_m >= 0) || !(p.margin_m >= 0)) {
+  if (!(p.max_height_m >= 0) || !(p.below_table_m >= 0) || !(p.margin_m >= 0) || !(p.min_height_m >= 0) ||
+      !(p.min_height_m < p.max_height_m || p.max_height_m == 0)) {
     throw std::invalid_argument(core::format_message("wsm::segment::reduce_search_space",
                                                      "max_height_m, below_table_m and margin_m must be >= 0, got ",
                                                      p.max_height_m, ", ", p.below_table_m, ", ", p.margin_m));
   }
   std::vector<TableRegion> regions;
   for (const core::Plane& t : tables) {
-    if (t.has_bounds && t.bounds.hull.size() >= 3) regions.emplace_back(t, -p.below_table_m, p.max_height_m, p.margin_m);
+    const double lowest = p.min_height_m > 0 ? p.min_height_m : -p.below_table_m;
+    if (t.has_bounds && t.bounds.hull.size() >= 3) regions.emplace_back(t, lowest, p.max_height_m, p.margin_m);
   }
   SearchSpace out;
   out.total = keypoints.size();

@@ -67,7 +67,7 @@ inline EvalView simulate_eval_view(sim::SceneRenderer& sr, const sim::Scene& sce
     v.keypoints_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count();
   } else {
     v.cloud = core::cloud_from_depth(v.frame.depth, v.frame.camera);
-    v.keys = features::rgbd_keypoints(v.frame.color, v.cloud, sift);
+    v.keys = features::rgbd_keypoints(v.frame.color, v.cloud, sift, {.focal_px = v.frame.camera.fx});
     v.keypoints_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   }
   // Visibility: pixels of each object in the scene's label image over its pixels rendered alone
@@ -98,6 +98,7 @@ inline std::vector<std::uint32_t> eval_search_space(const EvalView& v, double he
   segment::TableSearchParams p;
   p.table.up = v.frame.T_world_camera.linear().transpose() * Eigen::Vector3d::UnitZ();
   p.search.max_height_m = height_m;
+  p.search.min_height_m = 0.01;
   return segment::table_search_space(v.cloud, pos, p).space.kept;
 }
 

@@ -30,6 +30,9 @@ struct Keypoint3D {
   Eigen::Vector3f position{0, 0, 0};  ///< metres
   Eigen::Vector3f normal{0, 0, 0};    ///< unit, facing the sensor; NaN when unknown
   float disparity = 0;                ///< stereo only: left − right column, px
+  /// The keypoint's size on the surface, m: scale × range / focal length. Scale-invariant, so a
+  /// match between a scene and a model keypoint must roughly agree in it; 0 when unknown.
+  float metric_scale = 0;
 };
 
 /// Keypoints and their descriptors: row i of `descriptors` (kDescriptorSize bytes) belongs to
@@ -72,11 +75,13 @@ struct DepthLiftParams {
   int search_radius_px = 1;
   double max_range_spread_m = 0.02;
   int normal_step_px = 2;  ///< neighbour distance of the normal's triangle fan
+  double focal_px = 0;     ///< the camera's focal length, for metric scales; 0 leaves them unknown
 };
 
 /// RGB-D: gives each keypoint the 3D position and normal of the organized cloud (registered
-/// with the image, same size) at its pixel; keypoints without valid depth are dropped. Throws
-/// std::invalid_argument for an unorganized cloud or one whose size differs from `image_size`.
+/// with the image, same size) at its pixel, and its metric scale when params.focal_px > 0;
+/// keypoints without valid depth are dropped. Throws std::invalid_argument for an unorganized
+/// cloud or bad parameters.
 [[nodiscard]] WSM_FEATURES_EXPORT KeypointSet lift_with_depth(const KeypointSet& keypoints, const core::Cloud& cloud,
                                                               const DepthLiftParams& params = {});
 
@@ -109,7 +114,8 @@ struct StereoMatchParams {
                                                            const StereoMatchParams& params = {},
                                                            const core::Cloud* dense = nullptr);
 
-/// RGB-D keypoints: SIFT on `color`, lifted with the registered organized `cloud`.
+/// RGB-D keypoints: SIFT on `color`, lifted with the registered organized `cloud` (metric
+/// scales when lift.focal_px > 0).
 [[nodiscard]] WSM_FEATURES_EXPORT KeypointSet rgbd_keypoints(const core::ImageU8& color, const core::Cloud& cloud,
                                                              const SiftParams& sift = {},
                                                              const DepthLiftParams& lift = {});

@@ -12,8 +12,9 @@
 //   DIR/<name>/mesh.ply        metres, object frame (with UVs when textured)
 //   DIR/<name>/texture.png     when textured
 //   DIR/<name>/features.bin    little-endian: "WSMF", u32 version 1, u32 count, u32 descriptor
-//                              size 128; count × {f32 position[3], f32 normal[3], f32 scale,
-//                              f32 orientation, u32 views}; then count × 128 descriptor bytes.
+//                              size 128; count × {f32 position[3], f32 normal[3], f32 scale (px),
+//                              f32 orientation (rad), f32 metric scale (m), u32 views}; then
+//                              count × 128 descriptor bytes.
 
 #include <Eigen/Core>
 #include <filesystem>

@@ -27,6 +27,11 @@ struct RecognizeParams {
   double max_descriptor_distance = 300;  ///< L2 (descriptors have norm 512)
   int kd_trees = 2;
   int kd_checks = 128;             ///< descriptors scored per query: speed against exactness
+  /// A match's scene and model keypoints must agree in metric scale (SIFT scale × range / focal
+  /// length, the feature's size on the surface) within this factor, when both are known; 0
+  /// disables. Chance matches have unrelated scales. On simulated scenes 98 % of the true verified
+  /// matches lie within [0.78, 1.55] (RGB-D and stereo alike).
+  double max_scale_ratio = 1.7;
   // 3D triangle constraint (seed 000 §3.2).
   bool triangle_constraint = true; ///< false: the ablation — every ratio-test match is used
   double length_tolerance_m = 0.006;   ///< two matched pairs agree when their lengths differ by
@@ -36,7 +41,10 @@ struct RecognizeParams {
   /// Added to the tolerances per squared metre of range: stereo and structured-light depth
   /// noise grows with the square of the distance (4 mm at 1 m, 16 mm at 2 m).
   double noise_per_m2 = 0.004;
-  int min_matches = 4;             ///< verified matches for a detection (seed: >= 3)
+  /// Verified matches for a detection. The seed accepts 3; seed 002 found 6 needed for accuracy.
+  /// With 4, flat kitchen cupboards in 7-Scenes took a cereal box's pose (4 chance matches); with
+  /// 5 none of the 100 frames does, and simulated detection stays 0.98 (RGB-D) / 0.92 (stereo).
+  int min_matches = 5;
   // Pose refinement (seed 002 §IV-A).
   bool icp = true;
   int icp_iterations = 10;

@@ -18,6 +18,10 @@ namespace wsm::segment {
 struct SearchSpaceParams {
   double max_height_m = 0.3;      ///< the target object's height (seed 000 §3.2)
   double below_table_m = 0.01;    ///< tolerance below the plane (≈ τ): points on the table count
+  /// Keypoints nearer the table than this are the table's own texture, not an object's, and
+  /// are dropped when > 0 (a printed cloth holds most of a tabletop view's keypoints; objects
+  /// lose only the features of their bottom centimetre). Overrides below_table_m.
+  double min_height_m = 0.0;
   double margin_m = 0.05;         ///< the table polygon grown by this
 };
 
