@@ -128,3 +128,29 @@ wsm_add_test(test_recognize
           recognize/test_recognition_real.cpp
   LIBS wsm::recognize wsm::segment wsm::sensing wsm::sim wsm::io
   PROPERTIES FIXTURES_REQUIRED catalog_db ENVIRONMENT "WSM_TEST_CATALOG_DB=${WSM_TEST_CATALOG_DB}")
+
+if(WSM_BUILD_CLI)
+  # wsm db build / info: the catalog with few views (fast), listed back with its view count.
+  add_test(NAME cli_db_build_and_info
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" db build --sim-catalog --views 6 --out \"$d/db\" -q && \"$0\" db info \"$d/db\"; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_db_build_and_info PROPERTIES
+    PASS_REGULAR_EXPRESSION "6 objects.*cereal_box_0 +[0-9]+ +6 +0\\.2[0-9]+.*mug_5")
+  # wsm recognize on simulated RGB-D and stereo views with the fixture's database: detections in
+  # the issue's JSON form, with their errors against the scene's ground truth.
+  add_test(NAME cli_recognize_sim_rgbd
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --objects 3 --clutter 2 -q && \"$0\" recognize \"$d\" --db \"$1\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
+  set_tests_properties(cli_recognize_sim_rgbd PROPERTIES FIXTURES_REQUIRED catalog_db
+    PASS_REGULAR_EXPRESSION "\"detections\": \\[.*\"T\": \\[.*\"matches\": [0-9]+.*\"model\": .*\"rmse_m\".*\"score\".*\"truth_error\".*\"timing_ms\": {.*\"keypoints\".*\"match\".*\"pose\".*\"verify\"")
+  add_test(NAME cli_recognize_sim_stereo
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --objects 3 --clutter 2 --sensor stereo -q && \"$0\" recognize \"$d\" --db \"$1\" --world; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
+  set_tests_properties(cli_recognize_sim_stereo PROPERTIES FIXTURES_REQUIRED catalog_db
+    PASS_REGULAR_EXPRESSION "world frame.*detections: [1-9].*truth: [0-9.]+ mm")
+  add_test(NAME cli_recognize_needs_a_database COMMAND wsm recognize . --db does-not-exist)
+  set_tests_properties(cli_recognize_needs_a_database PROPERTIES
+    PASS_REGULAR_EXPRESSION "is not an object database .*wsm db build")
+  add_test(NAME cli_db_build_needs_models COMMAND wsm db build --out x)
+  set_tests_properties(cli_db_build_needs_models PROPERTIES PASS_REGULAR_EXPRESSION "name mesh files to add, or --sim-catalog")
+endif()
