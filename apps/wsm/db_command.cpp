@@ -63,7 +63,7 @@ void add_build(CLI::App& parent, const GlobalOptions& global) {
   cmd->add_option("--out", opt->out, "Database folder to write")->required();
   cmd->add_flag("--sim-catalog", opt->sim_catalog, "Add the known objects that `wsm sim` places");
   cmd->add_option("--views", opt->params.views, "Views per object on a sphere")->capture_default_str()->check(CLI::Range(1, 5000));
-  cmd->add_option("--distance", opt->params.distance_m, "Camera distance of the views, metres")
+  cmd->add_option("--distance", opt->params.distances_m, "Camera distances of the view spheres, metres (one or more)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--scale", opt->scale, "Multiplies mesh coordinates (0.001 for millimetres)")

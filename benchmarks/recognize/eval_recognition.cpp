@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
     if (std::strcmp(argv[i], "--scenes") == 0 && has_value) scenes = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--contrast") == 0 && has_value) build.sift.contrast_threshold = std::atof(argv[++i]);
     else if (std::strcmp(argv[i], "--views") == 0 && has_value) build.views = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--far-views") == 0) build.distances_m = {0.6, 1.2};
     else if (std::strcmp(argv[i], "--no-sweep") == 0) sweep = false;
     else if (std::strcmp(argv[i], "--min-matches") == 0 && has_value) rp.min_matches = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--scale-ratio") == 0 && has_value) rp.max_scale_ratio = std::atof(argv[++i]);

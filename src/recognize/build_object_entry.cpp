@@ -21,11 +21,13 @@ void check(const core::Mesh& mesh, const BuildParams& p) {
   constexpr const char* where = "wsm::recognize::build_object_entry";
   if (mesh.empty() || mesh.triangles.empty()) throw std::invalid_argument(core::format_message(where, "the mesh is empty"));
   mesh.check_consistent(where);
-  if (p.views < 1 || p.views > 5000 || !(p.distance_m > 0) || !(p.focal_px > 10) || !(p.merge_distance_m >= 0) ||
+  bool distances_ok = !p.distances_m.empty() && p.distances_m.size() <= 8;
+  for (const double d : p.distances_m) distances_ok = distances_ok && d > 0 && std::isfinite(d);
+  if (p.views < 1 || p.views > 5000 || !distances_ok || !(p.focal_px > 10) || !(p.merge_distance_m >= 0) ||
       !(p.merge_descriptor_distance >= 0) || !(p.gripper_max_opening_m > 0) ||
       !(p.min_elevation_rad >= -std::numbers::pi / 2 && p.min_elevation_rad < std::numbers::pi / 2)) {
-    throw std::invalid_argument(core::format_message(where, "bad parameters: views=", p.views, " (1..5000), distance_m=",
-                                                     p.distance_m, ", focal_px=", p.focal_px,
+    throw std::invalid_argument(core::format_message(where, "bad parameters: views=", p.views, " (1..5000), ",
+                                                     p.distances_m.size(), " distances (1..8, each > 0), focal_px=", p.focal_px,
                                                      ", min_elevation_rad in [-pi/2, pi/2)"));
   }
 }
@@ -117,26 +119,27 @@ ObjectEntry build_object_entry(const std::string& name, const core::Mesh& mesh, 
   ObjectEntry e;
   e.name = name;
   e.mesh = mesh;
-  e.views = p.views;
+  e.views = p.views * static_cast<int>(p.distances_m.size());
   const core::Bounds3 b = mesh.bounds();
   const Eigen::Vector3d centre = 0.5 * (b.min + b.max);
   e.height_m = b.max.z() - b.min.z();
   e.radius_m = 0.5 * (b.max - b.min).norm();
   default_access(e, b, p.gripper_max_opening_m);
 
-  // A square image just covering the object at the working distance, with the scenes' focal
-  // length so that features are learnt at the scale they are seen.
-  const double half = p.focal_px * e.radius_m / std::sqrt(std::max(1e-6, p.distance_m * p.distance_m - e.radius_m * e.radius_m));
-  const int size = std::clamp(static_cast<int>(std::ceil(2.2 * half)) + 16, 64, 2048);
-  const double c = 0.5 * size - 0.5;
-  const core::PinholeCamera camera{p.focal_px, p.focal_px, c, c, size, size,
-                                   std::max(0.01, p.distance_m - 2 * e.radius_m), p.distance_m + 2 * e.radius_m};
   render::Renderer renderer;
   const render::MeshId id = renderer.add_mesh(mesh);
   const render::Instance inst{id, core::Pose::Identity(), 1};
   FeatureMerger merger(p.merge_distance_m, p.merge_descriptor_distance);
+  for (const double distance : p.distances_m) {
+  // A square image just covering the object at this distance, with the scenes' focal length so
+  // that features are learnt at the scale they are seen.
+  const double half = p.focal_px * e.radius_m / std::sqrt(std::max(1e-6, distance * distance - e.radius_m * e.radius_m));
+  const int size = std::clamp(static_cast<int>(std::ceil(2.2 * half)) + 16, 64, 2048);
+  const double c = 0.5 * size - 0.5;
+  const core::PinholeCamera camera{p.focal_px, p.focal_px, c, c, size, size,
+                                   std::max(0.01, distance - 2 * e.radius_m), distance + 2 * e.radius_m};
   for (const Eigen::Vector3d& dir : view_directions(p.views, p.min_elevation_rad)) {
-    const core::Pose T_object_camera = core::look_at(centre + p.distance_m * dir, centre);
+    const core::Pose T_object_camera = core::look_at(centre + distance * dir, centre);
     const render::RenderResult r =
         renderer.render({camera, T_object_camera}, std::span<const render::Instance>(&inst, 1), {.shading = true});
     const features::KeypointSet kp = features::detect_sift(r.color, p.sift);
@@ -165,6 +168,7 @@ ObjectEntry build_object_entry(const std::string& name, const core::Mesh& mesh, 
       o.normal = n.allFinite() ? (T_object_camera.linear().cast<float>() * n).eval() : n;
     }
     for (std::size_t i = 0; i < kept.size(); ++i) merger.add(kept, i, e);
+  }
   }
   return e;
 }

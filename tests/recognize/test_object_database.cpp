@@ -109,7 +109,7 @@ TEST(ObjectDatabase, MalformedFilesAreFileErrors) {
 TEST(ObjectDatabase, BadArguments) {
   EXPECT_THROW(build_object_entry("x", core::Mesh{}), std::invalid_argument);
   EXPECT_THROW(build_object_entry("x", cereal_box().mesh, {.views = 0}), std::invalid_argument);
-  EXPECT_THROW(build_object_entry("x", cereal_box().mesh, {.distance_m = -1}), std::invalid_argument);
+  EXPECT_THROW(build_object_entry("x", cereal_box().mesh, {.distances_m = {-1.0}}), std::invalid_argument);
   test::ScratchDir dir;
   ObjectDatabase db;
   db.objects.resize(2);

@@ -74,11 +74,12 @@ WSM_RECOGNIZE_EXPORT void save_database(const std::filesystem::path& dir, const 
 
 /// How `build_object_entry` renders and detects.
 struct BuildParams {
-  /// Views on a sphere around the object (a Fibonacci spiral: even coverage). 80 views put
+  /// Views per sphere around the object (a Fibonacci spiral: even coverage). 80 views put
   /// neighbouring views about 23° apart, within SIFT's tolerance to out-of-plane rotation
   /// (about 30°), at ~4 s per object here; seed 002 used 396 images.
   int views = 80;
-  double distance_m = 0.6;         ///< camera distance (the scale SIFT features are learnt at)
+  /// Camera distances of the view spheres (the scales SIFT features are learnt at).
+  std::vector<double> distances_m{0.6};
   double min_elevation_rad = -0.35;///< lowest view (objects on tables are not seen from below)
   double focal_px = 525;           ///< the camera of the scenes to recognize in (VGA Kinect-like)
   features::SiftParams sift{};
