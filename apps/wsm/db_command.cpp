@@ -39,7 +39,7 @@ nlohmann::json entry_json(const recognize::ObjectEntry& e) {
           {"views", e.views},
           {"height_m", e.height_m},
           {"radius_m", e.radius_m},
-          {"textured", e.mesh.has_texture()},
+          {"textured", e.mesh.has_texture() || e.mesh.has_colors()},
           {"triangles", e.mesh.triangles.size()},
           {"accessible_directions", access},
           {"grasps", e.grasps.size()}};
@@ -52,7 +52,7 @@ void print_entries(const nlohmann::json& list) {
     std::printf("%-24s %9d %6d %9.3f %9.3f %6zu %7d%s\n", e["name"].get<std::string>().c_str(), e["features"].get<int>(),
                 e["views"].get<int>(), e["height_m"].get<double>(), e["radius_m"].get<double>(),
                 e["accessible_directions"].size(), e["grasps"].get<int>(),
-                e["textured"].get<bool>() ? "" : "  (untextured: no SIFT features expected)");
+                e["textured"].get<bool>() ? "" : "  (no texture or colours: few SIFT features)");
   }
 }
 
