@@ -42,6 +42,7 @@ struct View {
   std::optional<core::PinholeCamera> camera;
   std::optional<core::Pose> T_world_camera;
   std::vector<io::GroundTruthObject> truth;
+  std::string frame = "camera";  ///< "cloud" for cloud files: their own frame (PCD VIEWPOINT)
 };
 
 // An organized coloured cloud (PCD/PLY) carries its image in its colours.
@@ -76,6 +77,9 @@ View load_view(const RecognizeOptions& o, core::StageTimer& timer) {
     }
     v.image = image_of(in.cloud);
     v.cloud = std::move(in.cloud);
+    v.frame = "cloud";
+    spdlog::warn("{}: no intrinsics with a cloud file, so detections are not checked against the depth image and "
+                 "feature scales are not compared; an RGB-D pair or dataset folder gets both", o.input);
   }
   if (v.image.empty()) throw std::invalid_argument(o.input + " has no colour image to detect SIFT features in");
   return v;
@@ -149,6 +153,9 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
     nlohmann::json space_json = nullptr;
     if (!opt->no_search_space) {
       double height = opt->object_height_m;
+      if (height != 0 && !(height > 0.02)) {
+        throw std::invalid_argument("--object-height must be above 0.02 m (the search space starts 1 cm above the table)");
+      }
       if (!(height > 0)) {
         for (const auto& e : db.objects) height = std::max(height, e.height_m + 0.02);
       }
@@ -210,7 +217,7 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
       dets.push_back(dj);
     }
     nlohmann::json j = {{"input", opt->input},
-                        {"frame", in_world ? "world" : "camera"},
+                        {"frame", in_world ? "world" : v.frame},
                         {"status", std::string(core::to_string(r.status.code))},
                         {"status_detail", r.status.detail},
                         {"keypoints", keys.size()},
@@ -225,7 +232,7 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
       return;
     }
     if (global.quiet) return;
-    std::printf("input:      %s (%s frame)\n", opt->input.c_str(), in_world ? "world" : "camera");
+    std::printf("input:      %s (%s frame)\n", opt->input.c_str(), in_world ? "world" : v.frame.c_str());
     std::printf("keypoints:  %zu", keys.size());
     if (!space_json.is_null()) {
       std::printf(", %d in the search space (%s)", space_json["kept"].get<int>(),

@@ -26,6 +26,7 @@ KeypointSet lift_with_depth(const KeypointSet& keypoints, const core::Cloud& clo
   KeypointSet out;
   for (std::size_t i = 0; i < keypoints.size(); ++i) {
     const Keypoint3D& k = keypoints.keypoints[i];
+    if (!k.pixel.allFinite()) continue;
     const int u0 = static_cast<int>(std::lround(k.pixel.x())), v0 = static_cast<int>(std::lround(k.pixel.y()));
     if (u0 < 0 || v0 < 0 || u0 >= w || v0 >= h) continue;
     int best_u = -1, best_v = -1;

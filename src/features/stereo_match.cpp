@@ -30,6 +30,7 @@ void check(const KeypointSet& left, const KeypointSet& right, const core::Pinhol
         where, "bad parameters: need 0 < min_depth_m < max_depth_m (got ", p.min_depth_m, ", ", p.max_depth_m,
         "), max_row_error_px >= 0, max_scale_ratio >= 1, orientation > 0, 0 < ratio <= 1"));
   }
+  if (dense != nullptr) dense->check_consistent(where);
   if (dense != nullptr && (!dense->is_organized() || static_cast<int>(dense->width) != camera.width ||
                            static_cast<int>(dense->height) != camera.height)) {
     throw std::invalid_argument(core::format_message(where, "the dense cloud must be organized and ", camera.width, "x",
@@ -57,8 +58,12 @@ KeypointSet match_stereo(const KeypointSet& left, const KeypointSet& right, cons
 
   // Right keypoints sorted by row: the candidates of a left keypoint are one contiguous run
   // (the epipolar band), found by binary search.
-  std::vector<std::uint32_t> by_row(right.size());
-  std::iota(by_row.begin(), by_row.end(), 0U);
+  // Keypoints with a non-finite pixel or scale (possible in hand-made sets) take no part.
+  auto usable = [](const Keypoint3D& k) { return k.pixel.allFinite() && std::isfinite(k.scale) && k.scale > 0; };
+  std::vector<std::uint32_t> by_row;
+  for (std::uint32_t j = 0; j < right.size(); ++j) {
+    if (usable(right.keypoints[j])) by_row.push_back(j);
+  }
   std::sort(by_row.begin(), by_row.end(), [&](std::uint32_t a, std::uint32_t b) {
     return right.keypoints[a].pixel.y() < right.keypoints[b].pixel.y() ||
            (right.keypoints[a].pixel.y() == right.keypoints[b].pixel.y() && a < b);
@@ -72,6 +77,7 @@ KeypointSet match_stereo(const KeypointSet& left, const KeypointSet& right, cons
   std::vector<std::uint32_t> best_left(right.size(), kNone), best_left_d2(right.size(), kNone);
   for (std::size_t i = 0; i < left.size(); ++i) {
     const Keypoint3D& l = left.keypoints[i];
+    if (!usable(l)) continue;
     const auto lo = std::lower_bound(rows.begin(), rows.end(), l.pixel.y() - row_tol) - rows.begin();
     const auto hi = std::upper_bound(rows.begin(), rows.end(), l.pixel.y() + row_tol) - rows.begin();
     for (auto k = lo; k < hi; ++k) {
@@ -111,7 +117,7 @@ KeypointSet match_stereo(const KeypointSet& left, const KeypointSet& right, cons
     const Keypoint3D& l = left.keypoints[i];
     const Keypoint3D& r = right.keypoints[j];
     const double d = static_cast<double>(l.pixel.x()) - r.pixel.x();
-    if (d < d_min || d > d_max) continue;
+    if (!(d >= d_min && d <= d_max)) continue;
     // Rows of a rectified pair agree up to detection noise: triangulate at their mean.
     const double v = 0.5 * (static_cast<double>(l.pixel.y()) + r.pixel.y());
     const double z = fb / d;

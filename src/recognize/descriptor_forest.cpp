@@ -97,11 +97,22 @@ std::int32_t DescriptorForest::build(std::vector<std::uint32_t>& ids, std::size_
            (var[static_cast<std::size_t>(a)] == var[static_cast<std::size_t>(b)] && a < b);
   });
   const int dim = dims[next(rng) % kTopDims];
-  const double split = mean[static_cast<std::size_t>(dim)];
+  double split = mean[static_cast<std::size_t>(dim)];
   auto mid_it = std::partition(ids.begin() + static_cast<std::ptrdiff_t>(begin), ids.begin() + static_cast<std::ptrdiff_t>(end),
                                [&](std::uint32_t i) { return data_[static_cast<std::size_t>(i) * kDim + static_cast<std::size_t>(dim)] < split; });
   std::size_t mid = static_cast<std::size_t>(mid_it - ids.begin());
-  if (mid == begin || mid == end) mid = begin + n / 2;  // all equal in that dimension: halve
+  if (mid < begin + n / 8 || mid > end - n / 8) {
+    // A lopsided (or empty) side: split at the median instead, so the depth stays logarithmic
+    // whatever the data (equal values, crafted descriptors).
+    mid = begin + n / 2;
+    std::nth_element(ids.begin() + static_cast<std::ptrdiff_t>(begin), ids.begin() + static_cast<std::ptrdiff_t>(mid),
+                     ids.begin() + static_cast<std::ptrdiff_t>(end), [&](std::uint32_t a, std::uint32_t b) {
+                       const std::uint8_t va = data_[static_cast<std::size_t>(a) * kDim + static_cast<std::size_t>(dim)];
+                       const std::uint8_t vb = data_[static_cast<std::size_t>(b) * kDim + static_cast<std::size_t>(dim)];
+                       return va < vb || (va == vb && a < b);
+                     });
+    split = data_[static_cast<std::size_t>(ids[mid]) * kDim + static_cast<std::size_t>(dim)];
+  }
   const std::int32_t left = build(ids, begin, mid, rng);
   const std::int32_t right = build(ids, mid, end, rng);
   Node& node = nodes_[static_cast<std::size_t>(id)];

@@ -32,6 +32,7 @@ ModelSamples sample_model(const core::Mesh& mesh, std::size_t target) {
     const Eigen::Vector3d a = mesh.vertices[tri[0]].cast<double>(), b = mesh.vertices[tri[1]].cast<double>(),
                           c = mesh.vertices[tri[2]].cast<double>();
     areas[t] = 0.5 * (b - a).cross(c - a).norm();
+    if (!std::isfinite(areas[t])) areas[t] = 0;  // a non-finite vertex: the triangle gets no samples
     area += areas[t];
   }
   SplitMix rng{0x5a3b1e5ULL};
@@ -64,12 +65,13 @@ ModelSamples sample_model(const core::Mesh& mesh, std::size_t target) {
 }
 
 void ModelSamples::build_near_grid(double cell_m) {
-  cell = cell_m;
   constexpr int kDilate = 2;
+  constexpr double kMaxCells = 256;  // per axis: 16 MiB at most, a 1.2 m model at 5 mm cells
+  cell = std::max(cell_m, 2 * (radius + (kDilate + 1) * cell_m) / kMaxCells);
   const Eigen::Vector3d lo = centre - Eigen::Vector3d::Constant(radius + (kDilate + 1) * cell);
   grid_origin = lo;
   const int n = static_cast<int>(std::ceil(2 * (radius + (kDilate + 1) * cell) / cell)) + 1;
-  grid_size = Eigen::Vector3i::Constant(std::min(n, 1024));
+  grid_size = Eigen::Vector3i::Constant(std::min(n, static_cast<int>(kMaxCells) + 1));
   near_grid.assign(static_cast<std::size_t>(grid_size.x()) * grid_size.y() * grid_size.z(), 0);
   for (const Eigen::Vector3f& p : samples->points) {
     const Eigen::Vector3i c = ((p.cast<double>() - lo) / cell).cast<int>();

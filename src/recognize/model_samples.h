@@ -4,6 +4,7 @@
 // verification and substitution. Private to recognize.
 
 #include <Eigen/Core>
+#include <limits>
 #include <memory>
 #include <nanoflann.hpp>
 #include <vector>
@@ -33,7 +34,8 @@ struct ModelSamples {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< bounds centre, object frame
   double radius = 0;                                 ///< bounding sphere about `centre`
 
-  /// Occupancy of the samples on a grid of `cell` (object frame), dilated by two cells: a point
+  /// Occupancy of the samples on a grid of `cell` (object frame; coarsened so that an axis has at
+  /// most 256 cells), dilated by two cells: a point
   /// within 2·cell of a sample is near the surface, and a point found near is within about
   /// 5·cell of one. O(1) per point, for substitution.
   double cell = 0;
@@ -50,9 +52,11 @@ struct ModelSamples {
   }
 
   /// Nearest sample to `x` (object frame): index and squared distance.
+  /// Infinite distance when the model has no samples.
   std::pair<std::uint32_t, float> nearest(const Eigen::Vector3f& x) const {
     std::uint32_t i = 0;
-    float d2 = 0;
+    float d2 = std::numeric_limits<float>::infinity();
+    if (samples->points.empty()) return {i, d2};
     nanoflann::KNNResultSet<float, std::uint32_t> rs(1);
     rs.init(&i, &d2);
     tree->findNeighbors(rs, x.data(), nanoflann::SearchParams(8));

@@ -109,7 +109,10 @@ void decode_features(const std::string& in, const std::string& file, std::size_t
     k.orientation_rad = get<float>(in, at);
     k.metric_scale = get<float>(in, at);
     e.feature_views[i] = get<std::uint32_t>(in, at);
-    if (!k.position.allFinite()) throw io::FileError(file, core::format_message("", "feature ", i, " is not finite"));
+    if (!k.position.allFinite() || !std::isfinite(k.scale) || !std::isfinite(k.orientation_rad) ||
+        !std::isfinite(k.metric_scale) || k.metric_scale < 0) {
+      throw io::FileError(file, core::format_message("", "feature ", i, " has a non-finite position, scale or orientation"));
+    }
   }
   e.features.descriptors.assign(in.begin() + static_cast<std::ptrdiff_t>(at), in.end());
 }
@@ -184,7 +187,8 @@ void save_database(const fs::path& dir, const ObjectDatabase& db) {
 
 ObjectDatabase load_database(const fs::path& dir) {
   const fs::path index_path = dir / "database.json";
-  if (!fs::exists(index_path)) {
+  std::error_code ec;
+  if (!fs::exists(index_path, ec)) {
     throw io::FileError(dir.string(), "is not an object database (no database.json; make one with `wsm db build`)");
   }
   const json index = read_json(index_path);
@@ -197,22 +201,47 @@ ObjectDatabase load_database(const fs::path& dir) {
                                                    ")"));
     }
     ObjectDatabase db;
+    std::set<std::string> names;
+    // A file named in object.json must lie in the object's folder: a plain file name.
+    auto member = [](const json& o, const char* key, const fs::path& op) {
+      const std::string n = o.at(key).get<std::string>();
+      if (!plain_name(n)) throw io::FileError(op.string(), std::string(key) + " '" + n + "' is not a plain file name");
+      return n;
+    };
     for (const json& name : index.at("objects")) {
       ObjectEntry e;
       e.name = name.get<std::string>();
       if (!plain_name(e.name)) throw io::FileError(ip, "object name '" + e.name + "' is not a plain file name");
+      if (!names.insert(e.name).second) throw io::FileError(ip, "object '" + e.name + "' is listed twice");
       const fs::path od = dir / e.name;
       const fs::path op = od / "object.json";
       const json o = read_json(op);
       try {
+        if (o.value("version", 1) > kDatabaseVersion) {
+          throw io::FileError(op.string(), core::format_message("", "version ", o.value("version", 1),
+                                                                " (this wsm reads up to ", kDatabaseVersion, ")"));
+        }
         e.height_m = o.at("height_m").get<double>();
         e.radius_m = o.at("radius_m").get<double>();
-        e.views = o.value("views", 0);
-        e.mesh = io::read_ply_mesh(od / o.at("mesh").get<std::string>());
-        if (o.contains("texture")) e.mesh.texture = io::read_image(od / o.at("texture").get<std::string>());
+        const json& views = o.value("views", json(0));
+        if (!views.is_number_integer() || views.get<long long>() < 0 || views.get<long long>() > 1000000) {
+          throw io::FileError(op.string(), "views must be a whole number >= 0");
+        }
+        e.views = views.get<int>();
+        e.mesh = io::read_ply_mesh(od / member(o, "mesh", op));
+        if (o.contains("texture")) e.mesh.texture = io::read_image(od / member(o, "texture", op));
+        try {
+          e.mesh.check_consistent("mesh");
+        } catch (const std::invalid_argument& ex) {
+          throw io::FileError((od / member(o, "mesh", op)).string(), ex.what());
+        }
         const json& f = o.at("features");
-        const fs::path fp = od / f.at("file").get<std::string>();
-        decode_features(io::read_file(fp, 1ULL << 30), fp.string(), f.at("count").get<std::size_t>(), e);
+        const fs::path fp = od / member(f, "file", op);
+        const json& count = f.at("count");
+        if (!count.is_number_unsigned() || count.get<std::uint64_t>() > (1ULL << 32)) {
+          throw io::FileError(op.string(), "features.count must be a whole number of features");
+        }
+        decode_features(io::read_file(fp, 1ULL << 30), fp.string(), count.get<std::size_t>(), e);
         for (const json& a : o.value("accessible_directions", json::array())) {
           AccessDirection d;
           const auto v = a.at("direction").get<std::vector<double>>();

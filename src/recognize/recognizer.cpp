@@ -22,15 +22,32 @@ using Clock = std::chrono::steady_clock;
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
 void check_params(const RecognizeParams& p) {
-  if (!(p.ratio > 0 && p.ratio <= 1) || !(p.max_descriptor_distance > 0) || p.kd_trees < 1 || p.kd_checks < 1 ||
-      !(p.length_tolerance_m >= 0) || !(p.length_tolerance_rel >= 0) || !(p.min_triangle_height_m > 0) ||
-      !(p.inlier_distance_m > 0) || p.min_matches < 3 || p.icp_iterations < 0 || !(p.icp_max_distance_m > 0) ||
-      p.icp_max_points < 10 || !(p.depth_tolerance_m > 0) || !(p.min_visible_fraction >= 0 && p.min_visible_fraction <= 1) ||
-      !(p.explain_distance_m > 0) || p.threads < 0 || !(p.noise_per_m2 >= 0)) {
-    throw std::invalid_argument(core::format_message(
-        "wsm::recognize::Recognizer", "bad parameters: ratio in (0, 1] (got ", p.ratio, "), min_matches >= 3 (got ",
-        p.min_matches, "), tolerances and distances > 0, min_visible_fraction in [0, 1]"));
-  }
+  auto require = [](bool ok, const char* name, double value, const char* rule) {
+    if (!ok) {
+      throw std::invalid_argument(core::format_message("wsm::recognize::Recognizer", "RecognizeParams::", name, "=",
+                                                       value, ": must be ", rule));
+    }
+  };
+  require(p.ratio > 0 && p.ratio <= 1, "ratio", p.ratio, "in (0, 1]");
+  require(p.max_descriptor_distance > 0, "max_descriptor_distance", p.max_descriptor_distance, "> 0");
+  require(p.kd_trees >= 1 && p.kd_trees <= 64, "kd_trees", p.kd_trees, "in [1, 64]");
+  require(p.kd_checks >= 1, "kd_checks", p.kd_checks, ">= 1");
+  require(p.max_scale_ratio == 0 || p.max_scale_ratio >= 1, "max_scale_ratio", p.max_scale_ratio, "0 (off) or >= 1");
+  require(p.length_tolerance_m >= 0, "length_tolerance_m", p.length_tolerance_m, ">= 0");
+  require(p.length_tolerance_rel >= 0, "length_tolerance_rel", p.length_tolerance_rel, ">= 0");
+  require(p.noise_per_m2 >= 0, "noise_per_m2", p.noise_per_m2, ">= 0");
+  require(p.min_triangle_height_m > 0, "min_triangle_height_m", p.min_triangle_height_m, "> 0");
+  require(p.inlier_distance_m > 0, "inlier_distance_m", p.inlier_distance_m, "> 0");
+  require(p.min_matches >= 3, "min_matches", p.min_matches, ">= 3");
+  require(p.max_matches_per_model >= 3, "max_matches_per_model", static_cast<double>(p.max_matches_per_model), ">= 3");
+  require(p.icp_iterations >= 0, "icp_iterations", p.icp_iterations, ">= 0");
+  require(p.icp_max_distance_m > 0, "icp_max_distance_m", p.icp_max_distance_m, "> 0");
+  require(p.icp_max_points >= 10, "icp_max_points", p.icp_max_points, ">= 10");
+  require(p.depth_tolerance_m > 0, "depth_tolerance_m", p.depth_tolerance_m, "> 0");
+  require(p.min_visible_fraction >= 0 && p.min_visible_fraction <= 1, "min_visible_fraction", p.min_visible_fraction,
+          "in [0, 1]");
+  require(p.explain_distance_m > 0, "explain_distance_m", p.explain_distance_m, "> 0");
+  require(p.threads >= 0, "threads", p.threads, ">= 0");
 }
 
 // Scene points (scene frame) within the model's bounding sphere at T, subsampled evenly.
@@ -76,8 +93,8 @@ IcpResult icp(const std::vector<Eigen::Vector3f>& scene, const ModelSamples& ms,
     for (std::size_t i = 0; i < scene.size(); ++i) {
       const Eigen::Vector3f x = (Tinv * scene[i].cast<double>()).cast<float>();
       nn[i] = ms.nearest(x);
-      const bool facing = ms.normals[nn[i].first].dot(view_obj - ms.samples->points[nn[i].first]) > 0;
-      if (nn[i].second > max2 || !facing) {
+      if (!(nn[i].second <= max2) ||
+          !(ms.normals[nn[i].first].dot(view_obj - ms.samples->points[nn[i].first]) > 0)) {  // far, or a back face
         nn[i].second = -1;
         continue;
       }
@@ -96,6 +113,8 @@ IcpResult icp(const std::vector<Eigen::Vector3f>& scene, const ModelSamples& ms,
     }
     const auto next = horn_pose(a, b);
     if (!next) return r;
+    s2 = 0;  // the residual at the updated pose
+    for (std::size_t k = 0; k < a.size(); ++k) s2 += (*next * a[k] - b[k]).squaredNorm();
     const double dt = (next->translation() - r.T.translation()).norm();
     const double dr = Eigen::AngleAxisd(next->linear() * r.T.linear().transpose()).angle();
     r.T = *next;
@@ -123,19 +142,23 @@ struct DepthCheck {
 };
 
 DepthCheck check_depth(const core::Cloud& cloud, const core::PinholeCamera& cam, const ModelSamples& ms,
-                       const core::Pose& T_scene_object, double tol) {
+                       const core::Pose& T_scene_object, double base_tol, double noise_per_m2) {
   DepthCheck d;
   const core::Pose T_sensor_object = cloud.T_cloud_sensor.inverse() * T_scene_object;
   const Eigen::Matrix3d R = T_sensor_object.linear();
   for (std::size_t i = 0; i < ms.samples->points.size(); ++i) {
     const Eigen::Vector3d x = T_sensor_object * ms.samples->points[i].cast<double>();
-    if (!(x.z() > 0) || (R * ms.normals[i].cast<double>()).dot(x) >= 0) continue;  // behind or back-facing
+    // Behind the camera, back-facing, or seen at grazing incidence (beyond ~73°): a face seen
+    // edge-on projects its many samples onto a pixel or two, where the smallest pose error puts
+    // them on the background; they would outvote the rest.
+    if (!(x.z() > 0) || (R * ms.normals[i].cast<double>()).dot(x) > -0.3 * x.norm()) continue;
     const double u = cam.fx * x.x() / x.z() + cam.cx, v = cam.fy * x.y() / x.z() + cam.cy;
     const auto iu = static_cast<long>(std::lround(u)), iv = static_cast<long>(std::lround(v));
     if (iu < 0 || iv < 0 || iu >= static_cast<long>(cloud.width) || iv >= static_cast<long>(cloud.height)) continue;
     const Eigen::Vector3f& s = cloud.positions[cloud.index(static_cast<std::size_t>(iu), static_cast<std::size_t>(iv))];
     if (!s.allFinite()) continue;
     const double zs = (cloud.T_cloud_sensor.inverse() * s.cast<double>()).z();
+    const double tol = base_tol + noise_per_m2 * x.z() * x.z();
     if (std::fabs(zs - x.z()) <= tol) {
       ++d.consistent;
     } else if (zs > x.z() + tol) {
@@ -162,6 +185,7 @@ Recognizer::Recognizer(ObjectDatabase db, const RecognizeParams& params) : impl_
       throw std::invalid_argument(core::format_message("wsm::recognize::Recognizer", "object '", e.name,
                                                        "' has no mesh"));
     }
+    e.mesh.check_consistent("wsm::recognize::Recognizer");  // finite vertices, triangles in range
   }
   impl_->db = std::move(db);
   impl_->params = params;
@@ -199,7 +223,16 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     }
   }
   if (in.cloud != nullptr) in.cloud->check_consistent(where);
-  if (in.camera) in.camera->validate(where);
+  if (in.camera) {
+    in.camera->validate(where);
+    if (in.cloud != nullptr && in.cloud->is_organized() &&
+        (static_cast<std::size_t>(in.camera->width) != in.cloud->width ||
+         static_cast<std::size_t>(in.camera->height) != in.cloud->height)) {
+      throw std::invalid_argument(core::format_message(where, "the camera is ", in.camera->width, "x", in.camera->height,
+                                                       " but the organized cloud ", in.cloud->width, "x",
+                                                       in.cloud->height));
+    }
+  }
   Recognition out;
   out.stats.keypoints = in.search.empty() ? in.keypoints->size() : in.search.size();
   if (in.cloud != nullptr) out.explained.assign(in.cloud->size(), 0);
@@ -234,11 +267,20 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     const ObjectEntry& e = impl_->db.objects[m];
     std::vector<MatchPoint>& pts = points[m];
     std::vector<FeatureMatch>& mm = matches[m];
+    if (impl_->samples[m].samples->points.empty()) {  // a degenerate (zero-area) mesh: nothing to place
+      mm.clear();
+      return;
+    }
     if (p.max_scale_ratio > 0) {
       std::erase_if(mm, [&](const FeatureMatch& fm) {
         const double a = in.keypoints->keypoints[fm.scene].metric_scale, b = e.features.keypoints[fm.feature].metric_scale;
         return a > 0 && b > 0 && (a > p.max_scale_ratio * b || b > p.max_scale_ratio * a);
       });
+    }
+    if (mm.size() > p.max_matches_per_model) {
+      // The compatibility matrix is n² bytes: keep the best matches by descriptor distance.
+      std::stable_sort(mm.begin(), mm.end(), [](const FeatureMatch& a, const FeatureMatch& b) { return a.distance2 < b.distance2; });
+      mm.resize(p.max_matches_per_model);
     }
     for (const FeatureMatch& fm : mm) {
       const Eigen::Vector3d s = in.keypoints->keypoints[fm.scene].position.cast<double>();
@@ -303,7 +345,7 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     const bool can_check_depth = in.cloud != nullptr && in.camera && in.cloud->is_organized();
     if (can_check_depth) {
       // A hypothesis the depth contradicts at its feature pose is dropped before ICP.
-      const DepthCheck dc = check_depth(*in.cloud, *in.camera, ms, d.T_scene_object, 2 * p.depth_tolerance_m);
+      const DepthCheck dc = check_depth(*in.cloud, *in.camera, ms, d.T_scene_object, 2 * p.depth_tolerance_m, p.noise_per_m2);
       if (dc.consistent < 20 || dc.fraction() < 0.5 * p.min_visible_fraction) {
         depth_rejected[j] = 1;
         return;
@@ -335,7 +377,7 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     d.feature_rmse_m = final_in.empty() ? 0 : std::sqrt(s2 / static_cast<double>(final_in.size()));
     if (d.matches < p.min_matches) return;
     if (can_check_depth) {
-      const DepthCheck dc = check_depth(*in.cloud, *in.camera, ms, d.T_scene_object, p.depth_tolerance_m);
+      const DepthCheck dc = check_depth(*in.cloud, *in.camera, ms, d.T_scene_object, p.depth_tolerance_m, p.noise_per_m2);
       d.visible_fraction = dc.fraction();
       if (dc.consistent < 20 || d.visible_fraction < p.min_visible_fraction) {
         depth_rejected[j] = 1;
@@ -363,8 +405,8 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     bool duplicate = false;
     for (const Detection& o : out.detections) {
       const double r = impl_->samples[static_cast<std::size_t>(o.model_index)].radius;
-      if (o.model_index == d.model_index &&
-          (o.T_scene_object.translation() - d.T_scene_object.translation()).norm() < 0.5 * r) {
+      const Eigen::Vector3d& c = impl_->samples[static_cast<std::size_t>(o.model_index)].centre;
+      if (o.model_index == d.model_index && (o.T_scene_object * c - d.T_scene_object * c).norm() < 0.5 * r) {
         duplicate = true;
       }
     }

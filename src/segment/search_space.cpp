@@ -16,8 +16,10 @@ SearchSpace reduce_search_space(std::span<const Eigen::Vector3f> keypoints, std:
   if (!(p.max_height_m >= 0) || !(p.below_table_m >= 0) || !(p.margin_m >= 0) || !(p.min_height_m >= 0) ||
       !(p.min_height_m < p.max_height_m || p.max_height_m == 0)) {
     throw std::invalid_argument(core::format_message("wsm::segment::reduce_search_space",
-                                                     "max_height_m, below_table_m and margin_m must be >= 0, got ",
-                                                     p.max_height_m, ", ", p.below_table_m, ", ", p.margin_m));
+                                                     "need max_height_m, below_table_m, margin_m, min_height_m >= 0 and "
+                                                     "min_height_m < max_height_m; got max_height_m=", p.max_height_m,
+                                                     " below_table_m=", p.below_table_m, " margin_m=", p.margin_m,
+                                                     " min_height_m=", p.min_height_m));
   }
   std::vector<TableRegion> regions;
   for (const core::Plane& t : tables) {

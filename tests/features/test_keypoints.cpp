@@ -147,6 +147,18 @@ TEST(Keypoints, BadInputs) {
   EXPECT_THROW(match_stereo(one, one, kCam, 0.1, {.min_depth_m = 2, .max_depth_m = 1}), std::invalid_argument);
   EXPECT_THROW(match_stereo(broken, one, kCam, 0.1), std::invalid_argument);
   EXPECT_TRUE(match_stereo(KeypointSet{}, one, kCam, 0.1).empty());
+  // Non-finite pixels take no part (no sort on NaN, no read at a rounded NaN).
+  KeypointSet nan_kp = one;
+  nan_kp.keypoints[0].pixel = {std::numeric_limits<float>::quiet_NaN(), 3};
+  nan_kp.keypoints[0].scale = 2;
+  EXPECT_TRUE(lift_with_depth(nan_kp, nan_cloud).empty());
+  EXPECT_TRUE(match_stereo(nan_kp, nan_kp, kCam, 0.1).empty());
+  // A dense cloud that is not what it claims to be.
+  core::Cloud short_dense = core::Cloud::organized(kCam.width, kCam.height);
+  short_dense.positions.pop_back();
+  EXPECT_THROW(match_stereo(one, one, kCam, 0.1, {}, &short_dense), std::invalid_argument);
+  // RGB-D keypoints need the image and the cloud registered pixel for pixel.
+  EXPECT_THROW(rgbd_keypoints(core::ImageU8(64, 48, 3), core::Cloud::organized(32, 24)), std::invalid_argument);
 }
 
 }  // namespace

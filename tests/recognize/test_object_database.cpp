@@ -104,6 +104,24 @@ TEST(ObjectDatabase, MalformedFilesAreFileErrors) {
   EXPECT_THROW(load_database(dir.path()), io::FileError);
   io::write_file_atomic(dir.path() / "database.json", "{\"format\": \"wsm-object-database\", \"version\": 1, \"objects\": [\"../x\"]}");
   EXPECT_THROW(load_database(dir.path()), io::FileError);
+  io::write_file_atomic(dir.path() / "database.json",
+                        "{\"format\": \"wsm-object-database\", \"version\": 1, \"objects\": [\"box\", \"box\"]}");
+  EXPECT_THROW(load_database(dir.path()), io::FileError);  // listed twice
+  io::write_file_atomic(dir.path() / "database.json", "{\"format\": \"wsm-object-database\", \"version\": 1, \"objects\": [\"box\"]}");
+  EXPECT_NO_THROW(load_database(dir.path()));
+  // object.json naming a file outside the object's folder, or a fractional feature count.
+  const std::string object = io::read_file(dir.path() / "box" / "object.json");
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string o = object;
+    const auto at = o.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) o.replace(at, from.size(), to);
+    io::write_file_atomic(dir.path() / "box" / "object.json", o);
+  };
+  with("\"mesh.ply\"", "\"../box/mesh.ply\"");
+  EXPECT_THROW(load_database(dir.path()), io::FileError);
+  with("\"count\": ", "\"count\": 0.5, \"was\": ");
+  EXPECT_THROW(load_database(dir.path()), io::FileError);
 }
 
 TEST(ObjectDatabase, BadArguments) {

@@ -3,6 +3,7 @@
 // cluttered scenes (RGB-D and stereo), several instances, substitution, bad inputs.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 #include <set>
 
@@ -125,6 +126,32 @@ TEST(Recognizer, BadAndEmptyInputs) {
   no_mesh.objects.emplace_back();
   no_mesh.objects.back().name = "x";
   EXPECT_THROW(Recognizer{no_mesh}, std::invalid_argument);
+}
+
+TEST(Recognizer, DegenerateModelsAndMismatchedInputs) {
+  Synthetic s = synthetic_scene(20, 0, false, 6);
+  // A non-finite vertex is refused (it would make the surface sampling run away).
+  ObjectDatabase nan_db = s.db;
+  nan_db.objects[0].mesh.vertices[0].x() = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(Recognizer{nan_db}, std::invalid_argument);
+  // A zero-area mesh has no surface to place: it is never detected, and nothing crashes, with
+  // or without a cloud to refine against.
+  ObjectDatabase flat = s.db;
+  for (auto& v : flat.objects[0].mesh.vertices) v.z() = 0, v.y() = 0;
+  const Recognizer rec_flat(flat);
+  core::Cloud cloud = core::Cloud::unorganized(s.scene.size());
+  for (std::size_t i = 0; i < s.scene.size(); ++i) cloud.positions[i] = s.scene.keypoints[i].position;
+  EXPECT_TRUE(rec_flat.recognize({.keypoints = &s.scene, .cloud = &cloud}).detections.empty());
+  // The camera must be the organized cloud's.
+  const Recognizer rec(s.db);
+  const core::Cloud organized = core::Cloud::organized(32, 24);
+  EXPECT_THROW(rec.recognize({.keypoints = &s.scene, .cloud = &organized, .camera = test::kEvalCamera}),
+               std::invalid_argument);
+  EXPECT_THROW(Recognizer(s.db, {.max_scale_ratio = 0.5}), std::invalid_argument);
+  // An unorganized cloud: ICP still runs (no depth check), the pose stays right.
+  const Recognition r = rec.recognize({.keypoints = &s.scene, .cloud = &cloud});
+  ASSERT_EQ(r.detections.size(), 1U);
+  EXPECT_LT(core::translation_error_m(r.detections[0].T_scene_object, s.T_scene_object), 0.005);
 }
 
 TEST(Recognizer, ModelWithoutFeaturesIsListedAndNeverFound) {

@@ -45,6 +45,9 @@ struct RecognizeParams {
   /// With 4, flat kitchen cupboards in 7-Scenes took a cereal box's pose (4 chance matches); with
   /// 5 none of the 100 frames does, and simulated detection stays 0.98 (RGB-D) / 0.92 (stereo).
   int min_matches = 5;
+  /// Matches of one model kept for verification, the nearest in descriptor space first (the
+  /// pairwise compatibility is n² bytes).
+  std::size_t max_matches_per_model = 2000;
   // Pose refinement (seed 002 §IV-A).
   bool icp = true;
   int icp_iterations = 10;
