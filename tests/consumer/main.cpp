@@ -1,10 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// Links wsm::io and wsm::sensing (OpenCV's calib3d, privately) from an installed tree, writes a
-// cloud and reads it back, and turns a disparity into depth.
+// Links wsm::io, wsm::sensing (OpenCV's calib3d, privately) and wsm::recognize (features with
+// OpenCV's SIFT, render, nanoflann, privately) from an installed tree: writes a cloud and reads
+// it back, turns a disparity into depth, runs SIFT, and fits a pose.
 #include <cstdio>
 #include <filesystem>
 
+#include "wsm/features/keypoints.h"
 #include "wsm/io/pcd.h"
+#include "wsm/recognize/pose_fit.h"
 #include "wsm/sensing/stereo.h"
 
 int main() {
@@ -16,8 +19,13 @@ int main() {
   const wsm::core::ImageU8 grey(32, 8, 1, 128);
   const wsm::core::ImageF32 disparity = wsm::sensing::compute_disparity(grey, grey, {.num_disparities = 16});
   const wsm::core::ImageF32 depth = wsm::sensing::disparity_to_depth(wsm::core::ImageF32(1, 1, 1, 10.0f), 500, 0.1);
+  // SIFT (OpenCV features2d inside wsm_features) finds nothing in a flat image; Horn's pose of
+  // three points onto themselves is the identity.
+  const bool no_keypoints = wsm::features::detect_sift(wsm::core::ImageU8(64, 64, 1, 90)).empty();
+  const std::vector<Eigen::Vector3d> tri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  const auto pose = wsm::recognize::horn_pose(tri, tri);
   const bool ok = back.size() == 2 && back.positions[1] == cloud.positions[1] && disparity.width == 32 &&
-                  depth.data[0] == 5.0f;
+                  depth.data[0] == 5.0f && no_keypoints && pose && pose->isApprox(Eigen::Isometry3d::Identity());
   std::printf("wsm consumer: %s\n", ok ? "ok" : "MISMATCH");
   return ok ? 0 : 1;
 }
