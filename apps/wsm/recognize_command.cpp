@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "json_out.h"
 #include "load_input.h"
+#include "wsm/core/depth_to_cloud.h"
 #include "wsm/core/stage_timer.h"
 #include "wsm/features/keypoints.h"
 #include "wsm/recognize/recognizer.h"
@@ -45,17 +46,6 @@ struct View {
   std::string frame = "camera";  ///< "cloud" for cloud files: their own frame (PCD VIEWPOINT)
 };
 
-// An organized coloured cloud (PCD/PLY) carries its image in its colours.
-core::ImageU8 image_of(const core::Cloud& c) {
-  core::ImageU8 img(static_cast<int>(c.width), static_cast<int>(c.height), 3);
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    img.data[3 * i] = c.colors[i].r;
-    img.data[3 * i + 1] = c.colors[i].g;
-    img.data[3 * i + 2] = c.colors[i].b;
-  }
-  return img;
-}
-
 View load_view(const RecognizeOptions& o, core::StageTimer& timer) {
   auto stage = timer.scope("load");
   LoadedInput in = load_input_frame(o.input, o.rgbd, o.frame);
@@ -75,7 +65,7 @@ View load_view(const RecognizeOptions& o, core::StageTimer& timer) {
       throw std::invalid_argument(o.input + " is not an organized coloured cloud; recognize needs an image registered "
                                   "with depth (an organized RGB cloud, an RGB-D pair, or a dataset folder)");
     }
-    v.image = image_of(in.cloud);
+    v.image = core::color_image(in.cloud);
     v.cloud = std::move(in.cloud);
     v.frame = "cloud";
     spdlog::warn("{}: no intrinsics with a cloud file, so detections are not checked against the depth image and "
@@ -178,13 +168,7 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
       auto index_stage = timer.scope("index");
       const recognize::Recognizer rec(std::move(db), opt->params);
       index_stage.stop();
-      const recognize::SceneInput scene{&keys, search, &v.cloud, v.camera};
-      if (!opt->no_search_space && search.empty()) {
-        r.status = {core::StatusCode::too_few_points, "no keypoints in the search space above the table"};
-        r.stats.keypoints = 0;
-      } else {
-        r = rec.recognize(scene);
-      }
+      r = rec.recognize({&keys, opt->no_search_space ? nullptr : &search, &v.cloud, v.camera});
       timer.record("match", r.stats.match_ms / 1000.0);
       timer.record("verify", r.stats.verify_ms / 1000.0);
       timer.record("pose", r.stats.pose_ms / 1000.0);

@@ -178,12 +178,12 @@ void BM_keypoints_stereo_vga(benchmark::State& state) {
 }
 BENCHMARK(BM_keypoints_stereo_vga)->Unit(benchmark::kMillisecond)->Repetitions(9)->ReportAggregatesOnly(true);
 
-// Recognizer::recognize with the organized cloud and camera; `space` empty = all keypoints.
+// Recognizer::recognize with the organized cloud and camera; `space` null = all keypoints.
 // Counters: keypoints given and searched, ratio-test matches, verified matches, hypotheses,
 // detections, database objects in view (half visible, 1000 px) and correctly detected ones
 // (eval_recognition's scoring), false positives, and the recognizer's stage times averaged.
 void run_recognize(benchmark::State& state, const recognize::Recognizer& rec, const test::EvalView& v,
-                   std::span<const std::uint32_t> space) {
+                   const std::vector<std::uint32_t>* space) {
   const recognize::SceneInput in{&v.keys, space, &v.cloud, v.frame.camera};
   recognize::Recognition r;
   double match_ms = 0, verify_ms = 0, pose_ms = 0;
@@ -218,7 +218,7 @@ void run_recognize(benchmark::State& state, const recognize::Recognizer& rec, co
 // Everything after keypoint extraction, 3 models, all keypoints of the 0.8 m RGB-D view.
 void BM_recognize_3_models(benchmark::State& state) {
   const Fixture& f = fixture();
-  run_recognize(state, f.rec3[static_cast<std::size_t>(state.range(0) - 1)], f.near_rgbd, {});
+  run_recognize(state, f.rec3[static_cast<std::size_t>(state.range(0) - 1)], f.near_rgbd, nullptr);
 }
 BENCHMARK(BM_recognize_3_models)
     ->DenseRange(1, 2)
@@ -231,7 +231,7 @@ BENCHMARK(BM_recognize_3_models)
 // single VGA view of the simulated scenes gives 2000 SIFT keypoints).
 void BM_recognize_3_models_2views_fused(benchmark::State& state) {
   const Fixture& f = fixture();
-  run_recognize(state, f.rec3[static_cast<std::size_t>(state.range(0) - 1)], f.fused_rgbd, {});
+  run_recognize(state, f.rec3[static_cast<std::size_t>(state.range(0) - 1)], f.fused_rgbd, nullptr);
 }
 BENCHMARK(BM_recognize_3_models_2views_fused)
     ->DenseRange(1, 2)
@@ -244,7 +244,7 @@ BENCHMARK(BM_recognize_3_models_2views_fused)
 // (computed once; its own cost is BM_search_space_vga) against all keypoints.
 void BM_recognize_6_models_search_space(benchmark::State& state) {
   const Fixture& f = fixture();
-  run_recognize(state, f.rec6[static_cast<std::size_t>(state.range(0) - 1)], f.far_rgbd, f.far_space);
+  run_recognize(state, f.rec6[static_cast<std::size_t>(state.range(0) - 1)], f.far_rgbd, &f.far_space);
   state.counters["kept_fraction"] =
       static_cast<double>(f.far_space.size()) / static_cast<double>(std::max<std::size_t>(1, f.far_rgbd.keys.size()));
 }
@@ -257,7 +257,7 @@ BENCHMARK(BM_recognize_6_models_search_space)
 
 void BM_recognize_6_models_all_keypoints(benchmark::State& state) {
   const Fixture& f = fixture();
-  run_recognize(state, f.rec6[static_cast<std::size_t>(state.range(0) - 1)], f.far_rgbd, {});
+  run_recognize(state, f.rec6[static_cast<std::size_t>(state.range(0) - 1)], f.far_rgbd, nullptr);
 }
 BENCHMARK(BM_recognize_6_models_all_keypoints)
     ->DenseRange(1, 2)

@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
       const test::EvalView v = test::simulate_eval_view(sr, scene, pose, kind, static_cast<std::uint64_t>(100 + s), sift);
       const std::vector<std::uint32_t> space = test::eval_search_space(v, tallest);
       kept_fraction.push_back(v.keys.empty() ? 0 : static_cast<double>(space.size()) / static_cast<double>(v.keys.size()));
-      recognize::SceneInput in{&v.keys, space, &v.cloud, v.frame.camera};
+      recognize::SceneInput in{&v.keys, &space, &v.cloud, v.frame.camera};
       auto t1 = std::chrono::steady_clock::now();
       const recognize::Recognition r = rec.recognize(in);
       with_space_ms.push_back(ms_since(t1));
@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
       verify_ms.push_back(r.stats.verify_ms);
       pose_ms.push_back(r.stats.pose_ms);
       searched.push_back(static_cast<double>(r.stats.keypoints));
-      recognize::SceneInput in_all{&v.keys, {}, &v.cloud, v.frame.camera};
+      recognize::SceneInput in_all{&v.keys, nullptr, &v.cloud, v.frame.camera};
       t1 = std::chrono::steady_clock::now();
       const recognize::Recognition r_all = rec.recognize(in_all);
       without_space_ms.push_back(ms_since(t1));
@@ -197,7 +197,7 @@ int main(int argc, char** argv) {
         sim::SceneRenderer sr(renderer, scene);
         const test::EvalView v = test::simulate_eval_view(sr, scene, eval_pose(scene, static_cast<std::uint64_t>(s), dist), kind,
                                                           static_cast<std::uint64_t>(200 + s), sift);
-        const recognize::Recognition r = rec.recognize({&v.keys, {}, &v.cloud, v.frame.camera});
+        const recognize::Recognition r = rec.recognize({&v.keys, nullptr, &v.cloud, v.frame.camera});
         const test::ViewOutcome o = test::score_view(scene, v, r);
         for (const test::ObjectOutcome& oc : o.objects) {
           if (oc.model != scene.target().model) continue;

@@ -144,7 +144,8 @@ struct DepthCheck {
 DepthCheck check_depth(const core::Cloud& cloud, const core::PinholeCamera& cam, const ModelSamples& ms,
                        const core::Pose& T_scene_object, double base_tol, double noise_per_m2) {
   DepthCheck d;
-  const core::Pose T_sensor_object = cloud.T_cloud_sensor.inverse() * T_scene_object;
+  const core::Pose T_sensor_cloud = cloud.T_cloud_sensor.inverse();  // once, not per sample
+  const core::Pose T_sensor_object = T_sensor_cloud * T_scene_object;
   const Eigen::Matrix3d R = T_sensor_object.linear();
   for (std::size_t i = 0; i < ms.samples->points.size(); ++i) {
     const Eigen::Vector3d x = T_sensor_object * ms.samples->points[i].cast<double>();
@@ -157,7 +158,7 @@ DepthCheck check_depth(const core::Cloud& cloud, const core::PinholeCamera& cam,
     if (iu < 0 || iv < 0 || iu >= static_cast<long>(cloud.width) || iv >= static_cast<long>(cloud.height)) continue;
     const Eigen::Vector3f& s = cloud.positions[cloud.index(static_cast<std::size_t>(iu), static_cast<std::size_t>(iv))];
     if (!s.allFinite()) continue;
-    const double zs = (cloud.T_cloud_sensor.inverse() * s.cast<double>()).z();
+    const double zs = (T_sensor_cloud * s.cast<double>()).z();
     const double tol = base_tol + noise_per_m2 * x.z() * x.z();
     if (std::fabs(zs - x.z()) <= tol) {
       ++d.consistent;
@@ -216,7 +217,9 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
   const RecognizeParams& p = impl_->params;
   if (in.keypoints == nullptr) throw std::invalid_argument(core::format_message(where, "no keypoint set given"));
   in.keypoints->check_consistent(where);
-  for (const std::uint32_t i : in.search) {
+  const std::span<const std::uint32_t> search =
+      in.search != nullptr ? std::span<const std::uint32_t>(*in.search) : std::span<const std::uint32_t>{};
+  for (const std::uint32_t i : search) {
     if (i >= in.keypoints->size()) {
       throw std::invalid_argument(core::format_message(where, "search index ", i, " is past the ", in.keypoints->size(),
                                                        " keypoints"));
@@ -234,17 +237,18 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     }
   }
   Recognition out;
-  out.stats.keypoints = in.search.empty() ? in.keypoints->size() : in.search.size();
+  out.stats.keypoints = in.search == nullptr ? in.keypoints->size() : in.search->size();
   if (in.cloud != nullptr) out.explained.assign(in.cloud->size(), 0);
   if (out.stats.keypoints == 0) {
-    out.status = {core::StatusCode::too_few_points, "no scene keypoints to match"};
+    out.status = {core::StatusCode::too_few_points,
+                  in.search != nullptr ? "no keypoints in the search space" : "no scene keypoints to match"};
     return out;
   }
 
   // 1. Matching.
   auto t0 = Clock::now();
   std::vector<std::vector<FeatureMatch>> matches = impl_->index->match(
-      *in.keypoints, in.search, {p.ratio, p.max_descriptor_distance, p.kd_checks, 0.01, p.threads});
+      *in.keypoints, search, {p.ratio, p.max_descriptor_distance, p.kd_checks, 0.01, p.threads});
   for (const auto& m : matches) out.stats.matches += m.size();
   out.stats.match_ms = ms_since(t0);
   if (out.stats.matches < 3) {

@@ -106,7 +106,7 @@ TEST(Recognizer, BadAndEmptyInputs) {
   broken.descriptors.pop_back();
   EXPECT_THROW(rec.recognize({.keypoints = &broken}), std::invalid_argument);
   const std::vector<std::uint32_t> past = {static_cast<std::uint32_t>(s.scene.size())};
-  EXPECT_THROW(rec.recognize({.keypoints = &s.scene, .search = past}), std::invalid_argument);
+  EXPECT_THROW(rec.recognize({.keypoints = &s.scene, .search = &past}), std::invalid_argument);
   // Two keypoints: fewer than three matches.
   features::KeypointSet two;
   two.push_back(s.scene, 0);
@@ -300,7 +300,7 @@ TEST(Recognizer, SearchSpaceAndSubstitution) {
   EXPECT_LT(space.size(), v.keys.size());
   const Recognizer rec(test::catalog_database());
   const Recognition all = rec.recognize({.keypoints = &v.keys, .cloud = &v.cloud, .camera = v.frame.camera});
-  const Recognition reduced = rec.recognize({.keypoints = &v.keys, .search = space, .cloud = &v.cloud, .camera = v.frame.camera});
+  const Recognition reduced = rec.recognize({.keypoints = &v.keys, .search = &space, .cloud = &v.cloud, .camera = v.frame.camera});
   EXPECT_EQ(reduced.stats.keypoints, space.size());
   ASSERT_FALSE(reduced.detections.empty());
   EXPECT_GE(reduced.detections.size() + 1, all.detections.size());  // the objects are all on the table

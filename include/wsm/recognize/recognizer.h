@@ -102,8 +102,9 @@ struct Recognition {
 /// The scene a recognizer searches.
 struct SceneInput {
   const features::KeypointSet* keypoints = nullptr;  ///< 3D, in the scene frame
-  /// Keypoint indices to search (the reduced search space); empty = all.
-  std::span<const std::uint32_t> search{};
+  /// Keypoint indices to search (the reduced search space); null searches all, and an empty
+  /// list nothing (status too_few_points).
+  const std::vector<std::uint32_t>* search = nullptr;
   /// Scene points for ICP, depth verification and substitution (organized for depth
   /// verification, with `camera`), in the keypoints' frame; optional.
   const core::Cloud* cloud = nullptr;
