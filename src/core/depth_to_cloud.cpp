@@ -94,4 +94,20 @@ Cloud cloud_from_rgbd(const ImageF32& depth, const ImageU8& color, const Pinhole
   return cloud;
 }
 
+ImageU8 color_image(const Cloud& cloud) {
+  cloud.check_consistent("wsm::core::color_image");
+  if (!cloud.is_organized() || !cloud.has_colors()) {
+    throw std::invalid_argument(format_message("wsm::core::color_image", "needs an organized cloud with colours (got ",
+                                               cloud.width, "x", cloud.height, cloud.has_colors() ? "" : ", no colours",
+                                               ")"));
+  }
+  ImageU8 img(static_cast<int>(cloud.width), static_cast<int>(cloud.height), 3);
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    img.data[3 * i] = cloud.colors[i].r;
+    img.data[3 * i + 1] = cloud.colors[i].g;
+    img.data[3 * i + 2] = cloud.colors[i].b;
+  }
+  return img;
+}
+
 }  // namespace wsm::core

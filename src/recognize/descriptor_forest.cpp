@@ -5,6 +5,8 @@
 #include <array>
 #include <functional>
 
+#include "split_mix.h"
+
 
 namespace wsm::recognize {
 
@@ -13,13 +15,6 @@ namespace {
 constexpr std::size_t kLeafSize = 8;
 constexpr int kTopDims = 5;            // split on one of the 5 most varying dimensions (FLANN's choice)
 constexpr std::size_t kVarianceSample = 128;
-
-std::uint64_t next(std::uint64_t& s) {
-  std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
 
 // Squared distance of two byte descriptors: a loop GCC turns into widening multiply-adds.
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
@@ -52,7 +47,7 @@ DescriptorForest::DescriptorForest(std::span<const std::uint8_t> descriptors, st
                                    std::uint64_t seed)
     : data_(descriptors.begin(), descriptors.begin() + static_cast<std::ptrdiff_t>(count * kDim)), count_(count) {
   if (count == 0) return;
-  std::uint64_t rng = seed;
+  SplitMix rng{seed};
   for (int t = 0; t < std::max(1, trees); ++t) {
     std::vector<std::uint32_t> ids(count);
     for (std::uint32_t i = 0; i < count; ++i) ids[i] = i;
@@ -65,7 +60,7 @@ DescriptorForest::DescriptorForest(std::span<const std::uint8_t> descriptors, st
 }
 
 std::int32_t DescriptorForest::build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
-                                     std::uint64_t& rng) {
+                                     SplitMix& rng) {
   const auto id = static_cast<std::int32_t>(nodes_.size());
   nodes_.emplace_back();
   if (end - begin <= kLeafSize) {
@@ -96,7 +91,7 @@ std::int32_t DescriptorForest::build(std::vector<std::uint32_t>& ids, std::size_
     return var[static_cast<std::size_t>(a)] > var[static_cast<std::size_t>(b)] ||
            (var[static_cast<std::size_t>(a)] == var[static_cast<std::size_t>(b)] && a < b);
   });
-  const int dim = dims[next(rng) % kTopDims];
+  const int dim = dims[rng.next() % kTopDims];
   double split = mean[static_cast<std::size_t>(dim)];
   auto mid_it = std::partition(ids.begin() + static_cast<std::ptrdiff_t>(begin), ids.begin() + static_cast<std::ptrdiff_t>(end),
                                [&](std::uint32_t i) { return data_[static_cast<std::size_t>(i) * kDim + static_cast<std::size_t>(dim)] < split; });

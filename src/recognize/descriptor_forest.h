@@ -13,6 +13,8 @@
 
 namespace wsm::recognize {
 
+struct SplitMix;
+
 class DescriptorForest {
  public:
   static constexpr int kDim = 128;
@@ -40,7 +42,7 @@ class DescriptorForest {
     std::uint16_t dim = 0;
     float split = 0;
   };
-  std::int32_t build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end, std::uint64_t& rng);
+  std::int32_t build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end, SplitMix& rng);
 
   std::vector<std::uint8_t> data_;
   std::size_t count_ = 0;

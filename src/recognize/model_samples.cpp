@@ -1,27 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "model_samples.h"
 
+#include "split_mix.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
 namespace wsm::recognize {
 
-namespace {
-
-// SplitMix64: a tiny fixed generator, so the samples are the same on every platform.
-struct SplitMix {
-  std::uint64_t s;
-  double next() {
-    std::uint64_t z = (s += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    z ^= z >> 31;
-    return static_cast<double>(z >> 11) * 0x1.0p-53;
-  }
-};
-
-}  // namespace
 
 ModelSamples sample_model(const core::Mesh& mesh, std::size_t target) {
   ModelSamples m;
@@ -35,19 +22,19 @@ ModelSamples sample_model(const core::Mesh& mesh, std::size_t target) {
     if (!std::isfinite(areas[t])) areas[t] = 0;  // a non-finite vertex: the triangle gets no samples
     area += areas[t];
   }
-  SplitMix rng{0x5a3b1e5ULL};
+  SplitMix rng{0x5a3b1e5ULL};  // its own stream: the samples do not depend on any caller
   // Each triangle gets floor(expected) samples plus one more with the fractional probability.
   const double per_area = area > 0 ? static_cast<double>(target) / area : 0;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const double expected = areas[t] * per_area;
     auto count = static_cast<std::size_t>(expected);
-    if (rng.next() < expected - static_cast<double>(count)) ++count;
+    if (rng.uniform() < expected - static_cast<double>(count)) ++count;
     if (count == 0) continue;
     const auto& tri = mesh.triangles[t];
     const Eigen::Vector3f a = mesh.vertices[tri[0]], b = mesh.vertices[tri[1]], c = mesh.vertices[tri[2]];
     const Eigen::Vector3f n = (b - a).cross(c - a).normalized();
     for (std::size_t k = 0; k < count; ++k) {
-      double r1 = rng.next(), r2 = rng.next();
+      double r1 = rng.uniform(), r2 = rng.uniform();
       if (r1 + r2 > 1) {
         r1 = 1 - r1;
         r2 = 1 - r2;

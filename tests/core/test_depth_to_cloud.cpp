@@ -9,6 +9,16 @@ namespace {
 
 const PinholeCamera kCam{500, 500, 3.5, 2.5, 8, 6};
 
+TEST(DepthToCloud, ColorImageIsTheInverseOfColouring) {
+  const PinholeCamera cam{50, 50, 3.5, 2.5, 8, 6, 0.1, 10};
+  ImageU8 color(8, 6, 3);
+  for (std::size_t i = 0; i < color.data.size(); ++i) color.data[i] = static_cast<std::uint8_t>(i * 7);
+  const Cloud cloud = cloud_from_rgbd(ImageF32(8, 6, 1, 1.0f), color, cam);
+  EXPECT_EQ(color_image(cloud).data, color.data);
+  EXPECT_THROW(color_image(cloud_from_depth(ImageF32(8, 6, 1, 1.0f), cam)), std::invalid_argument);  // no colours
+  EXPECT_THROW(color_image(Cloud::unorganized(3)), std::invalid_argument);
+}
+
 TEST(DepthToCloud, FrontoParallelPlaneBackProjectsAnalytically) {
   // Every pixel at z = 2 m: x = (u - cx)/fx · 2, y = (v - cy)/fy · 2.
   const ImageF32 depth(8, 6, 1, 2.0f);

@@ -40,12 +40,7 @@ void check_pcd(const std::string& file) {
   if (!std::filesystem::exists(path)) GTEST_SKIP() << "shared data absent: " << path;
   const core::Cloud cloud = io::read_pcd(path);
   ASSERT_TRUE(cloud.is_organized() && cloud.has_colors());
-  core::ImageU8 image(static_cast<int>(cloud.width), static_cast<int>(cloud.height), 3);
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    image.data[3 * i] = cloud.colors[i].r;
-    image.data[3 * i + 1] = cloud.colors[i].g;
-    image.data[3 * i + 2] = cloud.colors[i].b;
-  }
+  const core::ImageU8 image = core::color_image(cloud);
   expect_no_detections(image, cloud, std::nullopt, file);
 }
 

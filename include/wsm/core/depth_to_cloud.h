@@ -28,4 +28,8 @@ namespace wsm::core {
 [[nodiscard]] WSM_CORE_EXPORT Cloud cloud_from_rgbd(const ImageF32& depth, const ImageU8& color,
                                                     const PinholeCamera& camera);
 
+/// The RGB image an organized coloured cloud carries (an organized PCD's rgb field), width ×
+/// height of the cloud. Throws std::invalid_argument for an unorganized or colourless cloud.
+[[nodiscard]] WSM_CORE_EXPORT ImageU8 color_image(const Cloud& cloud);
+
 }  // namespace wsm::core
