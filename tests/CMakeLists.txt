@@ -148,6 +148,13 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
   set_tests_properties(cli_recognize_sim_stereo PROPERTIES FIXTURES_REQUIRED catalog_db
     PASS_REGULAR_EXPRESSION "world frame.*detections: [1-9].*truth: [0-9.]+ mm")
+  # A real rectified stereo pair (KITTI street, no known object): stereo-sis keypoints, no detection.
+  set(kitti "${WSM_TEST_DATA_DIR}/kitti_stereo_pair")
+  add_test(NAME cli_recognize_real_stereo_pair
+    COMMAND sh -c "test -d \"$2\" || { echo \"shared data absent: $2\"; exit 77; }; d=$(mktemp -d) && printf '718.856 0 607.1928\\n0 718.856 185.2157\\n0 0 1\\n' > \"$d/K.txt\" && \"$0\" recognize \"$2/left.png\" --right \"$2/right.png\" --intrinsics \"$d/K.txt\" --baseline 0.573 --max-depth 40 --db \"$1\"; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB} ${kitti})
+  set_tests_properties(cli_recognize_real_stereo_pair PROPERTIES FIXTURES_REQUIRED catalog_db SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "keypoints: +[1-9][0-9][0-9]+.*detections: 0 ")
   add_test(NAME cli_recognize_needs_a_database COMMAND wsm recognize . --db does-not-exist)
   set_tests_properties(cli_recognize_needs_a_database PROPERTIES
     PASS_REGULAR_EXPRESSION "is not an object database .*wsm db build")

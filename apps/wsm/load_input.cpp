@@ -67,6 +67,29 @@ LoadedInput load_input(const std::string& path, const RgbdOptions& rgbd) {
   return in;
 }
 
+StereoPairInput read_stereo_pair(const std::string& left, const std::string& right, const std::string& intrinsics,
+                                 double baseline_m) {
+  StereoPairInput in;
+  in.left = io::read_image(left);
+  in.right = io::read_image(right);
+  if (in.left.width != in.right.width || in.left.height != in.right.height) {
+    throw std::invalid_argument(left + " and " + right + " differ in size: a rectified pair has images of one size");
+  }
+  if (!intrinsics.empty()) {
+    in.camera = io::read_intrinsics(intrinsics, {in.left.width, in.left.height}).camera;
+    if (!(baseline_m > 0)) throw std::invalid_argument("--intrinsics needs --baseline (metres, > 0)");
+    in.baseline_m = baseline_m;
+  } else if (baseline_m > 0) {
+    throw std::invalid_argument("--baseline needs --intrinsics (the focal length turns disparity into depth)");
+  }
+  if (in.camera && (in.camera->width != in.left.width || in.camera->height != in.left.height)) {
+    throw std::invalid_argument("the intrinsics are for " + std::to_string(in.camera->width) + "x" +
+                                std::to_string(in.camera->height) + " images, the left image is " +
+                                std::to_string(in.left.width) + "x" + std::to_string(in.left.height));
+  }
+  return in;
+}
+
 LoadedInput load_input_frame(const std::string& path, const RgbdOptions& rgbd, std::size_t frame) {
   LoadedInput in = load_input(path, rgbd);
   if (in.kind != InputKind::dataset) {

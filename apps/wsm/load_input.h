@@ -44,6 +44,19 @@ struct LoadedInput {
 /// frame past the end.
 [[nodiscard]] LoadedInput load_input_frame(const std::string& path, const RgbdOptions& rgbd, std::size_t frame);
 
+/// A rectified stereo pair named on the command line, with the left camera and the baseline
+/// when intrinsics are given.
+struct StereoPairInput {
+  core::ImageU8 left, right;
+  std::optional<core::PinholeCamera> camera;  ///< of the left image
+  double baseline_m = 0;
+};
+
+/// Reads LEFT and RIGHT; `intrinsics` (may be empty) needs `baseline_m` > 0 and vice versa.
+/// Throws io::FileError for unreadable files and std::invalid_argument for mismatches.
+[[nodiscard]] StereoPairInput read_stereo_pair(const std::string& left, const std::string& right,
+                                               const std::string& intrinsics, double baseline_m);
+
 /// An organized cloud from a dataset frame (its cloud, or its depth + colour + camera).
 [[nodiscard]] core::Cloud frame_to_cloud(const io::Frame& frame);
 

@@ -25,6 +25,8 @@ struct RecognizeOptions {
   std::string input;
   RgbdOptions rgbd;
   std::string db;
+  std::string right;        ///< a stereo pair: INPUT is the left image
+  double baseline_m = 0;
   std::size_t frame = 0;
   bool world = false;
   bool no_search_space = false;
@@ -48,6 +50,16 @@ struct View {
 
 View load_view(const RecognizeOptions& o, core::StageTimer& timer) {
   auto stage = timer.scope("load");
+  if (!o.right.empty()) {
+    if (o.rgbd.intrinsics.empty()) throw std::invalid_argument("--right needs --intrinsics and --baseline (the pair's calibration)");
+    StereoPairInput pair = read_stereo_pair(o.input, o.right, o.rgbd.intrinsics, o.baseline_m);
+    View v;
+    v.image = std::move(pair.left);
+    v.right = std::move(pair.right);
+    v.camera = pair.camera;
+    v.baseline_m = pair.baseline_m;
+    return v;
+  }
   LoadedInput in = load_input_frame(o.input, o.rgbd, o.frame);
   View v;
   if (in.kind == InputKind::mesh) throw std::invalid_argument(o.input + " is a mesh; recognize needs an image and depth");
@@ -92,6 +104,14 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
                                        "`wsm sim` folder (RGB-D or stereo views)");
   opt->rgbd.add_to(*cmd);
   cmd->add_option("--db", opt->db, "Object database folder (wsm db build)")->required();
+  cmd->add_option("--right", opt->right, "A rectified stereo pair: INPUT is the left image, this the right one "
+                                         "(with --intrinsics of the left camera and --baseline)");
+  cmd->add_option("--min-depth", opt->min_depth_m, "Stereo: nearest depth matched, metres")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--max-depth", opt->max_depth_m, "Stereo: farthest depth matched, metres")->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--baseline", opt->baseline_m, "Stereo baseline, metres (the right camera along the left's +x)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--frame", opt->frame, "Frame of a dataset folder")->capture_default_str();
   cmd->add_flag("--world", opt->world, "Report poses in the world frame (inputs with a camera pose)");
   cmd->add_flag("--no-search-space", opt->no_search_space,
@@ -111,7 +131,8 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
       "matches, ICP RMSE, score. Examples:\n"
       "  wsm db build --sim-catalog --out db && wsm sim --out scene\n"
       "  wsm recognize scene --db db --world\n"
-      "  wsm recognize scene_stereo --db db --json");
+      "  wsm recognize scene_stereo --db db --json\n"
+      "  wsm recognize left.png --right right.png --intrinsics left.yaml --baseline 0.12 --db db");
   cmd->callback([opt, &global] {
     core::StageTimer timer;
     recognize::ObjectDatabase db;

@@ -12,6 +12,7 @@
 
 #include "commands.h"
 #include "json_out.h"
+#include "load_input.h"
 #include "wsm/io/dataset.h"
 #include "wsm/io/file_error.h"
 #include "wsm/io/image_io.h"
@@ -40,11 +41,7 @@ struct StereoOptions {
   std::string disparity_out;
 };
 
-struct StereoInput {
-  core::ImageU8 left, right;
-  std::optional<core::PinholeCamera> camera;  ///< of the left image
-  double baseline_m = 0;
-};
+using StereoInput = StereoPairInput;
 
 StereoInput load_stereo_input(const StereoOptions& opt) {
   StereoInput in;
@@ -67,20 +64,7 @@ StereoInput load_stereo_input(const StereoOptions& opt) {
     in.camera = f.camera;
     in.baseline_m = f.baseline_m;
   } else {
-    in.left = io::read_image(opt.inputs[0]);
-    in.right = io::read_image(opt.inputs[1]);
-    if (!opt.intrinsics.empty()) {
-      in.camera = io::read_intrinsics(opt.intrinsics, {in.left.width, in.left.height}).camera;
-      if (!(opt.baseline_m > 0)) throw std::invalid_argument("--intrinsics needs --baseline (metres, > 0)");
-      in.baseline_m = opt.baseline_m;
-    } else if (opt.baseline_m > 0) {
-      throw std::invalid_argument("--baseline needs --intrinsics (the focal length turns disparity into depth)");
-    }
-  }
-  if (in.camera && (in.camera->width != in.left.width || in.camera->height != in.left.height)) {
-    throw std::invalid_argument("the intrinsics are for " + std::to_string(in.camera->width) + "x" +
-                                std::to_string(in.camera->height) + " images, the left image is " +
-                                std::to_string(in.left.width) + "x" + std::to_string(in.left.height));
+    in = read_stereo_pair(opt.inputs[0], opt.inputs[1], opt.intrinsics, opt.baseline_m);
   }
   return in;
 }
