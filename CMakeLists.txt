@@ -35,6 +35,7 @@ add_subdirectory(src/features)
 add_subdirectory(src/planes)
 add_subdirectory(src/segment)
 add_subdirectory(src/recognize)
+add_subdirectory(src/octree)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

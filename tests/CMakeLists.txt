@@ -31,7 +31,7 @@ wsm_add_test(test_io
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
 
 wsm_add_test(test_render
-  SOURCES render/test_renderer.cpp core/test_mesh_primitives.cpp
+  SOURCES render/test_renderer.cpp render/test_depth_span.cpp core/test_mesh_primitives.cpp
   LIBS wsm::render)
 wsm_add_test(test_sim SOURCES sim/test_sim.cpp LIBS wsm::sim)
 wsm_add_test(test_features SOURCES features/test_keypoints.cpp LIBS wsm::features wsm::sim)
@@ -161,3 +161,10 @@ if(WSM_BUILD_CLI)
   add_test(NAME cli_db_build_needs_models COMMAND wsm db build --out x)
   set_tests_properties(cli_db_build_needs_models PROPERTIES PASS_REGULAR_EXPRESSION "name mesh files to add, or --sim-catalog")
 endif()
+
+# Obstacle octree: queries against brute force, the subdivision against analytic and simulated
+# ground truth, and the .bt file read back by OctoMap itself when it is installed.
+find_package(octomap QUIET)
+wsm_add_test(test_octree
+  SOURCES octree/test_octree_queries.cpp
+  LIBS wsm::octree wsm::sim wsm::io)

@@ -1,0 +1,400 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The recursive fill-factor subdivision of seed 000 §3.3 with the task-oriented leaf size of
+// seed 001 §V; formulas in build.h.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "depth_pyramid.h"
+#include "keys.h"
+#include "radix_sort.h"
+#include "wsm/core/format.h"
+#include "wsm/core/pose.h"
+#include "wsm/octree/build.h"
+
+namespace wsm::octree {
+
+using detail::Key;
+
+void LocalitySphere::validate(const char* where) const {
+  if (!centre.allFinite())
+    throw std::invalid_argument(core::format_message(where, "the locality sphere's centre must be finite"));
+  if (!std::isfinite(radius_m) || radius_m <= 0)
+    throw std::invalid_argument(
+        core::format_message(where, "locality sphere radius_m = ", radius_m, " must be finite and > 0"));
+}
+
+void OctreeParams::validate(const char* where) const {
+  auto positive = [&](double v, const char* name) {
+    if (!std::isfinite(v) || v <= 0)
+      throw std::invalid_argument(core::format_message(where, name, " = ", v, " must be finite and > 0"));
+  };
+  positive(finest_leaf_m, "finest_leaf_m");
+  positive(coarsest_leaf_m, "coarsest_leaf_m");
+  positive(coarsen_every_m, "coarsen_every_m");
+  positive(max_range_m, "max_range_m");
+  if (coarsest_leaf_m < finest_leaf_m)
+    throw std::invalid_argument(core::format_message(where, "coarsest_leaf_m = ", coarsest_leaf_m,
+                                                     " must be >= finest_leaf_m = ", finest_leaf_m));
+  if (!std::isfinite(fill_threshold) || fill_threshold < 0 || !std::isfinite(max_mean_bias) || max_mean_bias < 0 ||
+      !std::isfinite(min_variance_ratio) || min_variance_ratio < 0)
+    throw std::invalid_argument(core::format_message(where, "fill and uniformity thresholds must be finite and >= 0"));
+  if (min_points < 1 || min_points_in_sphere < 1)
+    throw std::invalid_argument(core::format_message(where, "min_points and min_points_in_sphere must be >= 1"));
+  if (!std::isfinite(free_margin_m) || free_margin_m < 0 || !std::isfinite(free_margin_per_m2) || free_margin_per_m2 < 0)
+    throw std::invalid_argument(core::format_message(where, "free margins must be finite and >= 0"));
+  if (workspace && (!workspace->min().allFinite() || !workspace->max().allFinite() || workspace->isEmpty()))
+    throw std::invalid_argument(core::format_message(where, "the workspace box must be finite and not empty"));
+}
+
+namespace {
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+struct ViewData {
+  core::PinholeCamera camera;
+  Eigen::Matrix3d R_camera_world;
+  Eigen::Vector3d t_camera_world;
+  Eigen::Vector3d eye;
+  bool has_depth = false;
+  detail::DepthPyramid pyramid;
+  Eigen::AlignedBox3d frustum;  ///< world bounds of the frustum out to max_range_m
+};
+
+enum class Seen { free, not_free, mixed };
+
+}  // namespace
+
+struct OctreeBuilder::Impl {
+  OctreeParams params;
+  LocalitySphere sphere;
+  double res = 0;
+  std::vector<ViewData> views;
+  // Obstacle points of all views in Morton order of their finest keys.
+  std::vector<std::uint64_t> codes;
+  std::vector<Eigen::Vector3f> positions;
+  std::vector<float> areas;  ///< w² = (z / f)²
+  Eigen::AlignedBox3d point_bounds;
+
+  [[nodiscard]] Seen classify(const ViewData& v, const Eigen::Vector3d& lo, double s) const;
+  struct Build;
+};
+
+OctreeBuilder::OctreeBuilder(const OctreeParams& params, const LocalitySphere& sphere)
+    : impl_(std::make_unique<Impl>()) {
+  params.validate("wsm::octree::OctreeBuilder");
+  sphere.validate("wsm::octree::OctreeBuilder");
+  impl_->params = params;
+  impl_->sphere = sphere;
+  impl_->res = params.finest_leaf_m;
+  impl_->point_bounds.setEmpty();
+}
+
+OctreeBuilder::~OctreeBuilder() = default;
+OctreeBuilder::OctreeBuilder(OctreeBuilder&&) noexcept = default;
+OctreeBuilder& OctreeBuilder::operator=(OctreeBuilder&&) noexcept = default;
+
+std::size_t OctreeBuilder::view_count() const { return impl_->views.size(); }
+
+void OctreeBuilder::set_sphere(const LocalitySphere& sphere) {
+  sphere.validate("wsm::octree::OctreeBuilder::set_sphere");
+  impl_->sphere = sphere;
+}
+
+AddStats OctreeBuilder::add_view(const ObservedView& view) {
+  const char* where = "wsm::octree::OctreeBuilder::add_view";
+  const auto t0 = std::chrono::steady_clock::now();
+  view.camera.validate(where);
+  if (!core::is_rigid(view.T_world_camera, 1e-4))
+    throw std::invalid_argument(core::format_message(where, "T_world_camera is not a rigid transform"));
+  if (!view.free_depth.empty() &&
+      (view.free_depth.width != view.camera.width || view.free_depth.height != view.camera.height ||
+       view.free_depth.channels != 1))
+    throw std::invalid_argument(core::format_message(where, "free_depth is ", view.free_depth.width, "x",
+                                                     view.free_depth.height, "x", view.free_depth.channels,
+                                                     " but the camera is ", view.camera.width, "x",
+                                                     view.camera.height, "x1"));
+  if (view.points.size() != view.footprint_m.size())
+    throw std::invalid_argument(core::format_message(where, view.points.size(), " points but ",
+                                                     view.footprint_m.size(), " footprints"));
+  Impl& im = *impl_;
+  AddStats st;
+
+  ViewData v;
+  v.camera = view.camera;
+  const core::Pose T_camera_world = view.T_world_camera.inverse();
+  v.R_camera_world = T_camera_world.linear();
+  v.t_camera_world = T_camera_world.translation();
+  v.eye = view.T_world_camera.translation();
+  v.has_depth = !view.free_depth.empty();
+  if (v.has_depth) v.pyramid = detail::DepthPyramid(view.free_depth);
+  v.frustum.setEmpty();
+  v.frustum.extend(v.eye);
+  const double far = im.params.max_range_m;
+  for (double u : {-0.5, view.camera.width - 0.5})
+    for (double vv : {-0.5, view.camera.height - 0.5})
+      v.frustum.extend(view.T_world_camera * view.camera.back_project(u, vv, far));
+  im.views.push_back(std::move(v));
+
+  // Keys and Morton codes of the new points, sorted, then merged with the stored ones.
+  const double inv = 1.0 / im.res;
+  std::vector<std::uint64_t> codes;
+  std::vector<std::uint32_t> order;
+  codes.reserve(view.points.size());
+  std::vector<std::uint32_t> kept;
+  kept.reserve(view.points.size());
+  for (std::size_t i = 0; i < view.points.size(); ++i) {
+    const Eigen::Vector3d p = view.points[i].cast<double>();
+    const float w = view.footprint_m[i];
+    const auto key = p.allFinite() && std::isfinite(w) && w > 0 ? detail::key_of(p, inv) : std::nullopt;
+    if (!key) {
+      ++st.points_dropped;
+      continue;
+    }
+    codes.push_back(detail::morton(*key));
+    kept.push_back(static_cast<std::uint32_t>(i));
+  }
+  order = detail::radix_sort_order(codes);
+  const std::size_t old_n = im.codes.size(), add_n = order.size();
+  std::vector<std::uint64_t> new_codes(old_n + add_n);
+  std::vector<Eigen::Vector3f> new_pos(old_n + add_n);
+  std::vector<float> new_area(old_n + add_n);
+  std::size_t a = 0, b = 0, o = 0;
+  while (a < old_n || b < add_n) {
+    if (b >= add_n || (a < old_n && im.codes[a] <= codes[order[b]])) {
+      new_codes[o] = im.codes[a];
+      new_pos[o] = im.positions[a];
+      new_area[o] = im.areas[a];
+      ++a;
+    } else {
+      const std::uint32_t src = kept[order[b]];
+      new_codes[o] = codes[order[b]];
+      new_pos[o] = view.points[src];
+      const float w = view.footprint_m[src];
+      new_area[o] = w * w;
+      im.point_bounds.extend(view.points[src].cast<double>());
+      ++b;
+    }
+    ++o;
+  }
+  im.codes = std::move(new_codes);
+  im.positions = std::move(new_pos);
+  im.areas = std::move(new_area);
+  st.points_added = add_n;
+  st.ms = ms_since(t0);
+  return st;
+}
+
+Seen OctreeBuilder::Impl::classify(const ViewData& v, const Eigen::Vector3d& lo, double s) const {
+  if (!v.has_depth) return Seen::not_free;
+  const Eigen::AlignedBox3d box(lo, lo + Eigen::Vector3d::Constant(s));
+  if (!box.intersects(v.frustum)) return Seen::not_free;
+  const auto& cam = v.camera;
+  double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
+  double umin = zmin, umax = -zmin, vmin = zmin, vmax = -zmin;
+  int behind = 0;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner(lo.x() + ((c & 1) ? s : 0), lo.y() + ((c & 2) ? s : 0), lo.z() + ((c & 4) ? s : 0));
+    const Eigen::Vector3d p = v.R_camera_world * corner + v.t_camera_world;
+    zmin = std::min(zmin, p.z());
+    zmax = std::max(zmax, p.z());
+    if (p.z() <= 1e-6) {
+      ++behind;
+      continue;
+    }
+    const double u = cam.fx * p.x() / p.z() + cam.cx, vv = cam.fy * p.y() / p.z() + cam.cy;
+    umin = std::min(umin, u);
+    umax = std::max(umax, u);
+    vmin = std::min(vmin, vv);
+    vmax = std::max(vmax, vv);
+  }
+  if (behind == 8) return Seen::not_free;
+  if (zmin > params.max_range_m) return Seen::not_free;
+  // A cell reaching behind the camera is not wholly in view; its children may be.
+  if (behind > 0) return Seen::mixed;
+  const double pu0 = std::floor(umin + 0.5), pu1 = std::floor(umax + 0.5);
+  const double pv0 = std::floor(vmin + 0.5), pv1 = std::floor(vmax + 0.5);
+  if (pu1 < 0 || pv1 < 0 || pu0 >= cam.width || pv0 >= cam.height) return Seen::not_free;
+  const bool partial = pu0 < 0 || pv0 < 0 || pu1 >= cam.width || pv1 >= cam.height;
+  const int u0 = static_cast<int>(std::max(0.0, pu0)), v0 = static_cast<int>(std::max(0.0, pv0));
+  const int u1 = static_cast<int>(std::min<double>(cam.width - 1, pu1));
+  const int v1 = static_cast<int>(std::min<double>(cam.height - 1, pv1));
+  const detail::DepthBounds d = v.pyramid.query(u0, v0, u1, v1);
+  if (d.max_valid < 0) return d.any_invalid && !partial ? Seen::not_free : Seen::mixed;  // nothing measured
+  const double margin = params.free_margin_m + params.free_margin_per_m2 * zmax * zmax;
+  if (!partial && !d.any_invalid && zmax <= params.max_range_m && d.min_valid > zmax + margin) return Seen::free;
+  if (!d.any_invalid && d.max_valid < zmin) return Seen::not_free;  // behind every surface in view
+  return Seen::mixed;
+}
+
+struct OctreeBuilder::Impl::Build {
+  const Impl& im;
+  Eigen::AlignedBox3d workspace;
+  std::vector<Octree::Block> blocks;
+  std::vector<std::uint8_t> summaries;
+  std::size_t visited = 0;
+  double coarse_leaf = 0;
+
+  /// Required leaf edge at a cell (task-oriented resolution, build.h).
+  [[nodiscard]] double required_leaf(double distance_to_sphere) const {
+    const auto& p = im.params;
+    const double steps = std::floor(distance_to_sphere / p.coarsen_every_m);
+    if (steps > 30) return coarse_leaf;
+    return std::min(coarse_leaf, p.finest_leaf_m * std::ldexp(1.0, static_cast<int>(steps)));
+  }
+
+  [[nodiscard]] bool dense_and_uniform(std::size_t b, std::size_t e, const Eigen::Vector3d& lo, double s) const {
+    const auto& p = im.params;
+    double area = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
+    const Eigen::Vector3d centre = lo + Eigen::Vector3d::Constant(s / 2);
+    for (std::size_t i = b; i < e; ++i) {
+      const double a = im.areas[i];
+      const Eigen::Vector3d q = im.positions[i].cast<double>() - centre;
+      area += a;
+      sum += a * q;
+      sq += a * q.cwiseProduct(q);
+    }
+    if (area / (s * s) < p.fill_threshold) return false;
+    const Eigen::Vector3d mean = sum / area;
+    const Eigen::Vector3d var = (sq / area - mean.cwiseProduct(mean)).cwiseMax(0.0);
+    const double uniform_var = s * s / 12.0;
+    std::array<int, 3> axes{0, 1, 2};
+    std::sort(axes.begin(), axes.end(), [&](int x, int y) { return var[x] > var[y]; });
+    for (int k = 0; k < 2; ++k) {
+      const int ax = axes[static_cast<std::size_t>(k)];
+      if (std::abs(mean[ax]) / s > p.max_mean_bias || var[ax] / uniform_var < p.min_variance_ratio) return false;
+    }
+    return true;
+  }
+
+  std::uint32_t node(const Key& origin, int depth, std::size_t b, std::size_t e, std::uint8_t& summary) {
+    ++visited;
+    const double s = im.res * detail::span(depth);
+    const Eigen::Vector3d lo = detail::corner(origin, im.res);
+    auto leaf = [&](CellState st) {
+      summary = static_cast<std::uint8_t>(summary | StateMask(st).bits);
+      return static_cast<std::uint32_t>(st);
+    };
+    const Eigen::AlignedBox3d box(lo, lo + Eigen::Vector3d::Constant(s));
+    if (b == e && !box.intersects(workspace)) return leaf(CellState::unknown);
+    const Eigen::Vector3d c = im.sphere.centre;
+    const double dist = (lo - c).cwiseMax(c - (lo + Eigen::Vector3d::Constant(s))).cwiseMax(0.0).norm();
+    const bool in_sphere = dist <= im.sphere.radius_m;
+    const double needed = required_leaf(std::max(0.0, dist - im.sphere.radius_m));
+    const bool at_limit = depth == detail::kDepth || s <= needed * (1 + 1e-9);
+    const std::size_t n = e - b;
+    const auto& p = im.params;
+    bool split = false;
+    if (n > 0) {
+      const std::size_t min_pts = static_cast<std::size_t>(in_sphere ? p.min_points_in_sphere : p.min_points);
+      if (at_limit) {
+        if (n >= min_pts) return leaf(CellState::occupied);
+      } else if ((!in_sphere || p.early_stop_in_sphere) && dense_and_uniform(b, e, lo, s)) {
+        return leaf(CellState::occupied);
+      } else {
+        split = true;
+      }
+    }
+    if (!split) {
+      bool mixed = false;
+      for (const auto& v : im.views) {
+        const Seen seen = im.classify(v, lo, s);
+        if (seen == Seen::free) return leaf(CellState::empty);
+        mixed = mixed || seen == Seen::mixed;
+      }
+      if (!mixed || at_limit) return leaf(CellState::unknown);
+      b = e;  // below the point threshold: the children see no points either
+    }
+    // Split: the children's points are consecutive runs in Morton order.
+    Octree::Block entries{};
+    std::uint8_t sub = 0;
+    const int shift = 3 * (detail::kDepth - 1 - depth);
+    const std::uint64_t prefix = detail::morton(origin);
+    std::size_t begin = b;
+    for (unsigned i = 0; i < 8; ++i) {
+      std::size_t end = e;
+      if (i < 7 && begin < e) {
+        const std::uint64_t next = prefix + (static_cast<std::uint64_t>(i + 1) << shift);
+        end = static_cast<std::size_t>(std::lower_bound(im.codes.begin() + static_cast<std::ptrdiff_t>(begin),
+                                                        im.codes.begin() + static_cast<std::ptrdiff_t>(e), next) -
+                                       im.codes.begin());
+      }
+      if (begin >= e) end = begin;
+      entries[i] = node(detail::child_origin(origin, depth, i), depth + 1, begin, end, sub);
+      begin = end;
+    }
+    summary = static_cast<std::uint8_t>(summary | sub);
+    const bool uniform_leaves = std::all_of(entries.begin(), entries.end(), [&](std::uint32_t x) {
+      return x == entries[0] && (x & Octree::kInner) == 0;
+    });
+    if (uniform_leaves) return entries[0];
+    blocks.push_back(entries);
+    summaries.push_back(sub);
+    return Octree::kInner | static_cast<std::uint32_t>(blocks.size() - 1);
+  }
+};
+
+Octree OctreeBuilder::build(BuildStats* stats) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Impl& im = *impl_;
+  Impl::Build b{im, {}, {}, {}, 0, 0};
+  b.coarse_leaf = im.params.finest_leaf_m *
+                  std::exp2(std::floor(std::log2(im.params.coarsest_leaf_m / im.params.finest_leaf_m) + 1e-9));
+  if (im.params.workspace) {
+    b.workspace = *im.params.workspace;
+  } else {
+    b.workspace = im.point_bounds;
+    for (const auto& v : im.views) b.workspace.extend(v.frustum);
+  }
+  Octree tree(im.res);
+  if (!b.workspace.isEmpty() || !im.codes.empty()) {
+    std::uint8_t summary = 0;
+    const std::uint32_t root = b.node(Key{0, 0, 0}, 0, 0, im.codes.size(), summary);
+    tree.assign(root, std::move(b.blocks), std::move(b.summaries));
+  }
+  if (stats) {
+    stats->ms = ms_since(t0);
+    stats->points = im.codes.size();
+    stats->cells_visited = b.visited;
+  }
+  return tree;
+}
+
+ObservedView make_view(const core::Cloud& cloud, const core::PinholeCamera& camera, const core::Pose& T_world_camera,
+                       const std::vector<std::uint8_t>& keep) {
+  const char* where = "wsm::octree::make_view";
+  camera.validate(where);
+  cloud.check_consistent(where);
+  if (cloud.width != static_cast<std::size_t>(camera.width) || cloud.height != static_cast<std::size_t>(camera.height))
+    throw std::invalid_argument(core::format_message(where, "the cloud is ", cloud.width, "x", cloud.height,
+                                                     " but the camera is ", camera.width, "x", camera.height,
+                                                     ": pass the organized cloud of that camera"));
+  if (!keep.empty() && keep.size() != cloud.size())
+    throw std::invalid_argument(
+        core::format_message(where, "keep has ", keep.size(), " entries for ", cloud.size(), " points"));
+  ObservedView v;
+  v.camera = camera;
+  v.T_world_camera = T_world_camera;
+  v.free_depth = core::ImageF32(camera.width, camera.height, 1, std::numeric_limits<float>::quiet_NaN());
+  const double inv_f = 2.0 / (camera.fx + camera.fy);
+  const Eigen::Matrix3f R = T_world_camera.linear().cast<float>();
+  const Eigen::Vector3f t = T_world_camera.translation().cast<float>();
+  v.points.reserve(cloud.count_finite());
+  v.footprint_m.reserve(v.points.capacity());
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.positions[i];
+    if (!p.allFinite() || p.z() <= 0) continue;
+    v.free_depth.data[i] = p.z();
+    if (!keep.empty() && keep[i] == 0) continue;
+    v.points.push_back(R * p + t);
+    v.footprint_m.push_back(static_cast<float>(p.z() * inv_f));
+  }
+  return v;
+}
+
+}  // namespace wsm::octree
