@@ -114,6 +114,8 @@ struct Renderer::Impl {
     glUniform1i(u_albedo, 0);
     glDisable(GL_CULL_FACE);  // meshes need not be closed or consistently wound
     glDisable(GL_MULTISAMPLE);
+    glDisable(GL_STENCIL_TEST);  // only the passes that use it enable it (even after a throw)
+    glStencilMask(0xFF);
   }
 
   const GpuMesh& mesh(MeshId id) const {
@@ -296,6 +298,83 @@ RenderResult Renderer::render(const View& view, std::span<const Instance> instan
   gl::check("read-back");
   return r;
 }
+
+DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance> instances) {
+  constexpr std::size_t kMaxInstances = 255;  // stencil values 1..255 name the instances
+  if (instances.size() > kMaxInstances) {
+    throw std::invalid_argument(core::format_message("wsm::render::Renderer::render_depth_span", "instances=",
+                                                     instances.size(), " must be at most ", kMaxInstances));
+  }
+  for (const Instance& inst : instances) {  // throw before any state changes
+    static_cast<void>(impl_->mesh(inst.mesh));
+    if (!inst.T_world_object.matrix().allFinite()) {
+      throw std::invalid_argument("[wsm::render::Renderer::render_depth_span] instance pose is not finite");
+    }
+  }
+  Impl& s = *impl_;
+  s.begin_pass(view);
+  s.have_occluders = false;  // the framebuffer's depth now holds this render
+  const float nan[4] = {std::numeric_limits<float>::quiet_NaN(), 0, 0, 0};
+  const GLuint zero[4] = {0, 0, 0, 0};
+  const int w = s.fb_width, h = s.fb_height;
+  DepthSpan r;
+  r.near_depth = core::ImageF32(w, h, 1);
+  r.far_depth = core::ImageF32(w, h, 1);
+  r.labels = core::Image<std::uint32_t>(w, h, 1);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glUniform1i(s.u_shading, 0);
+  glEnable(GL_DEPTH_TEST);
+  glDepthMask(GL_TRUE);
+  glEnable(GL_STENCIL_TEST);
+  glStencilMask(0xFF);
+
+  // Pass 1, the nearest surface: the stencil takes the index of the instance whose fragment
+  // passed the depth test last, which is the nearest one.
+  const GLenum near_buffers[] = {GL_NONE, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glDrawBuffers(3, near_buffers);
+  glClearBufferfv(GL_COLOR, 1, nan);
+  glClearBufferuiv(GL_COLOR, 2, zero);
+  glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
+  glDepthFunc(GL_LESS);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    glStencilFunc(GL_ALWAYS, static_cast<GLint>(i + 1), 0xFF);
+    s.draw(view, instances[i], false);
+  }
+  gl::check("depth span: near pass");
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, r.near_depth.data.data());
+  glReadBuffer(GL_COLOR_ATTACHMENT2);
+  glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, r.labels.data.data());
+
+  // Pass 2, the farthest surface of that same instance: depth cleared to 0 (the stencil kept),
+  // test GREATER, each instance limited to the pixels whose stencil holds its index.
+  const GLenum far_buffers[] = {GL_NONE, GL_COLOR_ATTACHMENT1, GL_NONE};
+  glDrawBuffers(3, far_buffers);
+  glClearBufferfv(GL_COLOR, 1, nan);
+  const float depth_zero = 0.0f;
+  glClearBufferfv(GL_DEPTH, 0, &depth_zero);
+  glDepthFunc(GL_GREATER);
+  glStencilMask(0x00);
+  glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    glStencilFunc(GL_EQUAL, static_cast<GLint>(i + 1), 0xFF);
+    s.draw(view, instances[i], false);
+  }
+  gl::check("depth span: far pass");
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, r.far_depth.data.data());
+
+  glDisable(GL_STENCIL_TEST);
+  glStencilMask(0xFF);
+  glDepthFunc(GL_LESS);
+  const GLenum all_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glDrawBuffers(3, all_buffers);
+  gl::check("depth span: read-back");
+  return r;
+}
+
+bool Renderer::has_mesh(MeshId id) const { return impl_->meshes.count(id) != 0; }
 
 void Renderer::set_occluders(const View& view, std::span<const Instance> occluders,
                              const VisibilityParams& params) {

@@ -41,6 +41,15 @@ struct RenderResult {
   core::Image<std::uint32_t> labels;   ///< instance label of the nearest surface; 0 = background
 };
 
+/// Per pixel, the nearest instance along the pixel's ray and the depth interval that this same
+/// instance occupies on the ray (see Renderer::render_depth_span). Each width × height, rows top
+/// to bottom; NaN depths and label 0 where no instance is hit.
+struct DepthSpan {
+  core::ImageF32 near_depth;          ///< metres along +z: where the ray enters the nearest instance
+  core::ImageF32 far_depth;           ///< where the ray leaves that instance for the last time
+  core::Image<std::uint32_t> labels;  ///< label of the nearest instance; 0 = background
+};
+
 struct VisibilityParams {
   /// Also rasterize every triangle's edges as lines, for the occluders and the queried
   /// targets: seed 000 §4.2's boundary offset, so that thin obstacles lying between pixel
@@ -72,6 +81,22 @@ class WSM_RENDER_EXPORT Renderer {
   /// Renders colour, metric depth and labels of `instances` seen from `view`.
   [[nodiscard]] RenderResult render(const View& view, std::span<const Instance> instances,
                                     const RenderParams& params = {});
+
+  /// The nearest surface per pixel and the farthest surface of the same instance along that
+  /// pixel's ray: the interval [near, far] a solid body occupies on the ray (a masking filter's
+  /// "artificial view", seed 002 §V-B). Two depth-only passes: the first keeps the nearest
+  /// fragment (depth test LESS) and writes the instance's index into the stencil; the second
+  /// clears depth to 0, tests GREATER and lets each instance draw only where the stencil holds
+  /// its own index, so an instance lying behind another on the same ray never extends the
+  /// front one's interval. Face culling stays off, so the far surface is the last back face
+  /// (for a non-convex mesh the interval spans its concavities, e.g. a mug's handle opening
+  /// seen edge-on). Surfaces beyond the view's far_m or before its near_m are clipped as in
+  /// `render`. Skips colour. At most 255 instances (an 8-bit stencil); more, or an unknown
+  /// mesh or non-finite pose, throw std::invalid_argument.
+  [[nodiscard]] DepthSpan render_depth_span(const View& view, std::span<const Instance> instances);
+
+  /// True when `id` names an uploaded mesh (not removed).
+  [[nodiscard]] bool has_mesh(MeshId id) const;
 
   /// Rasterizes the depth of `occluders` seen from `view` once, for the queries that follow
   /// (seed 000 §4.1: render the environment, then count the target's visible pixels).
