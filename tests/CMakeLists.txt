@@ -166,5 +166,5 @@ endif()
 # ground truth, and the .bt file read back by OctoMap itself when it is installed.
 find_package(octomap QUIET)
 wsm_add_test(test_octree
-  SOURCES octree/test_octree_queries.cpp
+  SOURCES octree/test_octree_queries.cpp octree/test_octree_build.cpp
   LIBS wsm::octree wsm::sim wsm::io)
