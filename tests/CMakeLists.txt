@@ -166,5 +166,10 @@ endif()
 # ground truth, and the .bt file read back by OctoMap itself when it is installed.
 find_package(octomap QUIET)
 wsm_add_test(test_octree
-  SOURCES octree/test_octree_queries.cpp octree/test_octree_build.cpp
+  SOURCES octree/test_octree_queries.cpp octree/test_octree_build.cpp octree/test_octomap_file.cpp
   LIBS wsm::octree wsm::sim wsm::io)
+if(octomap_FOUND)
+  target_include_directories(test_octree SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(test_octree PRIVATE ${OCTOMAP_LIBRARIES})
+  target_compile_definitions(test_octree PRIVATE WSM_HAVE_OCTOMAP)
+endif()
