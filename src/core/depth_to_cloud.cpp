@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsm/core/depth_to_cloud.h"
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -108,6 +109,49 @@ ImageU8 color_image(const Cloud& cloud) {
     img.data[3 * i + 2] = cloud.colors[i].b;
   }
   return img;
+}
+
+std::optional<PinholeCamera> fit_pinhole(const Cloud& cloud, double max_rms_px) {
+  cloud.check_consistent("wsm::core::fit_pinhole");
+  if (!cloud.is_organized()) return std::nullopt;
+  // Normal equations of [x/z 1]·[fx cx]ᵀ = u and [y/z 1]·[fy cy]ᵀ = v.
+  Eigen::Matrix2d Au = Eigen::Matrix2d::Zero(), Av = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d bu = Eigen::Vector2d::Zero(), bv = Eigen::Vector2d::Zero();
+  std::size_t n = 0;
+  for (std::size_t v = 0; v < cloud.height; ++v) {
+    for (std::size_t u = 0; u < cloud.width; ++u) {
+      const Eigen::Vector3f& p = cloud.positions[cloud.index(u, v)];
+      if (!p.allFinite() || p.z() <= 0) continue;
+      const Eigen::Vector2d a(p.x() / p.z(), 1.0), b(p.y() / p.z(), 1.0);
+      Au += a * a.transpose();
+      bu += a * static_cast<double>(u);
+      Av += b * b.transpose();
+      bv += b * static_cast<double>(v);
+      ++n;
+    }
+  }
+  if (n < 100) return std::nullopt;
+  const Eigen::Vector2d su = Au.ldlt().solve(bu), sv = Av.ldlt().solve(bv);
+  if (!su.allFinite() || !sv.allFinite() || su[0] <= 0 || sv[0] <= 0) return std::nullopt;
+  double sq = 0;
+  for (std::size_t v = 0; v < cloud.height; ++v) {
+    for (std::size_t u = 0; u < cloud.width; ++u) {
+      const Eigen::Vector3f& p = cloud.positions[cloud.index(u, v)];
+      if (!p.allFinite() || p.z() <= 0) continue;
+      const double du = su[0] * p.x() / p.z() + su[1] - static_cast<double>(u);
+      const double dv = sv[0] * p.y() / p.z() + sv[1] - static_cast<double>(v);
+      sq += du * du + dv * dv;
+    }
+  }
+  if (std::sqrt(sq / static_cast<double>(n)) > max_rms_px) return std::nullopt;
+  PinholeCamera cam;
+  cam.fx = su[0];
+  cam.cx = su[1];
+  cam.fy = sv[0];
+  cam.cy = sv[1];
+  cam.width = static_cast<int>(cloud.width);
+  cam.height = static_cast<int>(cloud.height);
+  return cam;
 }
 
 }  // namespace wsm::core

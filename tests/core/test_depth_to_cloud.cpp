@@ -3,6 +3,7 @@
 
 #include "support/test_support.h"
 #include "wsm/core/depth_to_cloud.h"
+#include "wsm/core/pose.h"
 
 namespace wsm::core {
 namespace {
@@ -74,6 +75,33 @@ TEST(DepthToCloud, SizeAndChannelMismatchesAreRejected) {
   EXPECT_THROW(cloud_from_depth(ImageF32(8, 6, 1), bad), std::invalid_argument);
   // An empty camera and image: the camera is invalid, so this is an error, not an empty cloud.
   EXPECT_THROW(cloud_from_depth(ImageF32(), PinholeCamera{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wsm::core
+
+namespace wsm::core {
+namespace {
+
+TEST(DepthToCloud, FitPinholeRecoversTheCamera) {
+  const PinholeCamera cam{520.9, 521.0, 325.1, 249.7, 640, 480};
+  ImageF32 depth(640, 480, 1);
+  for (int v = 0; v < 480; ++v)
+    for (int u = 0; u < 640; ++u) depth.at(u, v) = (u + v) % 7 == 0 ? std::nanf("") : static_cast<float>(0.8 + 0.001 * u);
+  const auto fit = fit_pinhole(cloud_from_depth(depth, cam));
+  ASSERT_TRUE(fit);
+  EXPECT_NEAR(fit->fx, cam.fx, 1e-2);
+  EXPECT_NEAR(fit->fy, cam.fy, 1e-2);
+  EXPECT_NEAR(fit->cx, cam.cx, 1e-2);
+  EXPECT_NEAR(fit->cy, cam.cy, 1e-2);
+  EXPECT_EQ(fit->width, 640);
+  // Not a pinhole image once moved out of the camera frame; too few points; unorganized.
+  Pose T = Pose::Identity();
+  T.translate(Eigen::Vector3d(0.3, 0, 0.2));
+  T.rotate(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitY()));
+  EXPECT_FALSE(fit_pinhole(transformed(cloud_from_depth(depth, cam), T)));
+  EXPECT_FALSE(fit_pinhole(Cloud::organized(20, 4)));
+  EXPECT_FALSE(fit_pinhole(Cloud::unorganized(500)));
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 
+#include <optional>
+
 #include "wsm/core/cloud.h"
 #include "wsm/core/export.h"
 #include "wsm/core/image.h"
@@ -31,5 +33,13 @@ namespace wsm::core {
 /// The RGB image an organized coloured cloud carries (an organized PCD's rgb field), width ×
 /// height of the cloud. Throws std::invalid_argument for an unorganized or colourless cloud.
 [[nodiscard]] WSM_CORE_EXPORT ImageU8 color_image(const Cloud& cloud);
+
+/// The pinhole camera of an organized cloud in its camera frame, recovered from its points: a
+/// least-squares fit of u = fx·x/z + cx and v = fy·y/z + cy over the finite points (for
+/// organized PCD files that carry no intrinsics, so that free space can be traced through
+/// their pixels). nullopt when the cloud is not organized, has fewer than 100 finite points, or
+/// the fit leaves a pixel residual above `max_rms_px` (the points are not a pinhole image,
+/// e.g. already transformed out of the camera frame).
+[[nodiscard]] WSM_CORE_EXPORT std::optional<PinholeCamera> fit_pinhole(const Cloud& cloud, double max_rms_px = 0.5);
 
 }  // namespace wsm::core
