@@ -4,6 +4,13 @@
 // rectangle, bounds of the depths measured in it and whether some pixel in it measured
 // nothing, in O(1) by reading at most 2 × 2 texels of the level whose texels are at least as
 // large as the rectangle (so the answer covers a superset of the rectangle: conservative).
+//
+// Holes: a pixel without a measurement would make every cell whose projection touches it
+// "not seen free", all along its ray from the camera; the structured-light shadow beside every
+// depth edge would then cut cones of unknown space through the free space in front of the
+// objects. So a hole no wider than `fill_holes_px` takes the nearest (smallest) depth measured
+// around it — its ray is taken as free up to the nearest surface beside it — and only wider
+// holes (windows, out of range, black surfaces over large areas) stay unknown.
 
 #include <algorithm>
 #include <cmath>
@@ -24,74 +31,142 @@ struct DepthBounds {
 class DepthPyramid {
  public:
   DepthPyramid() = default;
-  explicit DepthPyramid(const core::ImageF32& depth) {
-    int w = depth.width, h = depth.height;
-    Level base{w, h, std::vector<DepthBounds>(static_cast<std::size_t>(w) * static_cast<std::size_t>(h))};
-    for (std::size_t i = 0; i < base.texels.size(); ++i) {
+  DepthPyramid(const core::ImageF32& depth, int fill_holes_px) {
+    w0_ = depth.width;
+    h0_ = depth.height;
+    base_.resize(depth.data.size());
+    bool holes = false;
+    for (std::size_t i = 0; i < base_.size(); ++i) {
       const float z = depth.data[i];
-      if (std::isfinite(z) && z > 0) {
-        base.texels[i].min_valid = z;
-        base.texels[i].max_valid = z;
-      } else {
-        base.texels[i].any_invalid = true;
-      }
+      const bool ok = std::isfinite(z) && z > 0;
+      base_[i] = ok ? z : kHole;
+      holes = holes || !ok;
     }
-    levels_.push_back(std::move(base));
-    while (w > 1 || h > 1) {
-      const Level& fine = levels_.back();
-      const int cw = (w + 1) / 2, ch = (h + 1) / 2;
-      Level coarse{cw, ch, std::vector<DepthBounds>(static_cast<std::size_t>(cw) * static_cast<std::size_t>(ch))};
-      for (int v = 0; v < ch; ++v) {
-        for (int u = 0; u < cw; ++u) {
-          DepthBounds b;
-          for (int dv = 0; dv < 2; ++dv) {
-            for (int du = 0; du < 2; ++du) {
-              const int fu = 2 * u + du, fv = 2 * v + dv;
-              if (fu < w && fv < h) merge(b, fine.at(fu, fv));
-            }
-          }
-          coarse.texels[static_cast<std::size_t>(v) * static_cast<std::size_t>(cw) + static_cast<std::size_t>(u)] = b;
-        }
-      }
-      w = cw;
-      h = ch;
-      levels_.push_back(std::move(coarse));
+    build_levels();
+    if (holes && fill_holes_px > 0) {
+      fill_holes(fill_holes_px);
+      build_levels();
     }
   }
 
-  [[nodiscard]] int width() const { return levels_.empty() ? 0 : levels_.front().w; }
-  [[nodiscard]] int height() const { return levels_.empty() ? 0 : levels_.front().h; }
+  [[nodiscard]] int width() const { return w0_; }
+  [[nodiscard]] int height() const { return h0_; }
 
   /// Bounds over pixels [u0, u1] × [v0, v1] (inclusive, inside the image).
   [[nodiscard]] DepthBounds query(int u0, int v0, int u1, int v1) const {
-    std::size_t l = 0;
-    while (l + 1 < levels_.size() && ((u1 >> l) - (u0 >> l) > 1 || (v1 >> l) - (v0 >> l) > 1)) ++l;
-    const Level& lev = levels_[l];
+    int l = 0;
+    while (l < static_cast<int>(levels_.size()) && ((u1 >> l) - (u0 >> l) > 1 || (v1 >> l) - (v0 >> l) > 1)) ++l;
     DepthBounds b;
-    for (int v = v0 >> l; v <= (v1 >> l); ++v)
-      for (int u = u0 >> l; u <= (u1 >> l); ++u) merge(b, lev.at(u, v));
+    if (l == 0) {
+      for (int v = v0; v <= v1; ++v) {
+        for (int u = u0; u <= u1; ++u) {
+          const float z = base_[static_cast<std::size_t>(v) * static_cast<std::size_t>(w0_) + static_cast<std::size_t>(u)];
+          if (z == kHole) {
+            b.any_invalid = true;
+          } else {
+            b.min_valid = std::min(b.min_valid, z);
+            b.max_valid = std::max(b.max_valid, z);
+          }
+        }
+      }
+      return b;
+    }
+    const Level& lev = levels_[static_cast<std::size_t>(l - 1)];
+    for (int v = v0 >> l; v <= (v1 >> l); ++v) {
+      for (int u = u0 >> l; u <= (u1 >> l); ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(lev.w) + static_cast<std::size_t>(u);
+        b.min_valid = std::min(b.min_valid, lev.min[i]);
+        b.max_valid = std::max(b.max_valid, lev.max[i]);
+        b.any_invalid = b.any_invalid || lev.invalid[i] != 0;
+      }
+    }
     return b;
   }
 
   [[nodiscard]] std::size_t memory_bytes() const {
-    std::size_t n = 0;
-    for (const auto& l : levels_) n += l.texels.capacity() * sizeof(DepthBounds);
+    std::size_t n = base_.capacity() * sizeof(float);
+    for (const auto& l : levels_) n += l.min.capacity() * 2 * sizeof(float) + l.invalid.capacity();
     return n;
   }
 
  private:
+  static constexpr float kHole = -1.0f;
   struct Level {
     int w = 0, h = 0;
-    std::vector<DepthBounds> texels;
-    [[nodiscard]] const DepthBounds& at(int u, int v) const {
-      return texels[static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u)];
-    }
+    std::vector<float> min, max;
+    std::vector<std::uint8_t> invalid;
   };
-  static void merge(DepthBounds& a, const DepthBounds& b) {
-    a.min_valid = std::min(a.min_valid, b.min_valid);
-    a.max_valid = std::max(a.max_valid, b.max_valid);
-    a.any_invalid = a.any_invalid || b.any_invalid;
+
+  /// Levels 1, 2, ... (texels of 2^l × 2^l pixels) from the base depth.
+  void build_levels() {
+    levels_.clear();
+    int w = w0_, h = h0_;
+    while (w > 1 || h > 1) {
+      const int cw = (w + 1) / 2, ch = (h + 1) / 2;
+      Level c{cw, ch, {}, {}, {}};
+      const std::size_t n = static_cast<std::size_t>(cw) * static_cast<std::size_t>(ch);
+      c.min.assign(n, std::numeric_limits<float>::infinity());
+      c.max.assign(n, -std::numeric_limits<float>::infinity());
+      c.invalid.assign(n, 0);
+      const Level* fine = levels_.empty() ? nullptr : &levels_.back();
+      for (int v = 0; v < h; ++v) {
+        for (int u = 0; u < w; ++u) {
+          const std::size_t ci = static_cast<std::size_t>(v / 2) * static_cast<std::size_t>(cw) + static_cast<std::size_t>(u / 2);
+          const std::size_t fi = static_cast<std::size_t>(v) * static_cast<std::size_t>(w) + static_cast<std::size_t>(u);
+          if (fine == nullptr) {
+            const float z = base_[fi];
+            if (z == kHole) {
+              c.invalid[ci] = 1;
+            } else {
+              c.min[ci] = std::min(c.min[ci], z);
+              c.max[ci] = std::max(c.max[ci], z);
+            }
+          } else {
+            c.min[ci] = std::min(c.min[ci], fine->min[fi]);
+            c.max[ci] = std::max(c.max[ci], fine->max[fi]);
+            c.invalid[ci] = static_cast<std::uint8_t>(c.invalid[ci] | fine->invalid[fi]);
+          }
+        }
+      }
+      levels_.push_back(std::move(c));
+      w = cw;
+      h = ch;
+    }
   }
+
+  /// Each hole takes the smallest depth of the 3 × 3 texels around it at the finest level
+  /// that has one, up to texels of `max_px` / 2 (a window of about ±max_px).
+  void fill_holes(int max_px) {
+    int top = 0;
+    while ((2 << top) <= max_px && top < static_cast<int>(levels_.size())) ++top;
+    std::vector<float> filled = base_;
+    for (int v = 0; v < h0_; ++v) {
+      for (int u = 0; u < w0_; ++u) {
+        const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(w0_) + static_cast<std::size_t>(u);
+        if (base_[i] != kHole) continue;
+        for (int l = 1; l <= top; ++l) {
+          const Level& lev = levels_[static_cast<std::size_t>(l - 1)];
+          const int cu = u >> l, cv = v >> l;
+          float m = std::numeric_limits<float>::infinity();
+          for (int dv = -1; dv <= 1; ++dv) {
+            for (int du = -1; du <= 1; ++du) {
+              const int x = cu + du, y = cv + dv;
+              if (x < 0 || y < 0 || x >= lev.w || y >= lev.h) continue;
+              m = std::min(m, lev.min[static_cast<std::size_t>(y) * static_cast<std::size_t>(lev.w) + static_cast<std::size_t>(x)]);
+            }
+          }
+          if (std::isfinite(m)) {
+            filled[i] = m;
+            break;
+          }
+        }
+      }
+    }
+    base_ = std::move(filled);
+  }
+
+  int w0_ = 0, h0_ = 0;
+  std::vector<float> base_;  ///< level 0: the depth, kHole where nothing was measured
   std::vector<Level> levels_;
 };
 

@@ -2,6 +2,7 @@
 // The recursive fill-factor subdivision of seed 000 §3.3 with the task-oriented leaf size of
 // seed 001 §V; formulas in build.h.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -41,6 +42,8 @@ void OctreeParams::validate(const char* where) const {
   if (!std::isfinite(fill_threshold) || fill_threshold < 0 || !std::isfinite(max_mean_bias) || max_mean_bias < 0 ||
       !std::isfinite(min_variance_ratio) || min_variance_ratio < 0)
     throw std::invalid_argument(core::format_message(where, "fill and uniformity thresholds must be finite and >= 0"));
+  if (fill_holes_px < 0)
+    throw std::invalid_argument(core::format_message(where, "fill_holes_px = ", fill_holes_px, " must be >= 0"));
   if (min_points < 1 || min_points_in_sphere < 1)
     throw std::invalid_argument(core::format_message(where, "min_points and min_points_in_sphere must be >= 1"));
   if (!std::isfinite(free_margin_m) || free_margin_m < 0 || !std::isfinite(free_margin_per_m2) || free_margin_per_m2 < 0)
@@ -80,7 +83,11 @@ struct OctreeBuilder::Impl {
   std::vector<float> areas;  ///< w² = (z / f)²
   Eigen::AlignedBox3d point_bounds;
 
+  /// How view `v` sees the cube [lo, lo + s]³ (free, not free, or partly: mixed).
   [[nodiscard]] Seen classify(const ViewData& v, const Eigen::Vector3d& lo, double s) const;
+  /// The same for the eight children of the cube [lo, lo + 2·child_s]³, sharing their corners.
+  void classify_children(const ViewData& v, const Eigen::Vector3d& lo, double child_s, std::array<Seen, 8>& out) const;
+  [[nodiscard]] Seen classify_corners(const ViewData& v, const std::array<Eigen::Vector3d, 8>& camera_corners) const;
   struct Build;
 };
 
@@ -131,7 +138,7 @@ AddStats OctreeBuilder::add_view(const ObservedView& view) {
   v.t_camera_world = T_camera_world.translation();
   v.eye = view.T_world_camera.translation();
   v.has_depth = !view.free_depth.empty();
-  if (v.has_depth) v.pyramid = detail::DepthPyramid(view.free_depth);
+  if (v.has_depth) v.pyramid = detail::DepthPyramid(view.free_depth, im.params.fill_holes_px);
   v.frustum.setEmpty();
   v.frustum.extend(v.eye);
   const double far = im.params.max_range_m;
@@ -193,20 +200,57 @@ Seen OctreeBuilder::Impl::classify(const ViewData& v, const Eigen::Vector3d& lo,
   if (!v.has_depth) return Seen::not_free;
   const Eigen::AlignedBox3d box(lo, lo + Eigen::Vector3d::Constant(s));
   if (!box.intersects(v.frustum)) return Seen::not_free;
+  const Eigen::Vector3d base = v.R_camera_world * lo + v.t_camera_world;
+  const Eigen::Vector3d dx = v.R_camera_world.col(0) * s, dy = v.R_camera_world.col(1) * s,
+                        dz = v.R_camera_world.col(2) * s;
+  std::array<Eigen::Vector3d, 8> corners;
+  for (unsigned c = 0; c < 8; ++c) {
+    corners[c] = base + ((c & 1u) ? dx : Eigen::Vector3d::Zero()) + ((c & 2u) ? dy : Eigen::Vector3d::Zero()) +
+                 ((c & 4u) ? dz : Eigen::Vector3d::Zero());
+  }
+  return classify_corners(v, corners);
+}
+
+void OctreeBuilder::Impl::classify_children(const ViewData& v, const Eigen::Vector3d& lo, double child_s,
+                                            std::array<Seen, 8>& out) const {
+  out.fill(Seen::not_free);
+  if (!v.has_depth) return;
+  const Eigen::AlignedBox3d box(lo, lo + Eigen::Vector3d::Constant(2 * child_s));
+  if (!box.intersects(v.frustum)) return;
+  // The 3 × 3 × 3 lattice of the children's corners, in the camera frame, computed once.
+  const Eigen::Vector3d base = v.R_camera_world * lo + v.t_camera_world;
+  const Eigen::Vector3d dx = v.R_camera_world.col(0) * child_s, dy = v.R_camera_world.col(1) * child_s,
+                        dz = v.R_camera_world.col(2) * child_s;
+  std::array<Eigen::Vector3d, 27> lattice;
+  for (int k = 0; k < 3; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 3; ++i) lattice[static_cast<std::size_t>(i + 3 * j + 9 * k)] = base + i * dx + j * dy + k * dz;
+  for (unsigned c = 0; c < 8; ++c) {
+    const int ci = static_cast<int>(c & 1u), cj = static_cast<int>((c >> 1) & 1u), ck = static_cast<int>((c >> 2) & 1u);
+    std::array<Eigen::Vector3d, 8> corners;
+    for (unsigned q = 0; q < 8; ++q) {
+      const int i = ci + static_cast<int>(q & 1u), j = cj + static_cast<int>((q >> 1) & 1u),
+                k = ck + static_cast<int>((q >> 2) & 1u);
+      corners[q] = lattice[static_cast<std::size_t>(i + 3 * j + 9 * k)];
+    }
+    out[c] = classify_corners(v, corners);
+  }
+}
+
+Seen OctreeBuilder::Impl::classify_corners(const ViewData& v, const std::array<Eigen::Vector3d, 8>& corners) const {
   const auto& cam = v.camera;
   double zmin = std::numeric_limits<double>::infinity(), zmax = -zmin;
   double umin = zmin, umax = -zmin, vmin = zmin, vmax = -zmin;
   int behind = 0;
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d corner(lo.x() + ((c & 1) ? s : 0), lo.y() + ((c & 2) ? s : 0), lo.z() + ((c & 4) ? s : 0));
-    const Eigen::Vector3d p = v.R_camera_world * corner + v.t_camera_world;
+  for (const Eigen::Vector3d& p : corners) {
     zmin = std::min(zmin, p.z());
     zmax = std::max(zmax, p.z());
     if (p.z() <= 1e-6) {
       ++behind;
       continue;
     }
-    const double u = cam.fx * p.x() / p.z() + cam.cx, vv = cam.fy * p.y() / p.z() + cam.cy;
+    const double iz = 1.0 / p.z();
+    const double u = cam.fx * p.x() * iz + cam.cx, vv = cam.fy * p.y() * iz + cam.cy;
     umin = std::min(umin, u);
     umax = std::max(umax, u);
     vmin = std::min(vmin, vv);
@@ -272,6 +316,44 @@ struct OctreeBuilder::Impl::Build {
     return true;
   }
 
+  /// Children at the required leaf size: occupied with enough points, else empty when some
+  /// view sees them free, else unknown.
+  void leaf_children(const Eigen::Vector3d& lo, double cs, const std::array<std::size_t, 9>& run,
+                     Octree::Block& entries, std::uint8_t& sub) {
+    visited += 8;
+    const auto& p = im.params;
+    std::array<bool, 8> open{};
+    bool any_open = false;
+    for (unsigned i = 0; i < 8; ++i) {
+      const Eigen::Vector3d clo = lo + Eigen::Vector3d((i & 1u) ? cs : 0, (i & 2u) ? cs : 0, (i & 4u) ? cs : 0);
+      const Eigen::Vector3d c = im.sphere.centre;
+      const double dist = (clo - c).cwiseMax(c - (clo + Eigen::Vector3d::Constant(cs))).cwiseMax(0.0).norm();
+      const std::size_t min_pts =
+          static_cast<std::size_t>(dist <= im.sphere.radius_m ? p.min_points_in_sphere : p.min_points);
+      if (run[i + 1] - run[i] >= min_pts) {
+        entries[i] = static_cast<std::uint32_t>(CellState::occupied);
+      } else {
+        entries[i] = static_cast<std::uint32_t>(CellState::unknown);
+        open[i] = true;
+        any_open = true;
+      }
+    }
+    std::array<Seen, 8> seen{};
+    for (const auto& v : im.views) {
+      if (!any_open) break;
+      im.classify_children(v, lo, cs, seen);
+      any_open = false;
+      for (unsigned i = 0; i < 8; ++i) {
+        if (open[i] && seen[i] == Seen::free) {
+          entries[i] = static_cast<std::uint32_t>(CellState::empty);
+          open[i] = false;
+        }
+        any_open = any_open || open[i];
+      }
+    }
+    for (auto e : entries) sub = static_cast<std::uint8_t>(sub | StateMask(static_cast<CellState>(e)).bits);
+  }
+
   std::uint32_t node(const Key& origin, int depth, std::size_t b, std::size_t e, std::uint8_t& summary) {
     ++visited;
     const double s = im.res * detail::span(depth);
@@ -315,18 +397,25 @@ struct OctreeBuilder::Impl::Build {
     std::uint8_t sub = 0;
     const int shift = 3 * (detail::kDepth - 1 - depth);
     const std::uint64_t prefix = detail::morton(origin);
-    std::size_t begin = b;
+    std::array<std::size_t, 9> run{};
+    run[0] = b;
     for (unsigned i = 0; i < 8; ++i) {
       std::size_t end = e;
-      if (i < 7 && begin < e) {
+      if (i < 7 && run[i] < e) {
         const std::uint64_t next = prefix + (static_cast<std::uint64_t>(i + 1) << shift);
-        end = static_cast<std::size_t>(std::lower_bound(im.codes.begin() + static_cast<std::ptrdiff_t>(begin),
+        end = static_cast<std::size_t>(std::lower_bound(im.codes.begin() + static_cast<std::ptrdiff_t>(run[i]),
                                                         im.codes.begin() + static_cast<std::ptrdiff_t>(e), next) -
                                        im.codes.begin());
       }
-      if (begin >= e) end = begin;
-      entries[i] = node(detail::child_origin(origin, depth, i), depth + 1, begin, end, sub);
-      begin = end;
+      run[i + 1] = std::max(end, run[i]);
+    }
+    // The required leaf only grows away from the sphere, so children of a cell twice the
+    // required size are all at the limit: classify them together, sharing their corners.
+    if (depth + 1 == detail::kDepth || s / 2 <= needed * (1 + 1e-9)) {
+      leaf_children(lo, s / 2, run, entries, sub);
+    } else {
+      for (unsigned i = 0; i < 8; ++i)
+        entries[i] = node(detail::child_origin(origin, depth, i), depth + 1, run[i], run[i + 1], sub);
     }
     summary = static_cast<std::uint8_t>(summary | sub);
     const bool uniform_leaves = std::all_of(entries.begin(), entries.end(), [&](std::uint32_t x) {

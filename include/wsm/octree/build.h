@@ -62,6 +62,12 @@ struct OctreeParams {
   double free_margin_per_m2 = 0.005;
   /// Space is observed free only up to this range from a camera; beyond it, unknown.
   double max_range_m = 4.0;
+  /// A pixel without a measurement in a hole no wider than this takes the nearest depth
+  /// measured around it (its ray free up to the nearest surface beside it), so that the
+  /// structured-light shadow beside every depth edge does not cut cones of unknown space
+  /// through the free space in front of objects; wider holes stay unknown. 0: every missing
+  /// pixel leaves its whole ray unknown.
+  int fill_holes_px = 0;
   /// Cells wholly outside this box stay unknown without being examined. Default: the bounds
   /// of the views' frusta (to max_range_m) and of the points.
   std::optional<Eigen::AlignedBox3d> workspace;
