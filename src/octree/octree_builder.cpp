@@ -12,6 +12,7 @@
 #include "keys.h"
 #include "radix_sort.h"
 #include "wsm/core/format.h"
+#include "wsm/core/parallel.h"
 #include "wsm/core/pose.h"
 #include "wsm/octree/build.h"
 
@@ -276,12 +277,17 @@ Seen OctreeBuilder::Impl::classify_corners(const ViewData& v, const std::array<E
 }
 
 struct OctreeBuilder::Impl::Build {
+  Build(const Impl& impl, const Eigen::AlignedBox3d& ws) : im(impl), workspace(ws) {}
   const Impl& im;
   Eigen::AlignedBox3d workspace;
   std::vector<Octree::Block> blocks;
   std::vector<std::uint8_t> summaries;
   std::size_t visited = 0;
   double coarse_leaf = 0;
+  int threads = 1;
+  /// Cells of this size (the largest power-of-two multiple of the resolution not above it)
+  /// build their eight children in parallel.
+  double parallel_cell_m = 0.64;
 
   /// Required leaf edge at a cell (task-oriented resolution, build.h).
   [[nodiscard]] double required_leaf(double distance_to_sphere) const {
@@ -314,6 +320,35 @@ struct OctreeBuilder::Impl::Build {
       if (std::abs(mean[ax]) / s > p.max_mean_bias || var[ax] / uniform_var < p.min_variance_ratio) return false;
     }
     return true;
+  }
+
+  /// The eight subtrees of a cell built on several threads, each into its own blocks, then
+  /// appended in child order: the same tree at any thread count.
+  void parallel_children(const Key& origin, int depth, const std::array<std::size_t, 9>& run, Octree::Block& entries,
+                         std::uint8_t& sub) {
+    std::vector<Build> parts;
+    parts.reserve(8);
+    for (int i = 0; i < 8; ++i) parts.emplace_back(im, workspace);
+    std::array<std::uint8_t, 8> summary{};
+    core::parallel_chunks(8, threads, [&](std::size_t i) {
+      parts[i].coarse_leaf = coarse_leaf;
+      entries[i] = parts[i].node(detail::child_origin(origin, depth, static_cast<unsigned>(i)), depth + 1, run[i],
+                                 run[i + 1], summary[i]);
+    });
+    for (std::size_t i = 0; i < 8; ++i) {
+      const auto offset = static_cast<std::uint32_t>(blocks.size());
+      auto shift = [&](std::uint32_t& e) {
+        if (e & Octree::kInner) e += offset;
+      };
+      for (auto& block : parts[i].blocks) {
+        for (auto& e : block) shift(e);
+        blocks.push_back(block);
+      }
+      summaries.insert(summaries.end(), parts[i].summaries.begin(), parts[i].summaries.end());
+      shift(entries[i]);
+      sub = static_cast<std::uint8_t>(sub | summary[i]);
+      visited += parts[i].visited;
+    }
   }
 
   /// Children at the required leaf size: occupied with enough points, else empty when some
@@ -413,6 +448,8 @@ struct OctreeBuilder::Impl::Build {
     // required size are all at the limit: classify them together, sharing their corners.
     if (depth + 1 == detail::kDepth || s / 2 <= needed * (1 + 1e-9)) {
       leaf_children(lo, s / 2, run, entries, sub);
+    } else if (threads > 1 && s <= parallel_cell_m && s * 2 > parallel_cell_m) {
+      parallel_children(origin, depth, run, entries, sub);
     } else {
       for (unsigned i = 0; i < 8; ++i)
         entries[i] = node(detail::child_origin(origin, depth, i), depth + 1, run[i], run[i + 1], sub);
@@ -431,7 +468,8 @@ struct OctreeBuilder::Impl::Build {
 Octree OctreeBuilder::build(BuildStats* stats) const {
   const auto t0 = std::chrono::steady_clock::now();
   const Impl& im = *impl_;
-  Impl::Build b{im, {}, {}, {}, 0, 0};
+  Impl::Build b{im, {}};
+  b.threads = core::resolve_threads(im.params.threads);
   b.coarse_leaf = im.params.finest_leaf_m *
                   std::exp2(std::floor(std::log2(im.params.coarsest_leaf_m / im.params.finest_leaf_m) + 1e-9));
   if (im.params.workspace) {

@@ -78,3 +78,26 @@ TEST(OctomapFile, OctomapReadsEveryLeafBack) { GTEST_SKIP() << "liboctomap-dev i
 
 }  // namespace
 }  // namespace wsm::octree
+
+namespace wsm::octree {
+namespace {
+
+TEST(OctomapFile, SameTreeAtAnyThreadCount) {
+  render::Renderer renderer;
+  const sim::Scene scene = sim::generate_scene({.seed = 4, .known_objects = 1, .clutter_objects = 4});
+  sim::SceneRenderer sr(renderer, scene);
+  const auto views = test::simulate_octree_views(sr, scene, 2, 0.9, 0.8, 6);
+  std::string files[2];
+  for (int k = 0; k < 2; ++k) {
+    OctreeParams p;
+    p.threads = k + 1;
+    OctreeBuilder b(p, LocalitySphere{scene.target().T_world_object.translation(), 0.4});
+    for (const auto& v : views) b.add_view(v.view);
+    files[k] = to_octomap_bt(b.build());
+  }
+  EXPECT_GT(files[0].size(), 1000u);
+  EXPECT_EQ(files[0], files[1]);
+}
+
+}  // namespace
+}  // namespace wsm::octree

@@ -68,6 +68,9 @@ struct OctreeParams {
   /// through the free space in front of objects; wider holes stay unknown. 0: every missing
   /// pixel leaves its whole ray unknown.
   int fill_holes_px = 0;
+  /// Threads for the subdivision (0 = one per hardware thread); the tree is the same at any
+  /// thread count.
+  int threads = 0;
   /// Cells wholly outside this box stay unknown without being examined. Default: the bounds
   /// of the views' frusta (to max_range_m) and of the points.
   std::optional<Eigen::AlignedBox3d> workspace;
