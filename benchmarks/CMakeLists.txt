@@ -72,3 +72,10 @@ target_link_libraries(bench_recognize PRIVATE wsm::recognize wsm::segment wsm::s
                                               opencv_flann opencv_core)
 target_include_directories(bench_recognize PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
 wsm_set_warnings(bench_recognize)
+
+# Obstacle octree (issue 6) against the simulator's ground truth (not a Google Benchmark: prints
+# the tables).
+add_executable(eval_octree octree/eval_octree.cpp)
+target_link_libraries(eval_octree PRIVATE wsm::octree wsm::sim)
+target_include_directories(eval_octree PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+wsm_set_warnings(eval_octree)
