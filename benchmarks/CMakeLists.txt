@@ -79,3 +79,20 @@ add_executable(eval_octree octree/eval_octree.cpp)
 target_link_libraries(eval_octree PRIVATE wsm::octree wsm::sim)
 target_include_directories(eval_octree PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 wsm_set_warnings(eval_octree)
+
+# Octree timings (Google Benchmark): a VGA frame into the tree, fusion, queries; side by side
+# with OctoMap's insertPointCloud and queries in the same binary when liboctomap-dev is
+# installed (its config gives OCTOMAP_INCLUDE_DIRS / OCTOMAP_LIBRARIES).
+add_executable(bench_octree octree/bench_octree.cpp)
+target_link_libraries(bench_octree PRIVATE wsm::octree wsm::sim benchmark::benchmark)
+target_include_directories(bench_octree PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+wsm_set_warnings(bench_octree)
+find_package(octomap QUIET)
+if(octomap_FOUND)
+  target_include_directories(bench_octree SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+  target_link_libraries(bench_octree PRIVATE ${OCTOMAP_LIBRARIES})
+  target_compile_definitions(bench_octree PRIVATE WSM_BENCH_OCTOMAP=1)
+  message(STATUS "wsm: OctoMap ${OCTOMAP_VERSION} found: OctoMap in bench_octree")
+else()
+  message(STATUS "wsm: OctoMap not installed (apt install liboctomap-dev): bench_octree without OctoMap")
+endif()
