@@ -36,6 +36,7 @@ add_subdirectory(src/planes)
 add_subdirectory(src/segment)
 add_subdirectory(src/recognize)
 add_subdirectory(src/octree)
+add_subdirectory(src/scene)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

@@ -173,3 +173,9 @@ if(octomap_FOUND)
   target_link_libraries(test_octree PRIVATE ${OCTOMAP_LIBRARIES})
   target_compile_definitions(test_octree PRIVATE WSM_HAVE_OCTOMAP)
 endif()
+
+# Self filter (masking, seed 002 §V-B): the rules on analytic cases, bad inputs, and known
+# objects / robot links / detections in free space against the simulator's ground truth.
+wsm_add_test(test_scene
+  SOURCES scene/test_self_filter.cpp scene/test_self_filter_sim.cpp
+  LIBS wsm::scene wsm::sim)
