@@ -103,9 +103,11 @@ const octree::ObservedView& view_of(const Frame& f, Points pts) {
   return pts == Points::clutter ? f.clutter : f.all;
 }
 
-octree::OctreeParams params_at(double finest_m) {
+// Default params but the finest leaf and the threads (0 = one per hardware thread, the default).
+octree::OctreeParams params_at(double finest_m, int threads) {
   octree::OctreeParams p;
   p.finest_leaf_m = finest_m;
+  p.threads = threads;
   return p;
 }
 
@@ -126,9 +128,9 @@ void wsm_counters(benchmark::State& state, const octree::Octree& t, std::size_t 
 }
 
 // OctreeBuilder + add_view of the first `views` frames + build, from scratch each iteration.
-void bm_wsm_build(benchmark::State& state, Points pts, double finest_m, int views) {
+void bm_wsm_build(benchmark::State& state, Points pts, double finest_m, int views, int threads) {
   const SceneData& d = scene_data();
-  const octree::OctreeParams p = params_at(finest_m);
+  const octree::OctreeParams p = params_at(finest_m, threads);
   std::optional<octree::Octree> tree;
   double add_ms = 0, build_ms = 0;
   std::size_t points = 0, visited = 0;
@@ -153,9 +155,9 @@ void bm_wsm_build(benchmark::State& state, Points pts, double finest_m, int view
 }
 
 // The online step: a builder holding views 1..k-1 (prepared untimed) takes view k and rebuilds.
-void bm_wsm_add_one(benchmark::State& state, Points pts, int k) {
+void bm_wsm_add_one(benchmark::State& state, Points pts, int k, int threads) {
   const SceneData& d = scene_data();
-  const octree::OctreeParams p = params_at(0.01);
+  const octree::OctreeParams p = params_at(0.01, threads);
   std::optional<octree::Octree> tree;
   for (auto _ : state) {
     state.PauseTiming();
@@ -499,7 +501,9 @@ void register_all() {
     const std::string mm = finest == 0.01 ? "10mm" : "5mm";
     for (const Points pts : {Points::clutter, Points::all}) {
       const std::string c = std::string("vga/") + name_of(pts) + "/" + mm;
-      benchmark::RegisterBenchmark((c + "/wsm").c_str(), bm_wsm_build, pts, finest, 1)
+      benchmark::RegisterBenchmark((c + "/wsm").c_str(), bm_wsm_build, pts, finest, 1, 0)
+          ->Unit(kMillisecond);
+      benchmark::RegisterBenchmark((c + "/wsm_1thread").c_str(), bm_wsm_build, pts, finest, 1, 1)
           ->Unit(kMillisecond);
 #ifdef WSM_BENCH_OCTOMAP
       benchmark::RegisterBenchmark((c + "/octomap_rays").c_str(), bm_octomap_build, pts, finest, 1,
@@ -514,7 +518,9 @@ void register_all() {
   for (const int views : {2, 5}) {
     for (const Points pts : {Points::clutter, Points::all}) {
       const std::string c = "fusion" + std::to_string(views) + "/" + name_of(pts) + "/10mm";
-      benchmark::RegisterBenchmark((c + "/wsm").c_str(), bm_wsm_build, pts, 0.01, views)
+      benchmark::RegisterBenchmark((c + "/wsm").c_str(), bm_wsm_build, pts, 0.01, views, 0)
+          ->Unit(kMillisecond);
+      benchmark::RegisterBenchmark((c + "/wsm_1thread").c_str(), bm_wsm_build, pts, 0.01, views, 1)
           ->Unit(kMillisecond);
 #ifdef WSM_BENCH_OCTOMAP
       benchmark::RegisterBenchmark((c + "/octomap_rays").c_str(), bm_octomap_build, pts, 0.01,
@@ -522,7 +528,9 @@ void register_all() {
           ->Unit(kMillisecond);
 #endif
       const std::string a = "add_view" + std::to_string(views) + "/" + name_of(pts) + "/10mm";
-      benchmark::RegisterBenchmark((a + "/wsm").c_str(), bm_wsm_add_one, pts, views)
+      benchmark::RegisterBenchmark((a + "/wsm").c_str(), bm_wsm_add_one, pts, views, 0)
+          ->Unit(kMillisecond);
+      benchmark::RegisterBenchmark((a + "/wsm_1thread").c_str(), bm_wsm_add_one, pts, views, 1)
           ->Unit(kMillisecond);
 #ifdef WSM_BENCH_OCTOMAP
       benchmark::RegisterBenchmark((a + "/octomap_rays").c_str(), bm_octomap_add_one, pts, views)
@@ -583,50 +591,53 @@ class SummaryReporter : public benchmark::ConsoleReporter {
   void Finalize() override {
     ConsoleReporter::Finalize();
     std::printf(
-        "\nSummary (median of the repetitions when there are several). x wsm = time / wsm's time;\n"
+        "\nSummary (median of the repetitions when there are several). x wsm = time / the time of\n"
+        "wsm (all hardware threads), x 1t = time / wsm's with one thread (OctoMap runs on one);\n"
         "mem wsm/this = wsm's tree memory over this one's. wsm uses each view's free depth image\n"
         "besides the points; OctoMap gets only the points and casts rays to them.\n");
-    std::printf("%-42s %-20s %12s %9s %12s %13s\n", "case", "library", "time", "x wsm", "memory",
-                "mem wsm/this");
+    std::printf("%-36s %-20s %12s %8s %8s %12s %13s\n", "case", "library", "time", "x wsm", "x 1t",
+                "memory", "mem wsm/this");
     for (const std::string& name : order_) {
       const std::size_t slash = name.rfind('/');
       const std::string group = name.substr(0, slash), lib = name.substr(slash + 1);
-      const auto w = entries_.find(group + "/wsm");
       const Entry& e = entries_[name];
-      char ratio[32] = "", mem[32] = "", mem_ratio[32] = "";
-      if (w != entries_.end() && lib != "wsm")
-        std::snprintf(ratio, sizeof ratio, "%.1f", e.time / w->second.time);
+      const Entry* w = find(group + "/wsm");
+      const Entry* w1 = find(group + "/wsm_1thread");
+      char ratio[32] = "", ratio1[32] = "", mem[32] = "", mem_ratio[32] = "";
+      if (w && lib != "wsm") std::snprintf(ratio, sizeof ratio, "%.1f", e.time / w->time);
+      if (w1 && lib.rfind("wsm", 0) != 0)
+        std::snprintf(ratio1, sizeof ratio1, "%.1f", e.time / w1->time);
       if (e.memory > 0) std::snprintf(mem, sizeof mem, "%.1f KiB", e.memory / 1024);
-      if (w != entries_.end() && lib != "wsm" && e.memory > 0 && w->second.memory > 0)
-        std::snprintf(mem_ratio, sizeof mem_ratio, "%.3f", w->second.memory / e.memory);
-      std::printf("%-42s %-20s %9.3f %-2s %9s %12s %13s\n", group.c_str(), lib.c_str(), e.time,
-                  e.unit.c_str(), ratio, mem, mem_ratio);
+      if (w && lib.rfind("wsm", 0) != 0 && e.memory > 0 && w->memory > 0)
+        std::snprintf(mem_ratio, sizeof mem_ratio, "%.3f", w->memory / e.memory);
+      std::printf("%-36s %-20s %9.3f %-2s %8s %8s %12s %13s\n", group.c_str(), lib.c_str(), e.time,
+                  e.unit.c_str(), ratio, ratio1, mem, mem_ratio);
     }
     // wsm as it is used (clutter points + the free depth) against OctoMap given the whole frame,
     // its only way to learn the frame's free space.
     bool header = false;
     for (const std::string& name : order_) {
-      const std::size_t at = name.find("/all/");
-      if (at == std::string::npos || name.substr(name.rfind('/') + 1) == "wsm") continue;
-      std::string wsm_name = name.substr(0, name.rfind('/')) + "/wsm";
-      wsm_name.replace(at, 5, "/clutter/");
-      const auto w = entries_.find(wsm_name);
-      if (w == entries_.end()) continue;
+      const std::size_t at = name.find("/all/"), slash = name.rfind('/');
+      const std::string lib = name.substr(slash + 1);
+      if (at == std::string::npos || lib.rfind("octomap", 0) != 0) continue;
+      std::string group = name.substr(0, slash);
+      group.replace(at, 5, "/clutter/");
+      const Entry* w = find(group + "/wsm");
+      const Entry* w1 = find(group + "/wsm_1thread");
+      if (!w || !w1) continue;
       if (!header) {
         std::printf(
-            "\nwsm as used (clutter points + free depth) against OctoMap given every pixel of the "
-            "frame(s):\n");
-        std::printf("%-42s %-20s %12s %12s %9s %12s %12s %13s\n", "case", "library", "wsm clutter",
-                    "this", "x wsm", "wsm memory", "memory", "mem wsm/this");
+            "\nwsm as used (clutter points + free depth) against OctoMap given every pixel:\n");
+        std::printf("%-36s %-20s %12s %12s %12s %8s %8s %11s %12s %13s\n", "case", "library", "wsm",
+                    "wsm 1t", "this", "x wsm", "x 1t", "wsm memory", "memory", "mem wsm/this");
         header = true;
       }
       const Entry& e = entries_[name];
-      const std::string lib = name.substr(name.rfind('/') + 1);
-      std::printf("%-42s %-20s %9.3f %-2s %9.3f %-2s %9.1f %9.1f KiB %8.1f KiB %13.3f\n",
-                  name.substr(0, name.rfind('/')).c_str(), lib.c_str(), w->second.time,
-                  w->second.unit.c_str(), e.time, e.unit.c_str(), e.time / w->second.time,
-                  w->second.memory / 1024, e.memory / 1024,
-                  e.memory > 0 ? w->second.memory / e.memory : 0.0);
+      std::printf(
+          "%-36s %-20s %9.3f %-2s %9.3f %-2s %9.3f %-2s %8.1f %8.1f %7.0f KiB %8.0f KiB %13.3f\n",
+          name.substr(0, slash).c_str(), lib.c_str(), w->time, w->unit.c_str(), w1->time,
+          w1->unit.c_str(), e.time, e.unit.c_str(), e.time / w->time, e.time / w1->time,
+          w->memory / 1024, e.memory / 1024, e.memory > 0 ? w->memory / e.memory : 0.0);
     }
   }
 
@@ -636,6 +647,10 @@ class SummaryReporter : public benchmark::ConsoleReporter {
     std::string unit;
     bool median = false;
   };
+  [[nodiscard]] const Entry* find(const std::string& name) const {
+    const auto it = entries_.find(name);
+    return it == entries_.end() ? nullptr : &it->second;
+  }
   std::map<std::string, Entry> entries_;
   std::vector<std::string> order_;
 };

@@ -15,7 +15,7 @@
 //       the share unknown / empty / occupied; with all K views, the same over the points that
 //       no view sees (behind the true surface, or outside the image, in every view);
 //   (e) add_view and build times per view (the tree rebuilt after each view, as online).
-//   eval_octree [--scenes N] [--views K] [--json]
+//   eval_octree [--scenes N] [--views K] [--threads T] [--json]   (T = 0: one per hardware thread)
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -123,7 +123,7 @@ bool seen_by_some_view(const Eigen::Vector3d& p, const std::vector<test::OctreeE
   return false;
 }
 
-SceneResult evaluate(int seed, int view_count) {
+SceneResult evaluate(int seed, int view_count, int threads) {
   SceneResult r;
   r.seed = seed;
   const sim::Scene scene = sim::generate_scene(
@@ -133,7 +133,8 @@ SceneResult evaluate(int seed, int view_count) {
   const auto views = test::simulate_octree_views(sr, scene, view_count, 0.9, 1.2,
                                                  static_cast<std::uint64_t>(100 + seed));
   const octree::LocalitySphere sphere{scene.target().T_world_object.translation(), 0.4};
-  const octree::OctreeParams params;
+  octree::OctreeParams params;
+  params.threads = threads;
   octree::OctreeBuilder builder(params, sphere);
   octree::Octree tree(params.finest_leaf_m), first(params.finest_leaf_m);
   for (std::size_t k = 0; k < views.size(); ++k) {
@@ -198,12 +199,14 @@ double sum(const Levels& l) {
 
 constexpr double kCm3 = 1e6;
 
-void print_tables(const std::vector<SceneResult>& rs, const SceneResult& all, int views) {
+void print_tables(const std::vector<SceneResult>& rs, const SceneResult& all, int views,
+                  int threads) {
   std::printf(
       "Obstacle octree vs ground truth: %zu scenes (3 known + 5 clutter objects), %d RGB-D views "
       "from 0.9 m,\n"
-      "default OctreeParams (finest 1 cm), locality sphere r = 0.4 m at the target.\n\n",
-      rs.size(), views);
+      "default OctreeParams (finest 1 cm, threads %d), locality sphere r = 0.4 m at the "
+      "target.\n\n",
+      rs.size(), views, threads);
   std::printf(
       "(a, b) clutter surface samples (5 mm apart) by cell state; in empty cells inside the sphere "
       "must be 0\n");
@@ -299,7 +302,8 @@ void print_levels_json(const char* name, const Levels& l) {
   std::printf("]");
 }
 
-void print_json(const std::vector<SceneResult>& rs, const SceneResult& all, int views) {
+void print_json(const std::vector<SceneResult>& rs, const SceneResult& all, int views,
+                int threads) {
   auto one = [](const SceneResult& r) {
     std::printf("{\"seed\": %d, \"points\": %zu, \"memory_bytes\": %zu, \"inner_nodes\": %zu, ",
                 r.seed, r.points, r.memory_bytes, r.inner_nodes);
@@ -327,9 +331,9 @@ void print_json(const std::vector<SceneResult>& rs, const SceneResult& all, int 
     std::printf("]}");
   };
   std::printf(
-      "{\"views\": %d, \"distance_m\": 0.9, \"sphere_radius_m\": 0.4, \"finest_leaf_m\": 0.01, "
-      "\"scenes\": [",
-      views);
+      "{\"views\": %d, \"threads\": %d, \"distance_m\": 0.9, \"sphere_radius_m\": 0.4, "
+      "\"finest_leaf_m\": 0.01, \"scenes\": [",
+      views, threads);
   for (std::size_t i = 0; i < rs.size(); ++i) {
     std::printf(i ? ",\n  " : "\n  ");
     one(rs[i]);
@@ -342,7 +346,7 @@ void print_json(const std::vector<SceneResult>& rs, const SceneResult& all, int 
 }  // namespace
 
 int main(int argc, char** argv) {
-  int scenes = 10, views = 3;
+  int scenes = 10, views = 3, threads = 0;
   bool json = false;
   for (int i = 1; i < argc; ++i) {
     const bool has_value = i + 1 < argc;
@@ -350,15 +354,17 @@ int main(int argc, char** argv) {
       scenes = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--views") == 0 && has_value)
       views = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--threads") == 0 && has_value)
+      threads = std::atoi(argv[++i]);
     else if (std::strcmp(argv[i], "--json") == 0)
       json = true;
     else {
-      std::fprintf(stderr, "usage: eval_octree [--scenes N] [--views K] [--json]\n");
+      std::fprintf(stderr, "usage: eval_octree [--scenes N] [--views K] [--threads T] [--json]\n");
       return 2;
     }
   }
-  if (scenes < 1 || views < 1) {
-    std::fprintf(stderr, "eval_octree: --scenes and --views must be >= 1\n");
+  if (scenes < 1 || views < 1 || threads < 0) {
+    std::fprintf(stderr, "eval_octree: --scenes and --views must be >= 1, --threads >= 0\n");
     return 2;
   }
   std::vector<SceneResult> rs;
@@ -366,7 +372,7 @@ int main(int argc, char** argv) {
   all.seed = 0;
   all.build_ms.assign(static_cast<std::size_t>(views), 0.0);
   for (int s = 1; s <= scenes; ++s) {
-    rs.push_back(evaluate(s, views));
+    rs.push_back(evaluate(s, views, threads));
     const SceneResult& r = rs.back();
     all.points += r.points;
     all.memory_bytes += r.memory_bytes / static_cast<std::size_t>(scenes);  // the means
@@ -388,9 +394,9 @@ int main(int argc, char** argv) {
     for (std::size_t k = 0; k < r.build_ms.size(); ++k) all.build_ms[k] += r.build_ms[k] / scenes;
   }
   if (json) {
-    print_json(rs, all, views);
+    print_json(rs, all, views, threads);
   } else {
-    print_tables(rs, all, views);
+    print_tables(rs, all, views, threads);
   }
   return 0;
 }
