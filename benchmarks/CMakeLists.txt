@@ -73,6 +73,11 @@ target_link_libraries(bench_recognize PRIVATE wsm::recognize wsm::segment wsm::s
 target_include_directories(bench_recognize PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
 wsm_set_warnings(bench_recognize)
 
+# The self filter (masking) on a simulated VGA view: whole filter, the bodies' depth span alone.
+add_executable(bench_self_filter scene/bench_self_filter.cpp)
+target_link_libraries(bench_self_filter PRIVATE wsm::scene wsm::sim benchmark::benchmark)
+wsm_set_warnings(bench_self_filter)
+
 # Obstacle octree (issue 6) against the simulator's ground truth (not a Google Benchmark: prints
 # the tables).
 add_executable(eval_octree octree/eval_octree.cpp)
