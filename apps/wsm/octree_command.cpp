@@ -75,6 +75,7 @@ std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t size)
 /// One view ready for the octree: its organized camera-frame cloud, camera and pose.
 struct ViewInput {
   std::string name;
+  std::optional<Eigen::Vector3d> target;  ///< the ground-truth target's centre, world frame
   core::Cloud cloud;
   core::PinholeCamera camera;
   core::Pose T_world_camera = core::Pose::Identity();
@@ -97,6 +98,9 @@ ViewInput view_of_frame(const io::Frame& f, const OctreeOptions& o, core::StageT
   if (f.T_world_camera) {
     v.T_world_camera = *f.T_world_camera;
     v.posed = true;
+  }
+  for (const auto& g : f.objects) {
+    if (g.target) v.target = v.T_world_camera * g.T_camera_object.translation();
   }
   return v;
 }
@@ -136,11 +140,21 @@ std::vector<ViewInput> load_views(const OctreeOptions& o, core::StageTimer& time
     v.camera = *in.first_frame.camera;
   } else {
     // A cloud file: its points in the sensor frame (PCD VIEWPOINT), intrinsics fitted to them.
-    // The cloud's own frame stays the world frame.
-    v.T_world_camera = in.cloud.T_cloud_sensor;
-    in.cloud = core::transformed(in.cloud, in.cloud.T_cloud_sensor.inverse());
-    const auto cam = core::fit_pinhole(in.cloud);
-    if (!cam) {
+    // Some files carry a VIEWPOINT that is not the sensor's (PCL's test scenes: a half turn
+    // about x, which puts every point behind the camera); then the cloud's own frame is the
+    // camera's when a pinhole fits there.
+    const core::Cloud in_sensor = core::transformed(in.cloud, in.cloud.T_cloud_sensor.inverse());
+    std::optional<core::PinholeCamera> cam = core::fit_pinhole(in_sensor);
+    if (cam) {
+      v.T_world_camera = in.cloud.T_cloud_sensor;  // the cloud's own frame stays the world frame
+      in.cloud = in_sensor;
+    } else if ((cam = core::fit_pinhole(in.cloud))) {
+      spdlog::warn("{}: its VIEWPOINT is not the camera's pose (no pinhole fits the points in that frame); using "
+                   "the cloud's own frame as the camera frame",
+                   o.input);
+      v.T_world_camera = core::Pose::Identity();
+      in.cloud.T_cloud_sensor = core::Pose::Identity();
+    } else {
       throw std::invalid_argument(o.input +
                                   " is not an organized camera-frame cloud (no pinhole fits its pixels): free space "
                                   "needs depth images; give --depth/--intrinsics or a dataset folder");
@@ -230,7 +244,8 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
     throw std::invalid_argument(o.input + " has no valid point in the chosen frames: nothing to model");
   }
 
-  // The locality sphere: the given target, else the centre of the obstacle points.
+  // The locality sphere: the given target, else the ground truth's, else the centroid of the
+  // obstacle points.
   octree::LocalitySphere sphere;
   sphere.radius_m = o.radius_m;
   std::string source = "given";
@@ -247,6 +262,9 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
           << ") m in the " << (inputs.front().posed ? "world" : "camera") << " frame: give a point of the workspace";
       throw std::invalid_argument(msg.str());
     }
+  } else if (inputs.front().target) {
+    sphere.centre = *inputs.front().target;
+    source = "the ground truth's target";
   } else {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     std::size_t n = 0;

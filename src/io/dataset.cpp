@@ -362,8 +362,10 @@ class WsmSimReader final : public DatasetReader {
         const auto& rows = o.at("T_world_object");
         Eigen::Matrix4d m;
         for (int r = 0; r < 4; ++r) for (int c = 0; c < 4; ++c) m(r, c) = rows.at(r).at(c).get<double>();
-        objects_.push_back({o.at("id").get<int>(), o.value("model", std::string()), core::make_pose(Eigen::Matrix3d(m.topLeftCorner<3, 3>()),
-                                                                   Eigen::Vector3d(m.topRightCorner<3, 1>()))});
+        objects_.push_back({o.at("id").get<int>(), o.value("model", std::string()),
+                            core::make_pose(Eigen::Matrix3d(m.topLeftCorner<3, 3>()),
+                                            Eigen::Vector3d(m.topRightCorner<3, 1>())),
+                            o.value("target", false)});
       }
     } catch (const nlohmann::json::exception& e) {
       throw FileError(scene.string(), std::string("objects are malformed: ") + e.what());

@@ -21,6 +21,7 @@ struct GroundTruthObject {
   int object_id = 0;
   std::string model;  ///< model name: the `wsm sim` model, or BOP's model file stem "obj_000005"
   core::Pose T_camera_object = core::Pose::Identity();  ///< metres
+  bool target = false;  ///< the scene's target object (`wsm sim` scenes mark one)
 };
 
 /// One frame of a dataset. Images and cloud are empty when the layout has none.
