@@ -170,13 +170,15 @@ SelfFilter::SelfFilter(render::Renderer& renderer, const SelfFilterParams& param
     throw std::invalid_argument(
         core::format_message("wsm::scene::SelfFilter", name, "=", value, " must be ", rule));
   };
-  if (!(params.tolerance_m >= 0) || !std::isfinite(params.tolerance_m))
+  if (!(params.tolerance_m >= 0) || !std::isfinite(params.tolerance_m)) {
     bad("tolerance_m", params.tolerance_m, ">= 0");
+  }
   if (!(params.tolerance_per_m2 >= 0) || !std::isfinite(params.tolerance_per_m2)) {
     bad("tolerance_per_m2", params.tolerance_per_m2, ">= 0");
   }
-  if (params.padding_px < 0 || params.padding_px > kMaxPaddingPx)
+  if (params.padding_px < 0 || params.padding_px > kMaxPaddingPx) {
     bad("padding_px", params.padding_px, "in [0, 32]");
+  }
   if (!(params.inconsistent_share > 0 && params.inconsistent_share <= 1)) {
     bad("inconsistent_share", params.inconsistent_share, "in (0, 1]");
   }
