@@ -167,7 +167,8 @@ endif()
 find_package(octomap QUIET)
 wsm_add_test(test_octree
   SOURCES octree/test_octree_queries.cpp octree/test_octree_build.cpp octree/test_octomap_file.cpp
-  LIBS wsm::octree wsm::sim wsm::io)
+          octree/test_octree_real.cpp
+  LIBS wsm::octree wsm::segment wsm::sim wsm::io)
 if(octomap_FOUND)
   target_include_directories(test_octree SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
   target_link_libraries(test_octree PRIVATE ${OCTOMAP_LIBRARIES})

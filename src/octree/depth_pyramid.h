@@ -2,15 +2,17 @@
 #pragma once
 // Min/max depth pyramid of one view (private to the octree module): answers, for any pixel
 // rectangle, bounds of the depths measured in it and whether some pixel in it measured
-// nothing, in O(1) by reading at most 2 × 2 texels of the level whose texels are at least as
-// large as the rectangle (so the answer covers a superset of the rectangle: conservative).
+// nothing, in O(1) by reading at most 4 × 4 texels of the finest level where that covers the
+// rectangle (the answer covers a superset of the rectangle, at most 1.5 times as wide plus one
+// texel: conservative).
 //
 // Holes: a pixel without a measurement would make every cell whose projection touches it
 // "not seen free", all along its ray from the camera; the structured-light shadow beside every
 // depth edge would then cut cones of unknown space through the free space in front of the
 // objects. So a hole no wider than `fill_holes_px` takes the nearest (smallest) depth measured
-// around it — its ray is taken as free up to the nearest surface beside it — and only wider
-// holes (windows, out of range, black surfaces over large areas) stay unknown.
+// around it, when measurements enclose it on all four sides — its ray is taken as free up to the
+// nearest surface around it — and only wider or open holes (windows, out of range, black surfaces over large
+// areas) stay unknown.
 
 #include <algorithm>
 #include <cmath>
@@ -52,10 +54,11 @@ class DepthPyramid {
   [[nodiscard]] int width() const { return w0_; }
   [[nodiscard]] int height() const { return h0_; }
 
-  /// Bounds over pixels [u0, u1] × [v0, v1] (inclusive, inside the image).
+  /// Bounds over pixels [u0, u1] × [v0, v1] (inclusive, inside the image), or over a few
+  /// pixels more around them.
   [[nodiscard]] DepthBounds query(int u0, int v0, int u1, int v1) const {
     int l = 0;
-    while (l < static_cast<int>(levels_.size()) && ((u1 >> l) - (u0 >> l) > 1 || (v1 >> l) - (v0 >> l) > 1)) ++l;
+    while (l < static_cast<int>(levels_.size()) && ((u1 >> l) - (u0 >> l) > 3 || (v1 >> l) - (v0 >> l) > 3)) ++l;
     DepthBounds b;
     if (l == 0) {
       for (int v = v0; v <= v1; ++v) {
@@ -135,7 +138,13 @@ class DepthPyramid {
   }
 
   /// Each hole takes the smallest depth of the 3 × 3 texels around it at the finest level
-  /// that has one, up to texels of `max_px` / 2 (a window of about ±max_px).
+  /// where they enclose it — the texels left, right, above and below it all measured — up to
+  /// texels of `max_px` / 2 (a window of about ±max_px). Enclosure on all four sides keeps a
+  /// hole at the edge of a surface (a box face seen at a grazing angle, with the far background
+  /// on its left and above it) from taking the background's depth and carving through the
+  /// surface: the surface's own measured part, or whatever lies in front, is then among the
+  /// enclosing depths. What it cannot see is a surface unmeasured everywhere and nearer than
+  /// all around it (a black object over a textured background).
   void fill_holes(int max_px) {
     int top = 0;
     while ((2 << top) <= max_px && top < static_cast<int>(levels_.size())) ++top;
@@ -148,14 +157,21 @@ class DepthPyramid {
           const Level& lev = levels_[static_cast<std::size_t>(l - 1)];
           const int cu = u >> l, cv = v >> l;
           float m = std::numeric_limits<float>::infinity();
+          bool left = false, right = false, above = false, below = false;
           for (int dv = -1; dv <= 1; ++dv) {
             for (int du = -1; du <= 1; ++du) {
               const int x = cu + du, y = cv + dv;
               if (x < 0 || y < 0 || x >= lev.w || y >= lev.h) continue;
-              m = std::min(m, lev.min[static_cast<std::size_t>(y) * static_cast<std::size_t>(lev.w) + static_cast<std::size_t>(x)]);
+              const float z = lev.min[static_cast<std::size_t>(y) * static_cast<std::size_t>(lev.w) + static_cast<std::size_t>(x)];
+              if (!std::isfinite(z)) continue;
+              m = std::min(m, z);
+              left = left || (du < 0 && dv == 0);
+              right = right || (du > 0 && dv == 0);
+              above = above || (dv < 0 && du == 0);
+              below = below || (dv > 0 && du == 0);
             }
           }
-          if (std::isfinite(m)) {
+          if (left && right && above && below) {
             filled[i] = m;
             break;
           }

@@ -62,12 +62,13 @@ struct OctreeParams {
   double free_margin_per_m2 = 0.005;
   /// Space is observed free only up to this range from a camera; beyond it, unknown.
   double max_range_m = 4.0;
-  /// A pixel without a measurement in a hole no wider than this takes the nearest depth
-  /// measured around it (its ray free up to the nearest surface beside it), so that the
-  /// structured-light shadow beside every depth edge does not cut cones of unknown space
-  /// through the free space in front of objects; wider holes stay unknown. 0: every missing
-  /// pixel leaves its whole ray unknown.
-  int fill_holes_px = 0;
+  /// A pixel without a measurement, in a hole that measurements enclose within this many
+  /// pixels (on its left, right, above and below), takes the nearest depth measured
+  /// around it: its ray is free up to the nearest surface beside it. Otherwise the
+  /// structured-light shadow beside every depth edge, and the many small holes of stereo,
+  /// would cut cones of unknown space through the free space in front of objects. Wider or
+  /// open holes stay unknown. 0: every missing pixel leaves its whole ray unknown.
+  int fill_holes_px = 16;
   /// Threads for the subdivision (0 = one per hardware thread); the tree is the same at any
   /// thread count.
   int threads = 0;
