@@ -180,3 +180,27 @@ endif()
 wsm_add_test(test_scene
   SOURCES scene/test_self_filter.cpp scene/test_self_filter_sim.cpp
   LIBS wsm::scene wsm::sim)
+
+if(WSM_BUILD_CLI)
+  # wsm octree: a simulated scene fused from two views with the known objects masked by truth,
+  # written as .bt; real PCL mug scene; bad target and radius.
+  add_test(NAME cli_octree_sim_masked
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 2 -q && \"$0\" octree \"$d/s\" --mask-truth --out \"$d/t.bt\" --json && test -s \"$d/t.bt\"; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_octree_sim_masked PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"cells\": {[^}]*\"empty\": [1-9][0-9]*,[^}]*\"occupied\": [1-9][0-9]*,[^}]*\"unknown\": [1-9][0-9]*.*\"leaf_size_m\": {[^}]*\"max\": 0\\.[0-9]+,[^}]*\"min\": 0\\.01.*\"memory_bytes\": [0-9]+.*\"masked_objects\": [1-9][0-9]*.*\"source\": \"the ground truth's target\".*\"timing_ms\": {.*\"octree_build\"")
+  add_test(NAME cli_octree_zero_radius
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 1 -q && \"$0\" octree \"$d/s\" --radius 0; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_octree_zero_radius PROPERTIES PASS_REGULAR_EXPRESSION "radius_m = 0 must be finite and > 0")
+  add_test(NAME cli_octree_target_outside
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 1 -q && \"$0\" octree \"$d/s\" --target 20 0 1; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_octree_target_outside PROPERTIES PASS_REGULAR_EXPRESSION "lies outside the measured points")
+  set(mug "${WSM_TEST_DATA_DIR}/pcl_table_scenes/table_scene_mug_stereo_textured.pcd")
+  add_test(NAME cli_octree_mug_scene
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" octree \"$1\" --radius 0.3"
+            $<TARGET_FILE:wsm> ${mug})
+  set_tests_properties(cli_octree_mug_scene PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "cells: +[1-9][0-9]* occupied, [1-9][0-9]* empty, [1-9][0-9]* unknown; leaves 0\\.010")
+endif()

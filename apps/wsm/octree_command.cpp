@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -19,7 +21,10 @@
 #include "wsm/octree/build.h"
 #include "wsm/octree/octomap_file.h"
 #include "wsm/planes/extract_planes.h"
+#include "wsm/render/renderer.h"
+#include "wsm/scene/self_filter.h"
 #include "wsm/sensing/stereo.h"
+#include "wsm/sim/objects.h"
 
 namespace wsm::cli {
 
@@ -33,6 +38,7 @@ struct OctreeOptions {
   double radius_m = 0.4;
   octree::OctreeParams params{};
   bool keep_planes = false;
+  bool mask_truth = false;  ///< mask the ground-truth known objects (wsm sim scenes) by rendering
   std::string out_bt;
   std::string out_leaves;
   double min_depth_m = 0.3, max_depth_m = 3.0;  ///< stereo views
@@ -75,6 +81,7 @@ std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t size)
 /// One view ready for the octree: its organized camera-frame cloud, camera and pose.
 struct ViewInput {
   std::string name;
+  std::vector<io::GroundTruthObject> objects;  ///< ground truth, camera frame
   std::optional<Eigen::Vector3d> target;  ///< the ground-truth target's centre, world frame
   core::Cloud cloud;
   core::PinholeCamera camera;
@@ -102,6 +109,7 @@ ViewInput view_of_frame(const io::Frame& f, const OctreeOptions& o, core::StageT
   for (const auto& g : f.objects) {
     if (g.target) v.target = v.T_world_camera * g.T_camera_object.translation();
   }
+  v.objects = f.objects;
   return v;
 }
 
@@ -197,8 +205,9 @@ void print_text(const nlohmann::json& j) {
               s["centre"][1].get<double>(), s["centre"][2].get<double>(), s["radius_m"].get<double>(),
               s["source"].get<std::string>().c_str());
   const auto& p = j["points"];
-  std::printf("points:   %zu obstacle points of %zu measured (%zu on planes removed)\n", p["obstacle"].get<std::size_t>(),
-              p["measured"].get<std::size_t>(), p["planes"].get<std::size_t>());
+  std::printf("points:   %zu obstacle points of %zu measured (%zu removed: planes, %zu of them masked objects)\n",
+              p["obstacle"].get<std::size_t>(), p["measured"].get<std::size_t>(), p["removed"].get<std::size_t>(),
+              p["masked_objects"].get<std::size_t>());
   const auto& c = j["cells"];
   std::printf("cells:    %zu occupied, %zu empty, %zu unknown; leaves %.3f ... %.3f m; %zu bytes\n",
               c["occupied"].get<std::size_t>(), c["empty"].get<std::size_t>(), c["unknown"].get<std::size_t>(),
@@ -217,7 +226,17 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
   // Planes replace their points (seed 000 §3.3): their inliers keep their free depth but give
   // no obstacle points.
   std::vector<octree::ObservedView> views;
-  std::size_t measured = 0, on_planes = 0, obstacle = 0;
+  std::size_t measured = 0, on_planes = 0, obstacle = 0, masked = 0;
+  // Known objects masked by rendering them at their poses (seed 002 §V-B): their pixels give
+  // no obstacle points, and their volume is free of unknown obstacles (the model stands for it).
+  std::unique_ptr<render::Renderer> renderer;
+  std::map<std::string, render::MeshId> meshes;
+  std::unique_ptr<scene::SelfFilter> filter;
+  if (o.mask_truth) {
+    renderer = std::make_unique<render::Renderer>();
+    for (const sim::ObjectModel& m : sim::known_catalog()) meshes[m.name] = renderer->add_mesh(m.mesh);
+    filter = std::make_unique<scene::SelfFilter>(*renderer);
+  }
   Eigen::AlignedBox3d bounds;
   bounds.setEmpty();
   for (const ViewInput& v : inputs) {
@@ -229,8 +248,31 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
         for (std::uint32_t i : pl.inliers) keep[i] = 0;
       }
     }
+    std::optional<core::ImageF32> free_depth;
+    if (filter) {
+      std::vector<scene::MaskBody> bodies;
+      for (const auto& g : v.objects) {
+        const auto it = meshes.find(g.model);
+        if (it == meshes.end()) continue;  // unknown clutter: an obstacle
+        bodies.push_back({scene::MaskBody::Kind::object, static_cast<std::uint32_t>(g.object_id),
+                          v.T_world_camera * g.T_camera_object, it->second});
+      }
+      if (bodies.empty()) spdlog::warn("frame {}: no known object of the simulator's catalog to mask", v.name);
+      auto stage = timer.scope("mask");
+      core::ImageF32 depth(v.camera.width, v.camera.height, 1, std::numeric_limits<float>::quiet_NaN());
+      for (std::size_t i = 0; i < v.cloud.size(); ++i) {
+        if (v.cloud.is_finite(i)) depth.data[i] = v.cloud.positions[i].z();
+      }
+      std::vector<std::uint8_t> plane_inliers(keep.size());
+      for (std::size_t i = 0; i < keep.size(); ++i) plane_inliers[i] = keep[i] == 0 ? 1 : 0;
+      scene::SelfFilterResult r = filter->filter(depth, v.camera, v.T_world_camera, bodies, &plane_inliers);
+      masked += r.counts.object + r.counts.robot + r.counts.shadow;
+      keep = std::move(r.keep);
+      free_depth = std::move(r.free_depth);
+    }
     auto stage = timer.scope("prepare");
     octree::ObservedView ov = octree::make_view(v.cloud, v.camera, v.T_world_camera, keep);
+    if (free_depth) ov.free_depth = std::move(*free_depth);
     for (std::size_t i = 0; i < v.cloud.size(); ++i) {
       if (!v.cloud.is_finite(i)) continue;
       ++measured;
@@ -299,7 +341,7 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
   j["views"] = views.size();
   j["frame"] = inputs.front().posed ? "world" : "camera";
   j["sphere"] = {{"centre", vec3(sphere.centre)}, {"radius_m", sphere.radius_m}, {"source", source}};
-  j["points"] = {{"measured", measured}, {"planes", on_planes}, {"obstacle", obstacle}};
+  j["points"] = {{"measured", measured}, {"removed", on_planes}, {"masked_objects", masked}, {"obstacle", obstacle}};
   j["cells"] = cells_json(counts);
   j["leaf_size_m"] = {{"min", lo}, {"max", hi}};
   j["memory_bytes"] = tree.memory_bytes();
@@ -341,6 +383,9 @@ void add_octree_command(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--max-range", p.max_range_m, "Free space is traced up to this range, metres")->capture_default_str();
   cmd->add_flag("--keep-planes", opt->keep_planes, "Keep plane inliers as obstacle points (default: planes replace them)");
+  cmd->add_flag("--mask-truth", opt->mask_truth,
+                "wsm sim scenes: mask the known objects at their ground-truth poses by rendering them (their "
+                "pixels are not obstacles; their volume is not unknown)");
   cmd->add_option("--out", opt->out_bt, "Write the tree as OctoMap .bt (octovis, RViz, MoveIt)");
   cmd->add_option("--leaves", opt->out_leaves,
                   "Write the occupied and unknown leaves as JSON boxes [x, y, z, size] for the viewer");
