@@ -204,3 +204,11 @@ if(WSM_BUILD_CLI)
   set_tests_properties(cli_octree_mug_scene PROPERTIES SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "cells: +[1-9][0-9]* occupied, [1-9][0-9]* empty, [1-9][0-9]* unknown; leaves 0\\.010")
 endif()
+if(WSM_BUILD_CLI)
+  # wsm octree --db: the known objects recognized in each view and masked (the catalog fixture).
+  add_test(NAME cli_octree_sim_db_masked
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 1 --objects 2 --clutter 2 -q && \"$0\" octree \"$d/s\" --db \"$1\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
+  set_tests_properties(cli_octree_sim_db_masked PROPERTIES FIXTURES_REQUIRED catalog_db
+    PASS_REGULAR_EXPRESSION "\"detections\": [1-9].*\"masked_objects\": [1-9][0-9]*")
+endif()

@@ -21,6 +21,8 @@
 #include "wsm/octree/build.h"
 #include "wsm/octree/octomap_file.h"
 #include "wsm/planes/extract_planes.h"
+#include "wsm/features/keypoints.h"
+#include "wsm/recognize/recognizer.h"
 #include "wsm/render/renderer.h"
 #include "wsm/scene/self_filter.h"
 #include "wsm/sensing/stereo.h"
@@ -39,6 +41,7 @@ struct OctreeOptions {
   octree::OctreeParams params{};
   bool keep_planes = false;
   bool mask_truth = false;  ///< mask the ground-truth known objects (wsm sim scenes) by rendering
+  std::string db;           ///< recognize the database's objects in each view and mask them
   std::string out_bt;
   std::string out_leaves;
   double min_depth_m = 0.3, max_depth_m = 3.0;  ///< stereo views
@@ -81,6 +84,8 @@ std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t size)
 /// One view ready for the octree: its organized camera-frame cloud, camera and pose.
 struct ViewInput {
   std::string name;
+  core::ImageU8 image, right;  ///< for recognition (--db)
+  double baseline_m = 0;
   std::vector<io::GroundTruthObject> objects;  ///< ground truth, camera frame
   std::optional<Eigen::Vector3d> target;  ///< the ground-truth target's centre, world frame
   core::Cloud cloud;
@@ -110,6 +115,11 @@ ViewInput view_of_frame(const io::Frame& f, const OctreeOptions& o, core::StageT
     if (g.target) v.target = v.T_world_camera * g.T_camera_object.translation();
   }
   v.objects = f.objects;
+  if (!o.db.empty()) {
+    v.image = f.color;
+    v.right = f.right;
+    v.baseline_m = f.baseline_m;
+  }
   return v;
 }
 
@@ -169,6 +179,8 @@ std::vector<ViewInput> load_views(const OctreeOptions& o, core::StageTimer& time
     }
     v.camera = *cam;
   }
+  if (!o.db.empty() && in.cloud.has_colors()) v.image = core::color_image(in.cloud);
+  if (!o.db.empty() && in.kind == InputKind::rgbd) v.image = in.first_frame.color;
   v.cloud = std::move(in.cloud);
   if (in.first_frame.T_world_camera) {
     v.T_world_camera = *in.first_frame.T_world_camera;
@@ -232,10 +244,22 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
   std::unique_ptr<render::Renderer> renderer;
   std::map<std::string, render::MeshId> meshes;
   std::unique_ptr<scene::SelfFilter> filter;
-  if (o.mask_truth) {
+  std::unique_ptr<recognize::Recognizer> recognizer;
+  std::vector<render::MeshId> db_meshes;
+  std::size_t detections = 0;
+  if (o.mask_truth && !o.db.empty()) throw std::invalid_argument("--mask-truth and --db: choose one way to mask");
+  if (o.mask_truth || !o.db.empty()) {
     renderer = std::make_unique<render::Renderer>();
-    for (const sim::ObjectModel& m : sim::known_catalog()) meshes[m.name] = renderer->add_mesh(m.mesh);
     filter = std::make_unique<scene::SelfFilter>(*renderer);
+  }
+  if (o.mask_truth) {
+    for (const sim::ObjectModel& m : sim::known_catalog()) meshes[m.name] = renderer->add_mesh(m.mesh);
+  }
+  if (!o.db.empty()) {
+    auto stage = timer.scope("load_db");
+    recognize::ObjectDatabase db = recognize::load_database(o.db);
+    for (const auto& e : db.objects) db_meshes.push_back(renderer->add_mesh(e.mesh));
+    recognizer = std::make_unique<recognize::Recognizer>(std::move(db));
   }
   Eigen::AlignedBox3d bounds;
   bounds.setEmpty();
@@ -251,13 +275,33 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
     std::optional<core::ImageF32> free_depth;
     if (filter) {
       std::vector<scene::MaskBody> bodies;
-      for (const auto& g : v.objects) {
-        const auto it = meshes.find(g.model);
-        if (it == meshes.end()) continue;  // unknown clutter: an obstacle
-        bodies.push_back({scene::MaskBody::Kind::object, static_cast<std::uint32_t>(g.object_id),
-                          v.T_world_camera * g.T_camera_object, it->second});
+      if (recognizer) {
+        if (v.image.empty()) throw std::invalid_argument("frame " + v.name + " has no colour image to recognize in (--db)");
+        features::KeypointSet keys;
+        {
+          auto stage = timer.scope("keypoints");
+          keys = v.right.empty()
+                     ? features::rgbd_keypoints(v.image, v.cloud, {}, {.focal_px = v.camera.fx})
+                     : features::stereo_keypoints(v.image, v.right, v.camera, v.baseline_m, {},
+                                                  {.min_depth_m = o.min_depth_m, .max_depth_m = o.max_depth_m},
+                                                  &v.cloud);
+        }
+        auto stage = timer.scope("recognize");
+        const recognize::Recognition r = recognizer->recognize({&keys, nullptr, &v.cloud, v.camera});
+        for (const auto& d : r.detections) {
+          bodies.push_back({scene::MaskBody::Kind::object, static_cast<std::uint32_t>(d.model_index),
+                            v.T_world_camera * d.T_scene_object, db_meshes[static_cast<std::size_t>(d.model_index)]});
+        }
+        detections += r.detections.size();
+      } else {
+        for (const auto& g : v.objects) {
+          const auto it = meshes.find(g.model);
+          if (it == meshes.end()) continue;  // unknown clutter: an obstacle
+          bodies.push_back({scene::MaskBody::Kind::object, static_cast<std::uint32_t>(g.object_id),
+                            v.T_world_camera * g.T_camera_object, it->second});
+        }
+        if (bodies.empty()) spdlog::warn("frame {}: no known object of the simulator's catalog to mask", v.name);
       }
-      if (bodies.empty()) spdlog::warn("frame {}: no known object of the simulator's catalog to mask", v.name);
       auto stage = timer.scope("mask");
       core::ImageF32 depth(v.camera.width, v.camera.height, 1, std::numeric_limits<float>::quiet_NaN());
       for (std::size_t i = 0; i < v.cloud.size(); ++i) {
@@ -342,6 +386,7 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
   j["frame"] = inputs.front().posed ? "world" : "camera";
   j["sphere"] = {{"centre", vec3(sphere.centre)}, {"radius_m", sphere.radius_m}, {"source", source}};
   j["points"] = {{"measured", measured}, {"removed", on_planes}, {"masked_objects", masked}, {"obstacle", obstacle}};
+  if (recognizer) j["detections"] = detections;
   j["cells"] = cells_json(counts);
   j["leaf_size_m"] = {{"min", lo}, {"max", hi}};
   j["memory_bytes"] = tree.memory_bytes();
@@ -383,6 +428,8 @@ void add_octree_command(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str();
   cmd->add_option("--max-range", p.max_range_m, "Free space is traced up to this range, metres")->capture_default_str();
   cmd->add_flag("--keep-planes", opt->keep_planes, "Keep plane inliers as obstacle points (default: planes replace them)");
+  cmd->add_option("--db", opt->db,
+                  "Recognize the objects of this database (wsm db build) in each view and mask them out by rendering");
   cmd->add_flag("--mask-truth", opt->mask_truth,
                 "wsm sim scenes: mask the known objects at their ground-truth poses by rendering them (their "
                 "pixels are not obstacles; their volume is not unknown)");
