@@ -188,11 +188,11 @@ if(WSM_BUILD_CLI)
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 2 -q && \"$0\" octree \"$d/s\" --mask-truth --out \"$d/t.bt\" --json && test -s \"$d/t.bt\"; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_octree_sim_masked PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"cells\": {[^}]*\"empty\": [1-9][0-9]*,[^}]*\"occupied\": [1-9][0-9]*,[^}]*\"unknown\": [1-9][0-9]*.*\"leaf_size_m\": {[^}]*\"max\": 0\\.[0-9]+,[^}]*\"min\": 0\\.01.*\"memory_bytes\": [0-9]+.*\"masked_objects\": [1-9][0-9]*.*\"source\": \"the ground truth's target\".*\"timing_ms\": {.*\"octree_build\"")
-  add_test(NAME cli_octree_zero_radius
-    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 1 -q && \"$0\" octree \"$d/s\" --radius 0; rc=$?; rm -rf \"$d\"; exit $rc"
+    PASS_REGULAR_EXPRESSION "\"cells\": {[^}]*\"empty\": [1-9][0-9]*,[^}]*\"occupied\": [1-9][0-9]*,[^}]*\"unknown\": [1-9][0-9]*.*\"leaf_size_m\": {[^}]*\"max\": 0\\.[0-9]+,[^}]*\"min\": 0\\.01.*\"memory_bytes\": [0-9]+.*\"masked_objects\": [1-9][0-9]*.*\"source\": \"the ground truth's target.*\"timing_ms\": {.*\"octree_build\"")
+  add_test(NAME cli_octree_negative_radius
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 1 -q && \"$0\" octree \"$d/s\" --radius -0.1; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
-  set_tests_properties(cli_octree_zero_radius PROPERTIES PASS_REGULAR_EXPRESSION "radius_m = 0 must be finite and > 0")
+  set_tests_properties(cli_octree_negative_radius PROPERTIES PASS_REGULAR_EXPRESSION "radius must be > 0 \\(or 0 to estimate it\\)")
   add_test(NAME cli_octree_target_outside
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 1 -q && \"$0\" octree \"$d/s\" --target 20 0 1; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)

@@ -19,6 +19,7 @@
 #include "wsm/core/stage_timer.h"
 #include "wsm/io/file_access.h"
 #include "wsm/octree/build.h"
+#include "wsm/octree/locality.h"
 #include "wsm/octree/octomap_file.h"
 #include "wsm/planes/extract_planes.h"
 #include "wsm/features/keypoints.h"
@@ -37,7 +38,7 @@ struct OctreeOptions {
   RgbdOptions rgbd;
   std::string frames;  ///< A:B:STEP over a dataset folder
   std::vector<double> target;
-  double radius_m = 0.4;
+  double radius_m = 0;  ///< 0: from the obstacles around the target (estimate_locality_sphere)
   octree::OctreeParams params{};
   bool keep_planes = false;
   bool mask_truth = false;  ///< mask the ground-truth known objects (wsm sim scenes) by rendering
@@ -363,6 +364,16 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
     sphere.centre = n > 0 ? Eigen::Vector3d(sum / static_cast<double>(n)) : bounds.center();
     source = n > 0 ? "centroid of the obstacle points" : "centre of the measured points";
   }
+  std::vector<Eigen::Vector3f> all;
+  if (!(o.radius_m > 0)) {
+    if (o.radius_m < 0 || std::isnan(o.radius_m)) {
+      throw std::invalid_argument("--radius " + std::to_string(o.radius_m) +
+                                  ": the locality sphere's radius must be > 0 (or 0 to estimate it)");
+    }
+    for (const auto& v : views) all.insert(all.end(), v.points.begin(), v.points.end());
+    sphere = octree::estimate_locality_sphere(sphere.centre, all);
+    source += ", radius from the obstacles around it";
+  }
   sphere.validate("wsm octree");
 
   octree::OctreeBuilder builder(o.params, sphere);
@@ -417,7 +428,9 @@ void add_octree_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--target", opt->target, "Centre of the target's locality sphere x y z, in the world frame (the "
                                            "camera frame for inputs without a pose); default: the obstacles' centroid")
       ->expected(3);
-  cmd->add_option("--radius", opt->radius_m, "Radius of the locality sphere, metres (finest leaves inside)")
+  cmd->add_option("--radius", opt->radius_m,
+                  "Radius of the locality sphere, metres (finest leaves inside); 0: estimated from the obstacles "
+                  "around the target (the median distance of those within 0.6 m, plus 0.15 m, in 0.25 ... 0.6 m)")
       ->capture_default_str();
   auto& p = opt->params;
   cmd->add_option("--resolution", p.finest_leaf_m, "Leaf size inside the sphere, metres")->capture_default_str();

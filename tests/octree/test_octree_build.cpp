@@ -217,3 +217,28 @@ TEST_F(OctreeSim, BehindObjectsIsUnknown) {
 
 }  // namespace
 }  // namespace wsm::octree
+
+#include "wsm/octree/locality.h"
+
+namespace wsm::octree {
+namespace {
+
+TEST(OctreeLocality, RadiusFromTheObstaclesAround) {
+  const Eigen::Vector3d c(0.1, 0.2, 0.8);
+  std::vector<Eigen::Vector3f> pts;
+  // The target's own points (within 6 cm) do not count; neighbours at 0.2 m and 0.3 m do.
+  for (int i = 0; i < 100; ++i) pts.push_back((c + Eigen::Vector3d(0.03, 0, 0)).cast<float>());
+  for (int i = 0; i < 50; ++i) pts.push_back((c + Eigen::Vector3d(0.2, 0, 0)).cast<float>());
+  for (int i = 0; i < 50; ++i) pts.push_back((c + Eigen::Vector3d(0, 0.3, 0)).cast<float>());
+  pts.push_back(Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  const LocalitySphere s = estimate_locality_sphere(c, pts);
+  EXPECT_NEAR(s.radius_m, 0.2 + 0.15, 1e-6);  // the median neighbour distance plus the clearance
+  EXPECT_EQ(estimate_locality_sphere(c, {}).radius_m, 0.25);  // nothing around: the smallest
+  std::vector<Eigen::Vector3f> far(10, (c + Eigen::Vector3d(0.55, 0, 0)).cast<float>());
+  EXPECT_EQ(estimate_locality_sphere(c, far).radius_m, 0.6);  // clamped
+  EXPECT_THROW((void)estimate_locality_sphere(Eigen::Vector3d::Constant(std::nan("")), pts), std::invalid_argument);
+  EXPECT_THROW((void)estimate_locality_sphere(c, pts, {.min_radius_m = 0}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wsm::octree
