@@ -248,6 +248,7 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
   std::unique_ptr<recognize::Recognizer> recognizer;
   std::vector<render::MeshId> db_meshes;
   std::size_t detections = 0;
+  nlohmann::json seen_through = nlohmann::json::array();  ///< detections the free-space check rejects
   if (o.mask_truth && !o.db.empty()) throw std::invalid_argument("--mask-truth and --db: choose one way to mask");
   if (o.mask_truth || !o.db.empty()) {
     renderer = std::make_unique<render::Renderer>();
@@ -312,6 +313,14 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
       for (std::size_t i = 0; i < keep.size(); ++i) plane_inliers[i] = keep[i] == 0 ? 1 : 0;
       scene::SelfFilterResult r = filter->filter(depth, v.camera, v.T_world_camera, bodies, &plane_inliers);
       masked += r.counts.object + r.counts.robot + r.counts.shadow;
+      for (const auto& b : r.bodies) {
+        if (b.consistent) continue;
+        // Seed 002 §V-B: the sensor sees through where the model stands.
+        const std::string model = recognizer ? recognizer->database().objects[b.id].name : std::to_string(b.id);
+        spdlog::warn("frame {}: {} is seen through ({:.0f} % of its pixels measured inside it): an inconsistent "
+                     "detection", v.name, model, 100 * b.free_inside_share);
+        seen_through.push_back({{"frame", v.name}, {"model", model}, {"free_inside_share", b.free_inside_share}});
+      }
       keep = std::move(r.keep);
       free_depth = std::move(r.free_depth);
     }
@@ -397,6 +406,7 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
   j["frame"] = inputs.front().posed ? "world" : "camera";
   j["sphere"] = {{"centre", vec3(sphere.centre)}, {"radius_m", sphere.radius_m}, {"source", source}};
   j["points"] = {{"measured", measured}, {"removed", on_planes}, {"masked_objects", masked}, {"obstacle", obstacle}};
+  if (filter) j["inconsistent_detections"] = seen_through;
   if (recognizer) j["detections"] = detections;
   j["cells"] = cells_json(counts);
   j["leaf_size_m"] = {{"min", lo}, {"max", hi}};
