@@ -78,9 +78,7 @@ class DepthPyramid {
     for (int v = v0 >> l; v <= (v1 >> l); ++v) {
       for (int u = u0 >> l; u <= (u1 >> l); ++u) {
         const std::size_t i = static_cast<std::size_t>(v) * static_cast<std::size_t>(lev.w) + static_cast<std::size_t>(u);
-        b.min_valid = std::min(b.min_valid, lev.min[i]);
-        b.max_valid = std::max(b.max_valid, lev.max[i]);
-        b.any_invalid = b.any_invalid || lev.invalid[i] != 0;
+        merge(b, lev.t[i]);
       }
     }
     return b;
@@ -88,16 +86,20 @@ class DepthPyramid {
 
   [[nodiscard]] std::size_t memory_bytes() const {
     std::size_t n = base_.capacity() * sizeof(float);
-    for (const auto& l : levels_) n += l.min.capacity() * 2 * sizeof(float) + l.invalid.capacity();
+    for (const auto& l : levels_) n += l.t.capacity() * sizeof(DepthBounds);
     return n;
   }
 
  private:
   static constexpr float kHole = -1.0f;
+  static void merge(DepthBounds& a, const DepthBounds& b) {
+    a.min_valid = std::min(a.min_valid, b.min_valid);
+    a.max_valid = std::max(a.max_valid, b.max_valid);
+    a.any_invalid = a.any_invalid || b.any_invalid;
+  }
   struct Level {
     int w = 0, h = 0;
-    std::vector<float> min, max;
-    std::vector<std::uint8_t> invalid;
+    std::vector<DepthBounds> t;  ///< interleaved: one cache line holds a few texels whole
   };
 
   /// Levels 1, 2, ... (texels of 2^l × 2^l pixels) from the base depth.
@@ -106,11 +108,8 @@ class DepthPyramid {
     int w = w0_, h = h0_;
     while (w > 1 || h > 1) {
       const int cw = (w + 1) / 2, ch = (h + 1) / 2;
-      Level c{cw, ch, {}, {}, {}};
-      const std::size_t n = static_cast<std::size_t>(cw) * static_cast<std::size_t>(ch);
-      c.min.assign(n, std::numeric_limits<float>::infinity());
-      c.max.assign(n, -std::numeric_limits<float>::infinity());
-      c.invalid.assign(n, 0);
+      Level c{cw, ch, {}};
+      c.t.assign(static_cast<std::size_t>(cw) * static_cast<std::size_t>(ch), DepthBounds{});
       const Level* fine = levels_.empty() ? nullptr : &levels_.back();
       for (int v = 0; v < h; ++v) {
         for (int u = 0; u < w; ++u) {
@@ -119,15 +118,13 @@ class DepthPyramid {
           if (fine == nullptr) {
             const float z = base_[fi];
             if (z == kHole) {
-              c.invalid[ci] = 1;
+              c.t[ci].any_invalid = true;
             } else {
-              c.min[ci] = std::min(c.min[ci], z);
-              c.max[ci] = std::max(c.max[ci], z);
+              c.t[ci].min_valid = std::min(c.t[ci].min_valid, z);
+              c.t[ci].max_valid = std::max(c.t[ci].max_valid, z);
             }
           } else {
-            c.min[ci] = std::min(c.min[ci], fine->min[fi]);
-            c.max[ci] = std::max(c.max[ci], fine->max[fi]);
-            c.invalid[ci] = static_cast<std::uint8_t>(c.invalid[ci] | fine->invalid[fi]);
+            merge(c.t[ci], fine->t[fi]);
           }
         }
       }
@@ -162,7 +159,7 @@ class DepthPyramid {
             for (int du = -1; du <= 1; ++du) {
               const int x = cu + du, y = cv + dv;
               if (x < 0 || y < 0 || x >= lev.w || y >= lev.h) continue;
-              const float z = lev.min[static_cast<std::size_t>(y) * static_cast<std::size_t>(lev.w) + static_cast<std::size_t>(x)];
+              const float z = lev.t[static_cast<std::size_t>(y) * static_cast<std::size_t>(lev.w) + static_cast<std::size_t>(x)].min_valid;
               if (!std::isfinite(z)) continue;
               m = std::min(m, z);
               left = left || (du < 0 && dv == 0);

@@ -325,7 +325,7 @@ struct OctreeBuilder::Impl::Build {
   /// The eight subtrees of a cell built on several threads, each into its own blocks, then
   /// appended in child order: the same tree at any thread count.
   void parallel_children(const Key& origin, int depth, const std::array<std::size_t, 9>& run, Octree::Block& entries,
-                         std::uint8_t& sub) {
+                         std::uint8_t& sub, std::uint64_t views) {
     std::vector<Build> parts;
     parts.reserve(8);
     for (int i = 0; i < 8; ++i) parts.emplace_back(im, workspace);
@@ -333,7 +333,7 @@ struct OctreeBuilder::Impl::Build {
     core::parallel_chunks(8, threads, [&](std::size_t i) {
       parts[i].coarse_leaf = coarse_leaf;
       entries[i] = parts[i].node(detail::child_origin(origin, depth, static_cast<unsigned>(i)), depth + 1, run[i],
-                                 run[i + 1], summary[i]);
+                                 run[i + 1], summary[i], views);
     });
     for (std::size_t i = 0; i < 8; ++i) {
       const auto offset = static_cast<std::uint32_t>(blocks.size());
@@ -354,7 +354,7 @@ struct OctreeBuilder::Impl::Build {
   /// Children at the required leaf size: occupied with enough points, else empty when some
   /// view sees them free, else unknown.
   void leaf_children(const Eigen::Vector3d& lo, double cs, const std::array<std::size_t, 9>& run,
-                     Octree::Block& entries, std::uint8_t& sub) {
+                     Octree::Block& entries, std::uint8_t& sub, std::uint64_t views) {
     visited += 8;
     const auto& p = im.params;
     std::array<bool, 8> open{};
@@ -374,9 +374,9 @@ struct OctreeBuilder::Impl::Build {
       }
     }
     std::array<Seen, 8> seen{};
-    for (const auto& v : im.views) {
-      if (!any_open) break;
-      im.classify_children(v, lo, cs, seen);
+    for (std::size_t k = 0; k < im.views.size() && any_open; ++k) {
+      if (k < 64 && ((views >> k) & 1u) == 0) continue;
+      im.classify_children(im.views[k], lo, cs, seen);
       any_open = false;
       for (unsigned i = 0; i < 8; ++i) {
         if (open[i] && seen[i] == Seen::free) {
@@ -389,7 +389,11 @@ struct OctreeBuilder::Impl::Build {
     for (auto e : entries) sub = static_cast<std::uint8_t>(sub | StateMask(static_cast<CellState>(e)).bits);
   }
 
-  std::uint32_t node(const Key& origin, int depth, std::size_t b, std::size_t e, std::uint8_t& summary) {
+  /// `views` has bit i set while view i may still see part of the cell free: a view that sees
+  /// a cell only hidden or not at all sees its children so too, and is not asked again below.
+  /// Views past the 64th are always asked.
+  std::uint32_t node(const Key& origin, int depth, std::size_t b, std::size_t e, std::uint8_t& summary,
+                     std::uint64_t views) {
     ++visited;
     const double s = im.res * detail::span(depth);
     const Eigen::Vector3d lo = detail::corner(origin, im.res);
@@ -419,12 +423,18 @@ struct OctreeBuilder::Impl::Build {
     }
     if (!split) {
       bool mixed = false;
-      for (const auto& v : im.views) {
-        const Seen seen = im.classify(v, lo, s);
+      std::uint64_t still = 0;
+      for (std::size_t i = 0; i < im.views.size(); ++i) {
+        if (i < 64 && ((views >> i) & 1u) == 0) continue;
+        const Seen seen = im.classify(im.views[i], lo, s);
         if (seen == Seen::free) return leaf(CellState::empty);
-        mixed = mixed || seen == Seen::mixed;
+        if (seen == Seen::mixed) {
+          mixed = true;
+          if (i < 64) still |= std::uint64_t{1} << i;
+        }
       }
       if (!mixed || at_limit) return leaf(CellState::unknown);
+      views = still;
       b = e;  // below the point threshold: the children see no points either
     }
     // Split: the children's points are consecutive runs in Morton order.
@@ -447,12 +457,12 @@ struct OctreeBuilder::Impl::Build {
     // The required leaf only grows away from the sphere, so children of a cell twice the
     // required size are all at the limit: classify them together, sharing their corners.
     if (depth + 1 == detail::kDepth || s / 2 <= needed * (1 + 1e-9)) {
-      leaf_children(lo, s / 2, run, entries, sub);
+      leaf_children(lo, s / 2, run, entries, sub, views);
     } else if (threads > 1 && s <= parallel_cell_m && s * 2 > parallel_cell_m) {
-      parallel_children(origin, depth, run, entries, sub);
+      parallel_children(origin, depth, run, entries, sub, views);
     } else {
       for (unsigned i = 0; i < 8; ++i)
-        entries[i] = node(detail::child_origin(origin, depth, i), depth + 1, run[i], run[i + 1], sub);
+        entries[i] = node(detail::child_origin(origin, depth, i), depth + 1, run[i], run[i + 1], sub, views);
     }
     summary = static_cast<std::uint8_t>(summary | sub);
     const bool uniform_leaves = std::all_of(entries.begin(), entries.end(), [&](std::uint32_t x) {
@@ -481,7 +491,7 @@ Octree OctreeBuilder::build(BuildStats* stats) const {
   Octree tree(im.res);
   if (!b.workspace.isEmpty() || !im.codes.empty()) {
     std::uint8_t summary = 0;
-    const std::uint32_t root = b.node(Key{0, 0, 0}, 0, 0, im.codes.size(), summary);
+    const std::uint32_t root = b.node(Key{0, 0, 0}, 0, 0, im.codes.size(), summary, ~std::uint64_t{0});
     tree.assign(root, std::move(b.blocks), std::move(b.summaries));
   }
   if (stats) {
