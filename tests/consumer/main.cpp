@@ -7,6 +7,8 @@
 
 #include "wsm/features/keypoints.h"
 #include "wsm/io/pcd.h"
+#include "wsm/octree/build.h"
+#include "wsm/octree/octomap_file.h"
 #include "wsm/recognize/pose_fit.h"
 #include "wsm/sensing/stereo.h"
 
@@ -24,7 +26,17 @@ int main() {
   const bool no_keypoints = wsm::features::detect_sift(wsm::core::ImageU8(64, 64, 1, 90)).empty();
   const std::vector<Eigen::Vector3d> tri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   const auto pose = wsm::recognize::horn_pose(tri, tri);
-  const bool ok = back.size() == 2 && back.positions[1] == cloud.positions[1] && disparity.width == 32 &&
+  // An octree of one point (wsm_octree, io privately for its .bt writer).
+  wsm::octree::OctreeBuilder builder({}, {Eigen::Vector3d(0, 0, 0.5), 0.3});
+  wsm::octree::ObservedView view;
+  view.camera = {100, 100, 15.5, 15.5, 32, 32};
+  view.points = {Eigen::Vector3f(0.005f, 0.005f, 0.5f)};
+  view.footprint_m = {0.005f};
+  builder.add_view(view);
+  const wsm::octree::Octree tree = builder.build();
+  const bool octree_ok = tree.state_at({0.005, 0.005, 0.5}) == wsm::octree::CellState::occupied &&
+                         !wsm::octree::to_octomap_bt(tree).empty();
+  const bool ok = octree_ok && back.size() == 2 && back.positions[1] == cloud.positions[1] && disparity.width == 32 &&
                   depth.data[0] == 5.0f && no_keypoints && pose && pose->isApprox(Eigen::Isometry3d::Identity());
   std::printf("wsm consumer: %s\n", ok ? "ok" : "MISMATCH");
   return ok ? 0 : 1;
