@@ -67,4 +67,17 @@ inline std::uint64_t morton(const Key& key) {
   return spread(key[0]) | (spread(key[1]) << 1) | (spread(key[2]) << 2);
 }
 
+/// The key of a Morton code (the inverse of `morton`).
+inline Key unmorton(std::uint64_t code) {
+  auto compact = [](std::uint64_t v) {
+    v &= 0x249249249249ull;
+    v = (v | (v >> 2)) & 0x0c30c30c30c3ull;
+    v = (v | (v >> 4)) & 0x00f00f00f00full;
+    v = (v | (v >> 8)) & 0x0000ff0000ffull;
+    v = (v | (v >> 16)) & 0xffffull;
+    return static_cast<std::uint32_t>(v);
+  };
+  return {compact(code), compact(code >> 1), compact(code >> 2)};
+}
+
 }  // namespace wsm::octree::detail

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <deque>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 #include "depth_pyramid.h"
@@ -77,12 +79,27 @@ struct OctreeBuilder::Impl {
   OctreeParams params;
   LocalitySphere sphere;
   double res = 0;
-  std::vector<ViewData> views;
-  // Obstacle points of all views in Morton order of their finest keys.
-  std::vector<std::uint64_t> codes;
-  std::vector<Eigen::Vector3f> positions;
-  std::vector<float> areas;  ///< w² = (z / f)²
+  std::deque<ViewData> views;  // never relocated: each holds its depth pyramid
+  // The obstacle points of all views, gathered per finest cell, in Morton order of the cells'
+  // keys: a cell's point count and the sum of its points' areas w² = (z / f)². The points stand
+  // at their cell's centre from here on (the fill factor and uniformity are judged on cells at
+  // least twice as large). `cumulative[i]` counts the points of cells before i.
+  struct FinestCell {
+    std::uint64_t code;
+    float area;
+    std::uint32_t count;
+  };
+  std::vector<FinestCell> cells;
+  std::vector<std::uint64_t> cumulative{0};
+  std::size_t point_total = 0;
   Eigen::AlignedBox3d point_bounds;
+
+  [[nodiscard]] std::size_t count(std::size_t b, std::size_t e) const { return cumulative[e] - cumulative[b]; }
+  /// Centre of a finest cell from its Morton code.
+  [[nodiscard]] Eigen::Vector3d centre_of(std::uint64_t code) const {
+    const Key k = detail::unmorton(code);
+    return detail::corner(k, res) + Eigen::Vector3d::Constant(res / 2);
+  }
 
   /// How view `v` sees the cube [lo, lo + s]³ (free, not free, or partly: mixed).
   [[nodiscard]] Seen classify(const ViewData& v, const Eigen::Vector3d& lo, double s) const;
@@ -148,13 +165,13 @@ AddStats OctreeBuilder::add_view(const ObservedView& view) {
       v.frustum.extend(view.T_world_camera * view.camera.back_project(u, vv, far));
   im.views.push_back(std::move(v));
 
-  // Keys and Morton codes of the new points, sorted, then merged with the stored ones.
+  // Morton codes of the new points' finest cells, sorted, gathered per cell, merged with the
+  // stored cells (summing the cells both have).
   const double inv = 1.0 / im.res;
   std::vector<std::uint64_t> codes;
-  std::vector<std::uint32_t> order;
+  std::vector<float> areas;
   codes.reserve(view.points.size());
-  std::vector<std::uint32_t> kept;
-  kept.reserve(view.points.size());
+  areas.reserve(view.points.size());
   for (std::size_t i = 0; i < view.points.size(); ++i) {
     const Eigen::Vector3d p = view.points[i].cast<double>();
     const float w = view.footprint_m[i];
@@ -164,34 +181,38 @@ AddStats OctreeBuilder::add_view(const ObservedView& view) {
       continue;
     }
     codes.push_back(detail::morton(*key));
-    kept.push_back(static_cast<std::uint32_t>(i));
+    areas.push_back(w * w);
+    im.point_bounds.extend(p);
   }
-  order = detail::radix_sort_order(codes);
-  const std::size_t old_n = im.codes.size(), add_n = order.size();
-  std::vector<std::uint64_t> new_codes(old_n + add_n);
-  std::vector<Eigen::Vector3f> new_pos(old_n + add_n);
-  std::vector<float> new_area(old_n + add_n);
-  std::size_t a = 0, b = 0, o = 0;
-  while (a < old_n || b < add_n) {
-    if (b >= add_n || (a < old_n && im.codes[a] <= codes[order[b]])) {
-      new_codes[o] = im.codes[a];
-      new_pos[o] = im.positions[a];
-      new_area[o] = im.areas[a];
-      ++a;
+  const std::size_t add_n = codes.size();
+  const std::vector<std::uint32_t> order = detail::radix_sort_order(codes);
+  std::vector<Impl::FinestCell> fresh;
+  for (std::uint32_t i : order) {
+    if (!fresh.empty() && fresh.back().code == codes[i]) {
+      fresh.back().area += areas[i];
+      ++fresh.back().count;
     } else {
-      const std::uint32_t src = kept[order[b]];
-      new_codes[o] = codes[order[b]];
-      new_pos[o] = view.points[src];
-      const float w = view.footprint_m[src];
-      new_area[o] = w * w;
-      im.point_bounds.extend(view.points[src].cast<double>());
-      ++b;
+      fresh.push_back({codes[i], areas[i], 1});
     }
-    ++o;
   }
-  im.codes = std::move(new_codes);
-  im.positions = std::move(new_pos);
-  im.areas = std::move(new_area);
+  std::vector<Impl::FinestCell> merged;
+  merged.reserve(im.cells.size() + fresh.size());
+  std::size_t x = 0, y = 0;
+  while (x < im.cells.size() || y < fresh.size()) {
+    if (y == fresh.size() || (x < im.cells.size() && im.cells[x].code < fresh[y].code)) {
+      merged.push_back(im.cells[x++]);
+    } else if (x == im.cells.size() || fresh[y].code < im.cells[x].code) {
+      merged.push_back(fresh[y++]);
+    } else {
+      merged.push_back({im.cells[x].code, im.cells[x].area + fresh[y].area, im.cells[x].count + fresh[y].count});
+      ++x;
+      ++y;
+    }
+  }
+  im.cells = std::move(merged);
+  im.cumulative.assign(im.cells.size() + 1, 0);
+  for (std::size_t i = 0; i < im.cells.size(); ++i) im.cumulative[i + 1] = im.cumulative[i] + im.cells[i].count;
+  im.point_total += add_n;
   st.points_added = add_n;
   st.ms = ms_since(t0);
   return st;
@@ -303,8 +324,8 @@ struct OctreeBuilder::Impl::Build {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero(), sq = Eigen::Vector3d::Zero();
     const Eigen::Vector3d centre = lo + Eigen::Vector3d::Constant(s / 2);
     for (std::size_t i = b; i < e; ++i) {
-      const double a = im.areas[i];
-      const Eigen::Vector3d q = im.positions[i].cast<double>() - centre;
+      const double a = im.cells[i].area;
+      const Eigen::Vector3d q = im.centre_of(im.cells[i].code) - centre;
       area += a;
       sum += a * q;
       sq += a * q.cwiseProduct(q);
@@ -365,7 +386,7 @@ struct OctreeBuilder::Impl::Build {
       const double dist = (clo - c).cwiseMax(c - (clo + Eigen::Vector3d::Constant(cs))).cwiseMax(0.0).norm();
       const std::size_t min_pts =
           static_cast<std::size_t>(dist <= im.sphere.radius_m ? p.min_points_in_sphere : p.min_points);
-      if (run[i + 1] - run[i] >= min_pts) {
+      if (im.count(run[i], run[i + 1]) >= min_pts) {
         entries[i] = static_cast<std::uint32_t>(CellState::occupied);
       } else {
         entries[i] = static_cast<std::uint32_t>(CellState::unknown);
@@ -408,7 +429,7 @@ struct OctreeBuilder::Impl::Build {
     const bool in_sphere = dist <= im.sphere.radius_m;
     const double needed = required_leaf(std::max(0.0, dist - im.sphere.radius_m));
     const bool at_limit = depth == detail::kDepth || s <= needed * (1 + 1e-9);
-    const std::size_t n = e - b;
+    const std::size_t n = im.count(b, e);
     const auto& p = im.params;
     bool split = false;
     if (n > 0) {
@@ -448,9 +469,11 @@ struct OctreeBuilder::Impl::Build {
       std::size_t end = e;
       if (i < 7 && run[i] < e) {
         const std::uint64_t next = prefix + (static_cast<std::uint64_t>(i + 1) << shift);
-        end = static_cast<std::size_t>(std::lower_bound(im.codes.begin() + static_cast<std::ptrdiff_t>(run[i]),
-                                                        im.codes.begin() + static_cast<std::ptrdiff_t>(e), next) -
-                                       im.codes.begin());
+        end = static_cast<std::size_t>(
+            std::lower_bound(im.cells.begin() + static_cast<std::ptrdiff_t>(run[i]),
+                             im.cells.begin() + static_cast<std::ptrdiff_t>(e), next,
+                             [](const Impl::FinestCell& q, std::uint64_t code) { return q.code < code; }) -
+            im.cells.begin());
       }
       run[i + 1] = std::max(end, run[i]);
     }
@@ -489,14 +512,14 @@ Octree OctreeBuilder::build(BuildStats* stats) const {
     for (const auto& v : im.views) b.workspace.extend(v.frustum);
   }
   Octree tree(im.res);
-  if (!b.workspace.isEmpty() || !im.codes.empty()) {
+  if (!b.workspace.isEmpty() || !im.cells.empty()) {
     std::uint8_t summary = 0;
-    const std::uint32_t root = b.node(Key{0, 0, 0}, 0, 0, im.codes.size(), summary, ~std::uint64_t{0});
+    const std::uint32_t root = b.node(Key{0, 0, 0}, 0, 0, im.cells.size(), summary, ~std::uint64_t{0});
     tree.assign(root, std::move(b.blocks), std::move(b.summaries));
   }
   if (stats) {
     stats->ms = ms_since(t0);
-    stats->points = im.codes.size();
+    stats->points = im.point_total;
     stats->cells_visited = b.visited;
   }
   return tree;
