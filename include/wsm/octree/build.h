@@ -35,7 +35,9 @@ struct LocalitySphere {
 ///   that the measured surface covers. Summing w² rather than w makes F independent of the
 ///   distance to the camera, which is what the seed's Fig. 6 asks of the weighting (Σ w / s²
 ///   still falls as 1/z).
-/// - Uniformity: area-weighted mean m_a and variance v_a of the points on each axis a. A
+/// - Uniformity: area-weighted mean m_a and variance v_a of the points on each axis a (each
+///   point taken at the centre of its finest cell: points are gathered per finest cell when a
+///   view is added, so memory and time follow the occupied cells, not the pixels). A
 ///   uniform spread over the cell has m_a at the cell centre c_a and v_a = s²/12. A surface
 ///   crossing the cell is spread on two axes and flat on the third, so the test takes the two
 ///   axes of largest v_a and asks |m_a − c_a| / s ≤ max_mean_bias and v_a / (s²/12) ≥
