@@ -64,6 +64,8 @@ TEST(OctreeBuild, FillFactorIsIndependentOfDistance) {
     OctreeParams p;
     p.finest_leaf_m = 0.01;
     p.coarsest_leaf_m = 0.01;  // the required leaf alone would stop at 1 cm
+    // Only the wall's neighbourhood: free space at 1 cm across the whole frustum is not the point.
+    p.workspace = Eigen::AlignedBox3d(Eigen::Vector3d(-0.6, wall - 0.1, -0.5), Eigen::Vector3d(0.6, wall + 0.1, 0.5));
     OctreeBuilder b(p, LocalitySphere{Eigen::Vector3d(0, -5, 0), 0.1});
     b.add_view(wall_view(wall, true));
     const Octree t = b.build();
