@@ -290,10 +290,12 @@ Seen OctreeBuilder::Impl::classify_corners(const ViewData& v, const std::array<E
   const int u1 = static_cast<int>(std::min<double>(cam.width - 1, pu1));
   const int v1 = static_cast<int>(std::min<double>(cam.height - 1, pv1));
   const detail::DepthBounds d = v.pyramid.query(u0, v0, u1, v1);
-  if (d.max_valid < 0) return d.any_invalid && !partial ? Seen::not_free : Seen::mixed;  // nothing measured
+  // Nothing measured in view, or every surface measured in view lies in front of the cell: no
+  // part of it (no child) can be seen free from here — pixels without a measurement see no
+  // free space either.
+  if (d.max_valid < 0 || d.max_valid < zmin) return Seen::not_free;
   const double margin = params.free_margin_m + params.free_margin_per_m2 * zmax * zmax;
   if (!partial && !d.any_invalid && zmax <= params.max_range_m && d.min_valid > zmax + margin) return Seen::free;
-  if (!d.any_invalid && d.max_valid < zmin) return Seen::not_free;  // behind every surface in view
   return Seen::mixed;
 }
 
@@ -515,6 +517,8 @@ Octree OctreeBuilder::build(BuildStats* stats) const {
   if (!b.workspace.isEmpty() || !im.cells.empty()) {
     std::uint8_t summary = 0;
     const std::uint32_t root = b.node(Key{0, 0, 0}, 0, 0, im.cells.size(), summary, ~std::uint64_t{0});
+    b.blocks.shrink_to_fit();
+    b.summaries.shrink_to_fit();
     tree.assign(root, std::move(b.blocks), std::move(b.summaries));
   }
   if (stats) {
