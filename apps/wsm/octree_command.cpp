@@ -15,6 +15,7 @@
 #include "commands.h"
 #include "json_out.h"
 #include "load_input.h"
+#include "view_keypoints.h"
 #include "wsm/core/depth_to_cloud.h"
 #include "wsm/core/stage_timer.h"
 #include "wsm/io/file_access.h"
@@ -26,7 +27,6 @@
 #include "wsm/recognize/recognizer.h"
 #include "wsm/render/renderer.h"
 #include "wsm/scene/self_filter.h"
-#include "wsm/sensing/stereo.h"
 #include "wsm/sim/objects.h"
 
 namespace wsm::cli {
@@ -102,9 +102,7 @@ ViewInput view_of_frame(const io::Frame& f, const OctreeOptions& o, core::StageT
   v.camera = *f.camera;
   if (f.depth.empty() && !f.right.empty()) {
     auto stage = timer.scope("stereo");
-    v.cloud = sensing::stereo_to_cloud(f.color, f.right, v.camera, f.baseline_m,
-                                       sensing::StereoParams::for_depth_range(v.camera.fx, f.baseline_m, o.min_depth_m,
-                                                                              o.max_depth_m));
+    v.cloud = stereo_view_cloud(f.color, f.right, v.camera, f.baseline_m, o.min_depth_m, o.max_depth_m);
   } else {
     v.cloud = frame_to_cloud(f);
   }
@@ -282,11 +280,7 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
         features::KeypointSet keys;
         {
           auto stage = timer.scope("keypoints");
-          keys = v.right.empty()
-                     ? features::rgbd_keypoints(v.image, v.cloud, {}, {.focal_px = v.camera.fx})
-                     : features::stereo_keypoints(v.image, v.right, v.camera, v.baseline_m, {},
-                                                  {.min_depth_m = o.min_depth_m, .max_depth_m = o.max_depth_m},
-                                                  &v.cloud);
+          keys = view_keypoints(v.image, v.right, v.cloud, v.camera, v.baseline_m, o.min_depth_m, o.max_depth_m);
         }
         auto stage = timer.scope("recognize");
         const recognize::Recognition r = recognizer->recognize({&keys, nullptr, &v.cloud, v.camera});

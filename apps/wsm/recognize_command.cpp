@@ -10,12 +10,12 @@
 #include "commands.h"
 #include "json_out.h"
 #include "load_input.h"
+#include "view_keypoints.h"
 #include "wsm/core/depth_to_cloud.h"
 #include "wsm/core/stage_timer.h"
 #include "wsm/features/keypoints.h"
 #include "wsm/recognize/recognizer.h"
 #include "wsm/segment/search_space.h"
-#include "wsm/sensing/stereo.h"
 
 namespace wsm::cli {
 
@@ -144,21 +144,15 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
     if (opt->world && !v.T_world_camera) {
       throw std::invalid_argument(opt->input + " has no camera pose; drop --world");
     }
-    features::KeypointSet keys;
     if (!v.right.empty()) {
       if (!v.camera) throw std::invalid_argument(opt->input + ": a stereo view needs its intrinsics");
-      {
-        auto stage = timer.scope("stereo");
-        v.cloud = sensing::stereo_to_cloud(v.image, v.right, *v.camera, v.baseline_m,
-                                           sensing::StereoParams::for_depth_range(v.camera->fx, v.baseline_m,
-                                                                                  opt->min_depth_m, opt->max_depth_m));
-      }
+      auto stage = timer.scope("stereo");
+      v.cloud = stereo_view_cloud(v.image, v.right, *v.camera, v.baseline_m, opt->min_depth_m, opt->max_depth_m);
+    }
+    features::KeypointSet keys;
+    {
       auto stage = timer.scope("keypoints");
-      keys = features::stereo_keypoints(v.image, v.right, *v.camera, v.baseline_m, {},
-                                        {.min_depth_m = opt->min_depth_m, .max_depth_m = opt->max_depth_m}, &v.cloud);
-    } else {
-      auto stage = timer.scope("keypoints");
-      keys = features::rgbd_keypoints(v.image, v.cloud, {}, {.focal_px = v.camera ? v.camera->fx : 0.0});
+      keys = view_keypoints(v.image, v.right, v.cloud, v.camera, v.baseline_m, opt->min_depth_m, opt->max_depth_m);
     }
     std::vector<std::uint32_t> search;
     nlohmann::json space_json = nullptr;
