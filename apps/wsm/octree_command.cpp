@@ -237,7 +237,7 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
   // Planes replace their points (seed 000 §3.3): their inliers keep their free depth but give
   // no obstacle points.
   std::vector<octree::ObservedView> views;
-  std::size_t measured = 0, on_planes = 0, obstacle = 0, masked = 0;
+  std::size_t measured = 0, removed = 0, obstacle = 0, masked = 0;
   // Known objects masked by rendering them at their poses (seed 002 §V-B): their pixels give
   // no obstacle points, and their volume is free of unknown obstacles (the model stands for it).
   std::unique_ptr<render::Renderer> renderer;
@@ -324,7 +324,7 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
     for (std::size_t i = 0; i < v.cloud.size(); ++i) {
       if (!v.cloud.is_finite(i)) continue;
       ++measured;
-      on_planes += keep[i] == 0 ? 1 : 0;
+      removed += keep[i] == 0 ? 1 : 0;
       bounds.extend(v.T_world_camera * v.cloud.positions[i].cast<double>());
     }
     obstacle += ov.points.size();
@@ -399,7 +399,7 @@ void run(const OctreeOptions& o, const GlobalOptions& global) {
   j["views"] = views.size();
   j["frame"] = inputs.front().posed ? "world" : "camera";
   j["sphere"] = {{"centre", vec3(sphere.centre)}, {"radius_m", sphere.radius_m}, {"source", source}};
-  j["points"] = {{"measured", measured}, {"removed", on_planes}, {"masked_objects", masked}, {"obstacle", obstacle}};
+  j["points"] = {{"measured", measured}, {"removed", removed}, {"masked_objects", masked}, {"obstacle", obstacle}};
   if (filter) j["inconsistent_detections"] = seen_through;
   if (recognizer) j["detections"] = detections;
   j["cells"] = cells_json(counts);

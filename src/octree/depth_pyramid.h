@@ -51,9 +51,6 @@ class DepthPyramid {
     }
   }
 
-  [[nodiscard]] int width() const { return w0_; }
-  [[nodiscard]] int height() const { return h0_; }
-
   /// Bounds over pixels [u0, u1] × [v0, v1] (inclusive, inside the image), or over a few
   /// pixels more around them.
   [[nodiscard]] DepthBounds query(int u0, int v0, int u1, int v1) const {
@@ -82,12 +79,6 @@ class DepthPyramid {
       }
     }
     return b;
-  }
-
-  [[nodiscard]] std::size_t memory_bytes() const {
-    std::size_t n = base_.capacity() * sizeof(float);
-    for (const auto& l : levels_) n += l.t.capacity() * sizeof(DepthBounds);
-    return n;
   }
 
  private:
