@@ -37,6 +37,7 @@ add_subdirectory(src/segment)
 add_subdirectory(src/recognize)
 add_subdirectory(src/octree)
 add_subdirectory(src/scene)
+add_subdirectory(src/registration)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

@@ -212,3 +212,6 @@ if(WSM_BUILD_CLI)
   set_tests_properties(cli_octree_sim_db_masked PROPERTIES FIXTURES_REQUIRED catalog_db
     PASS_REGULAR_EXPRESSION "\"detections\": [1-9].*\"masked_objects\": [1-9][0-9]*")
 endif()
+
+# Registration (issue 7, in progress): ICP against analytic motions.
+wsm_add_test(test_registration SOURCES registration/test_icp.cpp LIBS wsm::registration)

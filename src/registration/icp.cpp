@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsm/registration/icp.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <nanoflann.hpp>
+#include <vector>
+
+#include "wsm/planes/normals.h"
+
+namespace wsm::registration {
+
+namespace {
+
+struct Points {
+  std::vector<Eigen::Vector3f> p;
+  [[nodiscard]] std::size_t kdtree_get_point_count() const { return p.size(); }
+  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t d) const { return p[i][static_cast<int>(d)]; }
+  template <class Box>
+  bool kdtree_get_bbox(Box&) const {
+    return false;
+  }
+};
+using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>, Points, 3, std::uint32_t>;
+
+}  // namespace
+
+RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, const core::Pose& initial,
+                       const IcpParams& params) {
+  const auto t0 = std::chrono::steady_clock::now();
+  RegistrationResult r;
+  r.T_target_source = initial;
+  target.check_consistent("wsm::registration::icp");
+  source.check_consistent("wsm::registration::icp");
+  // Target points (finite) with normals for point-to-plane.
+  std::vector<Eigen::Vector3f> tn;
+  if (params.method == IcpMethod::point_to_plane) {
+    tn = target.has_normals() ? target.normals
+                              : planes::knn_normals(target, {.k = params.normal_neighbours});
+  }
+  Points tp;
+  std::vector<Eigen::Vector3f> tnormals;
+  for (std::size_t i = 0; i < target.size(); ++i) {
+    if (!target.is_finite(i)) continue;
+    if (params.method == IcpMethod::point_to_plane && !tn[i].allFinite()) continue;
+    tp.p.push_back(target.positions[i]);
+    if (!tn.empty()) tnormals.push_back(tn[i]);
+  }
+  std::vector<Eigen::Vector3d> sp;
+  const std::size_t finite = source.count_finite();
+  const std::size_t stride = std::max<std::size_t>(1, finite / std::max<std::size_t>(1, params.max_source_points));
+  for (std::size_t i = 0, k = 0; i < source.size(); ++i) {
+    if (!source.is_finite(i)) continue;
+    if (k++ % stride == 0) sp.push_back(source.positions[i].cast<double>());
+  }
+  if (tp.p.size() < 10 || sp.size() < 10) {
+    r.status = core::StatusCode::too_few_points;
+    return r;
+  }
+  Tree tree(3, tp, nanoflann::KDTreeSingleIndexAdaptorParams(12));
+  tree.buildIndex();
+  const double max_d2 = params.max_correspondence_m * params.max_correspondence_m;
+  core::Pose T = initial;
+  Eigen::Matrix<double, 6, 6> AtA = Eigen::Matrix<double, 6, 6>::Zero();
+  for (int it = 0; it < params.max_iterations; ++it) {
+    r.iterations = it + 1;
+    std::vector<Eigen::Vector3d> src, dst;
+    std::vector<Eigen::Vector3d> nrm;
+    double sq = 0;
+    for (const auto& p : sp) {
+      const Eigen::Vector3d q = T * p;
+      const Eigen::Vector3f qf = q.cast<float>();
+      std::uint32_t idx = 0;
+      float d2 = 0;
+      nanoflann::KNNResultSet<float, std::uint32_t> rs(1);
+      rs.init(&idx, &d2);
+      tree.findNeighbors(rs, qf.data(), nanoflann::SearchParams(32));
+      if (d2 > max_d2) continue;
+      src.push_back(q);
+      dst.push_back(tp.p[idx].cast<double>());
+      if (!tnormals.empty()) nrm.push_back(tnormals[idx].cast<double>());
+      sq += d2;
+    }
+    r.inliers = src.size();
+    if (src.size() < 6) {
+      r.status = core::StatusCode::too_few_points;
+      r.T_target_source = T;
+      return r;
+    }
+    r.rmse_m = std::sqrt(sq / static_cast<double>(src.size()));
+    core::Pose dT = core::Pose::Identity();
+    if (params.method == IcpMethod::point_to_point) {
+      Eigen::Matrix3Xd a(3, src.size()), b(3, src.size());
+      for (std::size_t i = 0; i < src.size(); ++i) {
+        a.col(static_cast<Eigen::Index>(i)) = src[i];
+        b.col(static_cast<Eigen::Index>(i)) = dst[i];
+      }
+      dT.matrix() = Eigen::umeyama(a, b, false);
+      AtA.setZero();
+      for (std::size_t i = 0; i < src.size(); ++i) {
+        // d(q + ω × q + t)/d(ω, t) = [−[q]×  I].
+        const Eigen::Vector3d& q = src[i];
+        Eigen::Matrix<double, 3, 6> J;
+        J.leftCols<3>() << 0, q.z(), -q.y(), -q.z(), 0, q.x(), q.y(), -q.x(), 0;
+        J.rightCols<3>() = Eigen::Matrix3d::Identity();
+        AtA += J.transpose() * J;
+      }
+    } else {
+      // Linearized point-to-plane: r_i = n·(q + ω × q + t − d), unknowns x = (ω, t).
+      Eigen::Matrix<double, 6, 6> A = Eigen::Matrix<double, 6, 6>::Zero();
+      Eigen::Matrix<double, 6, 1> g = Eigen::Matrix<double, 6, 1>::Zero();
+      for (std::size_t i = 0; i < src.size(); ++i) {
+        Eigen::Matrix<double, 6, 1> J;
+        J.head<3>() = src[i].cross(nrm[i]);
+        J.tail<3>() = nrm[i];
+        const double res = nrm[i].dot(src[i] - dst[i]);
+        A += J * J.transpose();
+        g += J * res;
+      }
+      const Eigen::Matrix<double, 6, 1> x = A.ldlt().solve(-g);
+      if (!x.allFinite()) {
+        r.status = core::StatusCode::not_converged;
+        r.T_target_source = T;
+        return r;
+      }
+      const double angle = x.head<3>().norm();
+      dT.linear() = angle > 0 ? Eigen::AngleAxisd(angle, x.head<3>() / angle).toRotationMatrix()
+                              : Eigen::Matrix3d::Identity();
+      dT.translation() = x.tail<3>();
+      AtA = A;
+    }
+    T = dT * T;
+    const double dt = dT.translation().norm();
+    const double dr = Eigen::AngleAxisd(dT.linear()).angle();
+    if (dt < params.translation_tolerance_m && dr < params.rotation_tolerance_rad) {
+      r.converged = true;
+      break;
+    }
+  }
+  r.T_target_source = T;
+  r.status = r.converged ? core::StatusCode::ok : core::StatusCode::not_converged;
+  const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(AtA);
+  if (lu.isInvertible()) r.covariance = r.rmse_m * r.rmse_m * lu.inverse();
+  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+}  // namespace wsm::registration
