@@ -19,7 +19,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/flann.hpp>
 
-#include "recognize/descriptor_forest.h"
+#include "wsm/features/descriptor_forest.h"
 #include "support/recognition_eval.h"
 
 namespace {
@@ -70,7 +70,7 @@ std::pair<std::uint32_t, std::uint32_t> exact_two_nearest2(const std::uint8_t* q
 struct MatchSet {
   std::vector<std::uint8_t> descriptors;
   std::size_t count = 0;
-  std::unique_ptr<recognize::DescriptorForest> forest{};
+  std::unique_ptr<features::DescriptorForest> forest{};
   cv::Mat data_f32{};
   std::unique_ptr<cv::flann::Index> flann{};
   std::vector<std::uint32_t> exact2{};  ///< per query: the nearest's squared distance
@@ -97,7 +97,7 @@ void prepare_match_set(MatchSet& m, const recognize::ObjectDatabase& db, const f
     m.descriptors.insert(m.descriptors.end(), e.features.descriptors.begin(), e.features.descriptors.end());
     m.count += e.features.size();
   }
-  m.forest = std::make_unique<recognize::DescriptorForest>(m.descriptors, m.count, 2, 1);
+  m.forest = std::make_unique<features::DescriptorForest>(m.descriptors, m.count, 2, 1);
   cv::Mat bytes(static_cast<int>(m.count), features::kDescriptorSize, CV_8U, m.descriptors.data());
   bytes.convertTo(m.data_f32, CV_32F);
   m.flann = std::make_unique<cv::flann::Index>(m.data_f32, cv::flann::KDTreeIndexParams(4));
@@ -309,7 +309,7 @@ void BM_match_forest(benchmark::State& state) {
   const MatchSet& m = match_set(state);
   const int checks = static_cast<int>(state.range(1));
   const test::EvalView& v = fixture().fused_rgbd;
-  std::vector<recognize::DescriptorForest::Neighbour> nn;
+  std::vector<features::DescriptorForest::Neighbour> nn;
   std::vector<std::uint8_t> found(v.keys.size(), 0);
   for (auto _ : state) {
     for (std::size_t i = 0; i < v.keys.size(); ++i) {

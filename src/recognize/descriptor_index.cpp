@@ -1,13 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "descriptor_index.h"
 
-#include "descriptor_forest.h"
+#include "wsm/features/descriptor_forest.h"
 #include "wsm/core/parallel.h"
 
 namespace wsm::recognize {
 
 struct DescriptorIndex::Impl {
-  std::unique_ptr<DescriptorForest> forest;
+  std::unique_ptr<features::DescriptorForest> forest;
 };
 
 DescriptorIndex::DescriptorIndex(const ObjectDatabase& db, int trees, std::uint64_t seed) : impl_(std::make_unique<Impl>()) {
@@ -22,7 +22,7 @@ DescriptorIndex::DescriptorIndex(const ObjectDatabase& db, int trees, std::uint6
       owner_feature_.push_back(static_cast<std::uint32_t>(i));
     }
   }
-  impl_->forest = std::make_unique<DescriptorForest>(all, owner_model_.size(), trees, seed);
+  impl_->forest = std::make_unique<features::DescriptorForest>(all, owner_model_.size(), trees, seed);
 }
 
 DescriptorIndex::~DescriptorIndex() = default;
@@ -46,7 +46,7 @@ std::vector<std::vector<FeatureMatch>> DescriptorIndex::match(const features::Ke
   const double max2 = p.max_distance * p.max_distance;
   const float same2 = static_cast<float>(p.same_point_m * p.same_point_m);
   core::parallel_chunks(chunks, p.threads, [&](std::size_t c) {
-    std::vector<DescriptorForest::Neighbour> nn;
+    std::vector<features::DescriptorForest::Neighbour> nn;
     for (std::size_t r = c * chunk; r < std::min(search.size(), (c + 1) * chunk); ++r) {
       impl_->forest->knn(scene.descriptor(search[r]).data(), k, p.checks, nn);
       if (nn.empty() || static_cast<double>(nn[0].distance2) > max2) continue;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "model_samples.h"
 
-#include "split_mix.h"
+#include "wsm/core/split_mix.h"
 
 #include <algorithm>
 #include <cmath>
@@ -22,7 +22,7 @@ ModelSamples sample_model(const core::Mesh& mesh, std::size_t target) {
     if (!std::isfinite(areas[t])) areas[t] = 0;  // a non-finite vertex: the triangle gets no samples
     area += areas[t];
   }
-  SplitMix rng{0x5a3b1e5ULL};  // its own stream: the samples do not depend on any caller
+  core::SplitMix rng{0x5a3b1e5ULL};  // its own stream: the samples do not depend on any caller
   // Each triangle gets floor(expected) samples plus one more with the fractional probability.
   const double per_area = area > 0 ? static_cast<double>(target) / area : 0;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {

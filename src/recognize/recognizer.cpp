@@ -9,12 +9,21 @@
 
 #include "descriptor_index.h"
 #include "model_samples.h"
-#include "verify_matches.h"
+#include "wsm/features/triangle_verification.h"
 #include "wsm/core/format.h"
 #include "wsm/core/parallel.h"
-#include "wsm/recognize/pose_fit.h"
+#include "wsm/core/pose_fit.h"
 
 namespace wsm::recognize {
+
+using core::horn_pose;
+using core::pose_covariance;
+using features::fit_all_matches;
+using features::Hypothesis;
+using features::inliers_of;
+using features::MatchPoint;
+using features::verify_by_triangles;
+using features::VerifyParams;
 
 namespace {
 

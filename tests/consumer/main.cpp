@@ -9,7 +9,7 @@
 #include "wsm/io/pcd.h"
 #include "wsm/octree/build.h"
 #include "wsm/octree/octomap_file.h"
-#include "wsm/recognize/pose_fit.h"
+#include "wsm/core/pose_fit.h"
 #include "wsm/sensing/stereo.h"
 
 int main() {
@@ -25,7 +25,7 @@ int main() {
   // three points onto themselves is the identity.
   const bool no_keypoints = wsm::features::detect_sift(wsm::core::ImageU8(64, 64, 1, 90)).empty();
   const std::vector<Eigen::Vector3d> tri = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
-  const auto pose = wsm::recognize::horn_pose(tri, tri);
+  const auto pose = wsm::core::horn_pose(tri, tri);
   // An octree of one point (wsm_octree, io privately for its .bt writer).
   wsm::octree::OctreeBuilder builder({}, {Eigen::Vector3d(0, 0, 0.5), 0.3});
   wsm::octree::ObservedView view;

@@ -1,14 +1,15 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // Verification of feature matches by the 3D triangle constraint (seed 000 §3.2), producing pose
-// hypotheses (one per object instance). Private to recognize.
+// hypotheses (one per object instance). Used by recognition (model to scene) and registration (view to view).
 
 #include <Eigen/Core>
 #include <vector>
 
 #include "wsm/core/pose.h"
+#include "wsm/features/export.h"
 
-namespace wsm::recognize {
+namespace wsm::features {
 
 struct MatchPoint {
   Eigen::Vector3d model;  ///< feature position, object frame
@@ -39,18 +40,18 @@ struct Hypothesis {
 /// the best triangle's inliers (at least min_matches), refit, become one hypothesis and leave
 /// the pool. A seed with no such triangle leaves the pool alone. Compatibility is computed once
 /// (n²/2 length checks), never n-choose-3 triangles.
-[[nodiscard]] std::vector<Hypothesis> verify_by_triangles(const std::vector<MatchPoint>& matches,
+[[nodiscard]] WSM_FEATURES_EXPORT std::vector<Hypothesis> verify_by_triangles(const std::vector<MatchPoint>& matches,
                                                           const std::vector<std::uint32_t>& order,
                                                           const VerifyParams& params, std::size_t* tried = nullptr);
 
 /// The ablation without the constraint: one pose from all matches by Horn, then pairs farther
 /// than twice the mean distance dropped and the pose re-estimated (seed 002 §IV-A), until no
 /// pair is dropped.
-[[nodiscard]] std::vector<Hypothesis> fit_all_matches(const std::vector<MatchPoint>& matches,
+[[nodiscard]] WSM_FEATURES_EXPORT std::vector<Hypothesis> fit_all_matches(const std::vector<MatchPoint>& matches,
                                                       const VerifyParams& params);
 
 /// Matches within the inlier distance (plus range noise) of `T`.
-[[nodiscard]] std::vector<std::uint32_t> inliers_of(const std::vector<MatchPoint>& matches, const core::Pose& T,
+[[nodiscard]] WSM_FEATURES_EXPORT std::vector<std::uint32_t> inliers_of(const std::vector<MatchPoint>& matches, const core::Pose& T,
                                                     const VerifyParams& params, const std::vector<bool>* alive = nullptr);
 
-}  // namespace wsm::recognize
+}  // namespace wsm::features

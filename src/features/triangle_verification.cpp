@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "verify_matches.h"
+#include "wsm/features/triangle_verification.h"
 
 #include <algorithm>
 #include <cmath>
 
-#include "wsm/recognize/pose_fit.h"
+#include "wsm/core/pose_fit.h"
 
-namespace wsm::recognize {
+namespace wsm::features {
 
 namespace {
 
@@ -20,7 +20,7 @@ std::optional<core::Pose> fit(const std::vector<MatchPoint>& m, const std::vecto
     a.push_back(m[i].model);
     b.push_back(m[i].scene);
   }
-  return horn_pose(a, b);
+  return core::horn_pose(a, b);
 }
 
 double rmse(const std::vector<MatchPoint>& m, const std::vector<std::uint32_t>& idx, const core::Pose& T) {
@@ -141,4 +141,4 @@ std::vector<Hypothesis> fit_all_matches(const std::vector<MatchPoint>& m, const 
   return out;
 }
 
-}  // namespace wsm::recognize
+}  // namespace wsm::features

@@ -5,17 +5,20 @@
 // descriptors scored by a vectorized integer kernel, and each query's priority queue and visited
 // marks are reused scratch. FLANN spends most of a query allocating and popping its heap (about
 // 16 µs per SIFT query here at 32 checks); this does the same search in a fraction of that.
-// Private to recognize.
 
 #include <cstdint>
 #include <span>
 #include <vector>
 
-namespace wsm::recognize {
+#include "wsm/features/export.h"
 
+namespace wsm::core {
 struct SplitMix;
+}
 
-class DescriptorForest {
+namespace wsm::features {
+
+class WSM_FEATURES_EXPORT DescriptorForest {
  public:
   static constexpr int kDim = 128;
 
@@ -42,7 +45,7 @@ class DescriptorForest {
     std::uint16_t dim = 0;
     float split = 0;
   };
-  std::int32_t build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end, SplitMix& rng);
+  std::int32_t build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end, core::SplitMix& rng);
 
   std::vector<std::uint8_t> data_;
   std::size_t count_ = 0;
@@ -54,4 +57,4 @@ class DescriptorForest {
   std::vector<std::uint8_t> leaf_data_;
 };
 
-}  // namespace wsm::recognize
+}  // namespace wsm::features

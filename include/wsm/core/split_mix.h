@@ -1,12 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// SplitMix64 (Steele, Lea, Flood 2014): a tiny fixed generator for recognize's seeded choices
+// SplitMix64 (Steele, Lea, Flood 2014): a tiny fixed generator for seeded choices
 // (kd-forest splits, surface samples), the same numbers on every platform and library.
-// Private to recognize.
 
 #include <cstdint>
 
-namespace wsm::recognize {
+namespace wsm::core {
 
 struct SplitMix {
   std::uint64_t state = 0;
@@ -19,4 +18,4 @@ struct SplitMix {
   double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }  ///< [0, 1)
 };
 
-}  // namespace wsm::recognize
+}  // namespace wsm::core

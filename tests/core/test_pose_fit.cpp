@@ -6,9 +6,9 @@
 #include <limits>
 #include <random>
 
-#include "wsm/recognize/pose_fit.h"
+#include "wsm/core/pose_fit.h"
 
-namespace wsm::recognize {
+namespace wsm::core {
 namespace {
 
 core::Pose random_pose(std::mt19937& rng) {
@@ -76,4 +76,4 @@ TEST(HornPose, DegenerateInputsGiveNoPose) {
 }
 
 }  // namespace
-}  // namespace wsm::recognize
+}  // namespace wsm::core

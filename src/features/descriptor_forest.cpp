@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "descriptor_forest.h"
+#include "wsm/features/descriptor_forest.h"
 
 #include <algorithm>
 #include <array>
 #include <functional>
 
-#include "split_mix.h"
+#include "wsm/core/split_mix.h"
 
 
-namespace wsm::recognize {
+namespace wsm::features {
 
 namespace {
 
@@ -47,7 +47,7 @@ DescriptorForest::DescriptorForest(std::span<const std::uint8_t> descriptors, st
                                    std::uint64_t seed)
     : data_(descriptors.begin(), descriptors.begin() + static_cast<std::ptrdiff_t>(count * kDim)), count_(count) {
   if (count == 0) return;
-  SplitMix rng{seed};
+  core::SplitMix rng{seed};
   for (int t = 0; t < std::max(1, trees); ++t) {
     std::vector<std::uint32_t> ids(count);
     for (std::uint32_t i = 0; i < count; ++i) ids[i] = i;
@@ -60,7 +60,7 @@ DescriptorForest::DescriptorForest(std::span<const std::uint8_t> descriptors, st
 }
 
 std::int32_t DescriptorForest::build(std::vector<std::uint32_t>& ids, std::size_t begin, std::size_t end,
-                                     SplitMix& rng) {
+                                     core::SplitMix& rng) {
   const auto id = static_cast<std::int32_t>(nodes_.size());
   nodes_.emplace_back();
   if (end - begin <= kLeafSize) {
@@ -168,4 +168,4 @@ void DescriptorForest::knn(const std::uint8_t* q, int k, int checks, std::vector
   }
 }
 
-}  // namespace wsm::recognize
+}  // namespace wsm::features

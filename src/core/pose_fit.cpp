@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "wsm/recognize/pose_fit.h"
+#include "wsm/core/pose_fit.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <cmath>
 #include <limits>
 
-namespace wsm::recognize {
+namespace wsm::core {
 
 std::optional<core::Pose> horn_pose(std::span<const Eigen::Vector3d> model, std::span<const Eigen::Vector3d> scene) {
   const std::size_t n = model.size();
@@ -73,4 +73,4 @@ Eigen::Matrix<double, 6, 6> pose_covariance(const core::Pose& T, std::span<const
   return (sum2 / dof) * lu.inverse();
 }
 
-}  // namespace wsm::recognize
+}  // namespace wsm::core
