@@ -6,7 +6,11 @@
 #include <chrono>
 #include <cmath>
 #include <nanoflann.hpp>
+#include <limits>
+#include <stdexcept>
 #include <vector>
+
+#include "wsm/core/organized_normals.h"
 
 #include "wsm/planes/normals.h"
 
@@ -23,6 +27,10 @@ struct Points {
     return false;
   }
 };
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
 using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>, Points, 3, std::uint32_t>;
 
 }  // namespace
@@ -34,29 +42,52 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
   r.T_target_source = initial;
   target.check_consistent("wsm::registration::icp");
   source.check_consistent("wsm::registration::icp");
-  // Target points (finite) with normals for point-to-plane.
-  std::vector<Eigen::Vector3f> tn;
-  if (params.method == IcpMethod::point_to_plane) {
-    tn = target.has_normals() ? target.normals
-                              : planes::knn_normals(target, {.k = params.normal_neighbours});
+  if (params.max_iterations < 1 || !(params.max_correspondence_m > 0) || params.translation_tolerance_m < 0 ||
+      params.rotation_tolerance_rad < 0 || params.max_source_points < 1 || params.max_target_points < 1 ||
+      params.normal_neighbours < 3) {
+    throw std::invalid_argument("wsm::registration::icp: a parameter is out of range");
   }
+  const bool to_plane = params.method == IcpMethod::point_to_plane;
+  // An even subsample of the target, with normals for point-to-plane.
   Points tp;
   std::vector<Eigen::Vector3f> tnormals;
-  for (std::size_t i = 0; i < target.size(); ++i) {
-    if (!target.is_finite(i)) continue;
-    if (params.method == IcpMethod::point_to_plane && !tn[i].allFinite()) continue;
-    tp.p.push_back(target.positions[i]);
-    if (!tn.empty()) tnormals.push_back(tn[i]);
+  {
+    const std::size_t finite = target.count_finite();
+    const std::size_t stride = std::max<std::size_t>(1, (finite + params.max_target_points - 1) / params.max_target_points);
+    core::Cloud sample;
+    for (std::size_t i = 0, k = 0; i < target.size(); ++i) {
+      if (!target.is_finite(i) || k++ % stride != 0) continue;
+      Eigen::Vector3f n = Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN());
+      if (to_plane && target.has_normals()) {
+        n = target.normals[i];
+      } else if (to_plane && target.is_organized()) {
+        n = core::organized_normal(target, static_cast<int>(i % target.width), static_cast<int>(i / target.width));
+      }
+      sample.positions.push_back(target.positions[i]);
+      tnormals.push_back(n);
+    }
+    if (to_plane && !target.has_normals() && !target.is_organized()) {
+      sample.width = sample.positions.size();
+      sample.height = 1;
+      tnormals = planes::knn_normals(sample, {.k = params.normal_neighbours, .max_radius_m = 0.05, .threads = 0});
+    }
+    for (std::size_t i = 0; i < sample.positions.size(); ++i) {
+      if (to_plane && !tnormals[i].allFinite()) continue;
+      tp.p.push_back(sample.positions[i]);
+      if (to_plane) tnormals[tp.p.size() - 1] = tnormals[i];
+    }
+    tnormals.resize(to_plane ? tp.p.size() : 0);
   }
   std::vector<Eigen::Vector3d> sp;
   const std::size_t finite = source.count_finite();
-  const std::size_t stride = std::max<std::size_t>(1, finite / std::max<std::size_t>(1, params.max_source_points));
+  const std::size_t stride = std::max<std::size_t>(1, (finite + params.max_source_points - 1) / params.max_source_points);
   for (std::size_t i = 0, k = 0; i < source.size(); ++i) {
     if (!source.is_finite(i)) continue;
     if (k++ % stride == 0) sp.push_back(source.positions[i].cast<double>());
   }
   if (tp.p.size() < 10 || sp.size() < 10) {
     r.status = core::StatusCode::too_few_points;
+    r.timing.total_ms = ms_since(t0);
     return r;
   }
   Tree tree(3, tp, nanoflann::KDTreeSingleIndexAdaptorParams(12));
@@ -87,6 +118,7 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
     if (src.size() < 6) {
       r.status = core::StatusCode::too_few_points;
       r.T_target_source = T;
+      r.timing.total_ms = ms_since(t0);
       return r;
     }
     r.rmse_m = std::sqrt(sq / static_cast<double>(src.size()));
@@ -123,6 +155,7 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
       if (!x.allFinite()) {
         r.status = core::StatusCode::not_converged;
         r.T_target_source = T;
+        r.timing.total_ms = ms_since(t0);
         return r;
       }
       const double angle = x.head<3>().norm();
@@ -143,7 +176,7 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
   r.status = r.converged ? core::StatusCode::ok : core::StatusCode::not_converged;
   const Eigen::FullPivLU<Eigen::Matrix<double, 6, 6>> lu(AtA);
   if (lu.isInvertible()) r.covariance = r.rmse_m * r.rmse_m * lu.inverse();
-  r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  r.timing.icp_ms = r.timing.total_ms = ms_since(t0);
   return r;
 }
 

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // ICP baselines (issue 7): point-to-point and point-to-plane, with a kd-tree over the target,
-// correspondence rejection by distance and convergence on the pose increment. Work in progress.
+// correspondence rejection by distance and convergence on the pose increment.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -10,6 +10,7 @@
 #include "wsm/core/pose.h"
 #include "wsm/core/status.h"
 #include "wsm/registration/export.h"
+#include "wsm/registration/result.h"
 
 namespace wsm::registration {
 
@@ -22,25 +23,19 @@ struct IcpParams {
   double translation_tolerance_m = 1e-5;
   double rotation_tolerance_rad = 1e-5;
   std::size_t max_source_points = 5000; ///< an even subsample of the source's finite points
-  int normal_neighbours = 12;           ///< for the target's normals when it has none
-};
-
-/// What a registration found: T_target_source maps source coordinates into the target's.
-struct RegistrationResult {
-  core::StatusCode status = core::StatusCode::not_found;
-  core::Pose T_target_source = core::Pose::Identity();
-  std::size_t inliers = 0;
-  double rmse_m = 0;
-  bool converged = false;
-  int iterations = 0;
-  /// Covariance of the pose increment (rotation vector, then translation) at the result.
-  Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
-  double ms = 0;
+  /// An even subsample of the target's finite points. Point-to-plane needs no dense target: a
+  /// VGA view's 300 k points cost normals and a kd-tree for no gain in accuracy.
+  std::size_t max_target_points = 40000;
+  /// The target's normals, when it has none: from the organized neighbourhood of each sampled
+  /// point (organized clouds), else from this many nearest sampled neighbours.
+  int normal_neighbours = 12;
 };
 
 /// Aligns `source` to `target` starting from `initial` (T_target_source). Status
-/// `too_few_points` when either cloud has fewer than 10 finite points or fewer than 6 pairs
-/// survive; `ok` otherwise (see `converged`).
+/// `too_few_points` when either cloud has fewer than 10 finite points (with normals, for
+/// point-to-plane) or fewer than 6 pairs survive; `not_converged` at the iteration limit or when
+/// the pairs stop constraining the pose; `ok` otherwise. Throws std::invalid_argument for
+/// inconsistent clouds or bad parameters.
 [[nodiscard]] WSM_REGISTRATION_EXPORT RegistrationResult icp(const core::Cloud& target, const core::Cloud& source,
                                                              const core::Pose& initial = core::Pose::Identity(),
                                                              const IcpParams& params = {});

@@ -1,0 +1,127 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#pragma once
+// SIFT + plane registration of two views (seeds 000 §3.4, 001 §VI), with the ICP baselines of
+// icp.h as alternative or refinement.
+//
+// The seed's steps: (i) reduce the target's keypoints S_{t−1} to S'_{t−1}, those on its
+// extracted planes within a bound; (ii) match S'_{t−1} with the source's S_t; (iii) compute the
+// transform from the matched pairs with Horn's quaternion method. wsm makes (iii) robust: RANSAC
+// over 3-match samples screened by the 3D triangle constraint (seed 000 §3.2), then a joint
+// Gauss-Newton refinement of the keypoint pairs and of the source's plane points against the
+// target's planes (point-to-plane terms); when too few keypoints lie on planes, or the planar set
+// gives no consistent transform, all keypoints are used.
+
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "wsm/core/cloud.h"
+#include "wsm/core/pose.h"
+#include "wsm/features/keypoints.h"
+#include "wsm/planes/extract_planes.h"
+#include "wsm/registration/export.h"
+#include "wsm/registration/icp.h"
+#include "wsm/registration/result.h"
+
+namespace wsm::registration {
+
+/// One view as registration sees it, all in the view's own frame. Nothing is copied: the
+/// pointed-to data must outlive the call.
+struct RegistrationView {
+  const features::KeypointSet* keypoints = nullptr;   ///< 3D keypoints (features)
+  const core::Cloud* cloud = nullptr;                 ///< the view's points (ICP; plane points)
+  std::span<const planes::ExtractedPlane> planes{};   ///< extracted from `cloud` (inliers index it)
+  /// Target only: the keypoints known to lie on its planes (a model that keeps them across
+  /// views); null computes them with keypoints_on_planes.
+  const std::vector<std::uint32_t>* planar_keypoints = nullptr;
+};
+
+/// A view with the data it owns: what `prepare_view` gives.
+struct PreparedView {
+  features::KeypointSet keypoints;
+  core::Cloud cloud;
+  std::vector<planes::ExtractedPlane> planes;
+  double planes_ms = 0;
+  [[nodiscard]] RegistrationView view() const { return {&keypoints, &cloud, planes}; }
+};
+
+/// Extracts the planes of `cloud` (its keypoints, when organized, seed stage 1 of the
+/// extraction, seed 001 §III) and keeps all three together. Planes are optional to
+/// registration: a view without any still registers by all its keypoints.
+[[nodiscard]] WSM_REGISTRATION_EXPORT PreparedView prepare_view(features::KeypointSet keypoints, core::Cloud cloud,
+                                                                const planes::PlaneExtractionParams& params = {});
+
+enum class Method { features, icp, features_icp };
+
+/// "features", "icp", "features+icp"; nullopt for anything else.
+[[nodiscard]] WSM_REGISTRATION_EXPORT std::optional<Method> parse_method(std::string_view name);
+[[nodiscard]] WSM_REGISTRATION_EXPORT std::string_view to_string(Method method);
+
+struct FeatureRegistrationParams {
+  // (i) The reduced set S'_{t−1}.
+  bool use_planes = true;             ///< false: the seed's "SIFT" variant, all keypoints
+  double plane_distance_m = 0.01;     ///< a keypoint lies on a plane within this (+ range noise)
+  std::size_t min_planar_keypoints = 30;  ///< fewer on planes: all keypoints are used
+  // (ii) Matching: a kd-forest over the source's descriptors.
+  double ratio = 0.8;                 ///< Lowe's ratio test
+  double max_descriptor_distance = 300;  ///< L2 (descriptors have norm 512)
+  int kd_trees = 2;
+  int kd_checks = 64;
+  /// Each source keypoint keeps only its nearest target keypoint among the matches (one-to-one;
+  /// repeated texture otherwise gives many targets one source).
+  bool one_to_one = true;
+  /// With an initial guess: matches whose source keypoint it places farther than this from the
+  /// target keypoint are dropped (0 keeps all). Generous: a guess from arm kinematics is a few
+  /// centimetres off, a constant-pose guess along a sequence tens of centimetres.
+  double guess_gate_m = 0.0;
+  // (iii) RANSAC over triangles.
+  double length_tolerance_m = 0.006;  ///< the triangle constraint: two pairs' lengths agree within
+  double length_tolerance_rel = 0.03; ///< this + this × the length
+  double noise_per_m2 = 0.004;        ///< tolerances grow with the square of the range
+  double min_triangle_height_m = 0.02;  ///< thinner samples are rejected
+  double inlier_distance_m = 0.015;   ///< a pair fits a pose when it lands within this (+ noise)
+  std::size_t min_inliers = 8;        ///< fewer: not_found
+  int max_iterations = 2000;
+  double confidence = 0.999;
+  std::uint64_t seed = 1;
+  // Refinement.
+  bool refine_with_planes = true;
+  double plane_angle_rad = 0.17;      ///< plane pairs: normals within this after the RANSAC pose
+  double plane_offset_m = 0.04;       ///< and the source plane's centroid within this of the target plane
+  std::size_t plane_samples = 400;    ///< source plane points used per plane
+  /// Each plane counts as this many keypoint pairs in the refinement (its points are correlated:
+  /// a plane constrains three degrees of freedom however many points it has).
+  double plane_weight = 50;
+  int refine_iterations = 5;
+};
+
+struct RegisterParams {
+  Method method = Method::features_icp;
+  FeatureRegistrationParams features{};
+  IcpParams icp{};
+  /// The ICP that refines a feature result starts close: it may reject pairs much sooner.
+  double refine_icp_max_correspondence_m = 0.02;
+};
+
+/// Registers `source` onto `target`: the result's T_target_source maps source coordinates into
+/// the target's. `initial` (e.g. from arm kinematics) is used when given, never required: as
+/// ICP's start, and, for features, as a gate on matches (guess_gate_m) and a fallback when the
+/// features find nothing. Throws std::invalid_argument when the method needs an input the view
+/// lacks (features: keypoints; ICP: cloud) or for inconsistent keypoint sets.
+[[nodiscard]] WSM_REGISTRATION_EXPORT RegistrationResult register_views(
+    const RegistrationView& target, const RegistrationView& source, const RegisterParams& params = {},
+    const std::optional<core::Pose>& initial = std::nullopt);
+
+/// The feature + plane registration alone (steps i-iii and refinement).
+[[nodiscard]] WSM_REGISTRATION_EXPORT RegistrationResult register_features(
+    const RegistrationView& target, const RegistrationView& source, const FeatureRegistrationParams& params = {},
+    const std::optional<core::Pose>& initial = std::nullopt);
+
+/// Indices of the target keypoints within plane_distance_m (+ noise_per_m2 × range²) of one of
+/// `planes` (step i).
+[[nodiscard]] WSM_REGISTRATION_EXPORT std::vector<std::uint32_t> keypoints_on_planes(
+    const features::KeypointSet& keypoints, std::span<const planes::ExtractedPlane> planes,
+    const FeatureRegistrationParams& params);
+
+}  // namespace wsm::registration
