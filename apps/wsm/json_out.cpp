@@ -37,4 +37,12 @@ nlohmann::json timings_json(const core::StageTimer& timer) {
   return j;
 }
 
+nlohmann::json pose_row_major(const Eigen::Isometry3d& T) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) a.push_back(T.matrix()(r, c));
+  }
+  return a;
+}
+
 }  // namespace wsm::cli

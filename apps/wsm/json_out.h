@@ -3,6 +3,7 @@
 // JSON forms of the library's values, shared by the commands' --json output.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -12,6 +13,9 @@
 namespace wsm::cli {
 
 [[nodiscard]] inline nlohmann::json vec3(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+/// A pose as 16 numbers, row-major (the 4 × 4 matrix row after row).
+[[nodiscard]] nlohmann::json pose_row_major(const Eigen::Isometry3d& T);
 
 /// {"normal", "d", "area_m2", "obb": {"center", "axes": [x, y], "half_extents": [a, b]}, "hull"}.
 [[nodiscard]] nlohmann::json plane_json(const core::Plane& plane);

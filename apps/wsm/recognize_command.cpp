@@ -87,14 +87,6 @@ View load_view(const RecognizeOptions& o, core::StageTimer& timer) {
   return v;
 }
 
-nlohmann::json pose_rows(const core::Pose& T) {
-  nlohmann::json a = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    for (int c = 0; c < 4; ++c) a.push_back(T.matrix()(r, c));
-  }
-  return a;
-}
-
 }  // namespace
 
 void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
@@ -193,7 +185,7 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global) {
     for (const recognize::Detection& d : r.detections) {
       const core::Pose T = in_world ? *v.T_world_camera * d.T_scene_object : d.T_scene_object;
       nlohmann::json dj = {{"model", d.model},
-                           {"T", pose_rows(T)},
+                           {"T", pose_row_major(T)},
                            {"matches", d.matches},
                            {"rmse_m", d.rmse_m},
                            {"feature_rmse_m", d.feature_rmse_m},

@@ -88,11 +88,16 @@ struct FeatureRegistrationParams {
   // Refinement.
   bool refine_with_planes = true;
   double plane_angle_rad = 0.17;      ///< plane pairs: normals within this after the RANSAC pose
-  double plane_offset_m = 0.04;       ///< and the source plane's centroid within this of the target plane
+  /// and the source plane's centroid within this of the target plane (a split table's pieces,
+  /// a step of 3 cm, must not be paired).
+  double plane_offset_m = 0.015;
   std::size_t plane_samples = 400;    ///< source plane points used per plane
   /// Each plane counts as this many keypoint pairs in the refinement (its points are correlated:
-  /// a plane constrains three degrees of freedom however many points it has).
-  double plane_weight = 50;
+  /// a plane constrains three degrees of freedom however many points it has). Kept low because
+  /// a real sensor's planes are biased per view: on 7-Scenes (Kinect) the same counter tilts by
+  /// up to 1.5° between frames 10 apart; at weight 50 the median error of 7-Scenes pairs rose
+  /// from 0.2-0.5 cm (keypoints alone) to 0.3-0.9 cm, at 10 it stays at 0.2-0.6 cm.
+  double plane_weight = 10;
   int refine_iterations = 5;
 };
 
