@@ -101,3 +101,44 @@ if(octomap_FOUND)
 else()
   message(STATUS "wsm: OctoMap not installed (apt install liboctomap-dev): bench_octree without OctoMap")
 endif()
+
+# View registration (issue 7) against the ground truth of 7-Scenes and the Stanford bunny, and
+# bad inputs (not a Google Benchmark: prints the tables).
+add_executable(eval_registration registration/eval_registration.cpp)
+target_link_libraries(eval_registration PRIVATE wsm::registration wsm::features wsm::planes wsm::io)
+target_include_directories(eval_registration PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(eval_registration PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
+wsm_set_warnings(eval_registration)
+
+# Registration timings (Google Benchmark) on one 7-Scenes pair: keypoints, planes, features,
+# ICP; side by side with Open3D's and PCL's ICP in the same binary when they are installed, so
+# that every ratio comes from one run. PCL is looked up again with the components ICP needs
+# (a superset of the ones above, so PCL_LIBRARIES stays valid for anything after this).
+add_executable(bench_registration registration/bench_registration.cpp)
+target_link_libraries(bench_registration PRIVATE wsm::registration wsm::features wsm::planes wsm::io
+                                                 benchmark::benchmark)
+target_include_directories(bench_registration PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(bench_registration PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
+wsm_set_warnings(bench_registration)
+if(Open3D_FOUND)
+  target_sources(bench_registration PRIVATE registration/bench_open3d_registration.cpp)
+  target_link_libraries(bench_registration PRIVATE Open3D::Open3D)
+  target_compile_definitions(bench_registration PRIVATE WSM_BENCH_OPEN3D=1)
+  message(STATUS "wsm: Open3D ${Open3D_VERSION} found: Open3D's ICP in bench_registration")
+endif()
+if(PCL_FOUND)
+  find_package(PCL 1.13 QUIET COMPONENTS common io sample_consensus segmentation filters search kdtree surface
+                                         features registration)
+endif()
+if(PCL_FOUND)
+  target_sources(bench_registration PRIVATE registration/bench_pcl_registration.cpp)
+  # GCC 12 reports a false -Warray-bounds inside Eigen's SSE loads as PCL's ICP templates
+  # instantiate them (umeyama, the SVD estimation).
+  set_source_files_properties(registration/bench_pcl_registration.cpp PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+  target_link_libraries(bench_registration PRIVATE ${PCL_LIBRARIES})
+  target_include_directories(bench_registration SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_compile_definitions(bench_registration PRIVATE ${PCL_DEFINITIONS} WSM_BENCH_PCL=1)
+  message(STATUS "wsm: PCL ${PCL_VERSION} found: PCL's ICP in bench_registration")
+else()
+  message(STATUS "wsm: PCL (with registration, features) not installed: bench_registration without PCL")
+endif()

@@ -215,3 +215,8 @@ endif()
 
 # Registration (issue 7, in progress): ICP against analytic motions.
 wsm_add_test(test_registration SOURCES registration/test_icp.cpp LIBS wsm::registration)
+
+# Registration on real data (7-Scenes, Stanford bunny; skipped without ../shared/data) against
+# ground truth, and bad inputs through the public API.
+wsm_add_test(test_registration_real SOURCES registration/test_registration_real.cpp
+             LIBS wsm::registration wsm::features wsm::planes wsm::io)
