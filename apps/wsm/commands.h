@@ -24,5 +24,6 @@ void add_recognize_command(CLI::App& app, const GlobalOptions& global);
 void add_stereo_command(CLI::App& app, const GlobalOptions& global);
 void add_octree_command(CLI::App& app, const GlobalOptions& global);
 void add_register_command(CLI::App& app, const GlobalOptions& global);
+void add_model_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli

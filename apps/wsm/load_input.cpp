@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 #include "wsm/core/depth_to_cloud.h"
@@ -184,5 +185,38 @@ LoadedInput load_input_untimed(const std::string& path, const RgbdOptions& rgbd)
 }
 
 }  // namespace
+
+std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t size) {
+  std::size_t a = 0, b = size, step = 1;
+  if (!spec.empty()) {
+    std::vector<std::string> parts;
+    std::stringstream ss(spec);
+    for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
+    if (spec.back() == ':') parts.emplace_back();
+    auto num = [&](const std::string& s, std::size_t dflt) -> std::size_t {
+      if (s.empty()) return dflt;
+      std::size_t used = 0;
+      long long v = -1;
+      try {
+        v = std::stoll(s, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != s.size() || v < 0) throw std::invalid_argument("--frames " + spec + ": expected A:B:STEP with numbers >= 0");
+      return static_cast<std::size_t>(v);
+    };
+    if (parts.empty() || parts.size() > 3) throw std::invalid_argument("--frames " + spec + ": expected A:B:STEP");
+    a = num(parts[0], 0);
+    b = parts.size() > 1 ? std::min(num(parts[1], size), size) : std::min(a + 1, size);
+    step = parts.size() > 2 ? num(parts[2], 1) : 1;
+    if (step == 0) throw std::invalid_argument("--frames " + spec + ": STEP must be >= 1");
+  }
+  std::vector<std::size_t> out;
+  for (std::size_t i = a; i < b; i += step) out.push_back(i);
+  if (out.empty()) {
+    throw std::invalid_argument("--frames " + spec + " selects no frame of " + std::to_string(size));
+  }
+  return out;
+}
 
 }  // namespace wsm::cli

@@ -6,6 +6,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "wsm/core/cloud.h"
 #include "wsm/core/mesh.h"
@@ -56,6 +57,10 @@ struct StereoPairInput {
 /// Throws io::FileError for unreadable files and std::invalid_argument for mismatches.
 [[nodiscard]] StereoPairInput read_stereo_pair(const std::string& left, const std::string& right,
                                                const std::string& intrinsics, double baseline_m);
+
+/// Frame indices of "A:B:STEP" (B exclusive; empty parts: start, end, 1; "A" alone: frame A) over
+/// `size` frames. Throws std::invalid_argument naming --frames for a malformed or empty selection.
+[[nodiscard]] std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t size);
 
 /// An organized cloud from a dataset frame (its cloud, or its depth + colour + camera).
 [[nodiscard]] core::Cloud frame_to_cloud(const io::Frame& frame);

@@ -48,40 +48,6 @@ struct OctreeOptions {
   double min_depth_m = 0.3, max_depth_m = 3.0;  ///< stereo views
 };
 
-/// Frame indices of "A:B:STEP" (B exclusive, empty parts = start, end, 1) over `size` frames.
-std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t size) {
-  std::size_t a = 0, b = size, step = 1;
-  if (!spec.empty()) {
-    std::vector<std::string> parts;
-    std::stringstream ss(spec);
-    for (std::string p; std::getline(ss, p, ':');) parts.push_back(p);
-    if (spec.back() == ':') parts.emplace_back();
-    auto num = [&](const std::string& s, std::size_t dflt) -> std::size_t {
-      if (s.empty()) return dflt;
-      std::size_t used = 0;
-      long long v = -1;
-      try {
-        v = std::stoll(s, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != s.size() || v < 0) throw std::invalid_argument("--frames " + spec + ": expected A:B:STEP with numbers >= 0");
-      return static_cast<std::size_t>(v);
-    };
-    if (parts.empty() || parts.size() > 3) throw std::invalid_argument("--frames " + spec + ": expected A:B:STEP");
-    a = num(parts[0], 0);
-    b = parts.size() > 1 ? std::min(num(parts[1], size), size) : std::min(a + 1, size);
-    step = parts.size() > 2 ? num(parts[2], 1) : 1;
-    if (step == 0) throw std::invalid_argument("--frames " + spec + ": STEP must be >= 1");
-  }
-  std::vector<std::size_t> out;
-  for (std::size_t i = a; i < b; i += step) out.push_back(i);
-  if (out.empty()) {
-    throw std::invalid_argument("--frames " + spec + " selects no frame of " + std::to_string(size));
-  }
-  return out;
-}
-
 /// One view ready for the octree: its organized camera-frame cloud, camera and pose.
 struct ViewInput {
   std::string name;
