@@ -178,7 +178,7 @@ endif()
 # Self filter (masking, seed 002 §V-B): the rules on analytic cases, bad inputs, and known
 # objects / robot links / detections in free space against the simulator's ground truth.
 wsm_add_test(test_scene
-  SOURCES scene/test_self_filter.cpp scene/test_self_filter_sim.cpp
+  SOURCES scene/test_self_filter.cpp scene/test_self_filter_sim.cpp scene/test_object_fusion.cpp
   LIBS wsm::scene wsm::sim)
 
 if(WSM_BUILD_CLI)
@@ -213,8 +213,10 @@ if(WSM_BUILD_CLI)
     PASS_REGULAR_EXPRESSION "\"detections\": [1-9].*\"masked_objects\": [1-9][0-9]*")
 endif()
 
-# Registration (issue 7, in progress): ICP against analytic motions.
-wsm_add_test(test_registration SOURCES registration/test_icp.cpp LIBS wsm::registration)
+# Registration (issue 7): ICP against analytic motions; feature + plane registration and the
+# growing-model registrar against the simulator's camera poses (RGB-D and stereo); bad inputs.
+wsm_add_test(test_registration SOURCES registration/test_icp.cpp registration/test_register_views.cpp
+  LIBS wsm::registration wsm::recognize wsm::segment wsm::sensing wsm::sim)
 
 # Registration on real data (7-Scenes, Stanford bunny; skipped without ../shared/data) against
 # ground truth, and bad inputs through the public API.
