@@ -5,33 +5,23 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
-#include <nanoflann.hpp>
 #include <limits>
 #include <stdexcept>
 #include <vector>
 
 #include "wsm/core/organized_normals.h"
 
+#include "point_tree.h"
 #include "wsm/planes/normals.h"
 
 namespace wsm::registration {
 
 namespace {
 
-struct Points {
-  std::vector<Eigen::Vector3f> p;
-  [[nodiscard]] std::size_t kdtree_get_point_count() const { return p.size(); }
-  [[nodiscard]] float kdtree_get_pt(std::size_t i, std::size_t d) const { return p[i][static_cast<int>(d)]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const {
-    return false;
-  }
-};
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, Points>, Points, 3, std::uint32_t>;
 
 }  // namespace
 
@@ -49,7 +39,7 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
   }
   const bool to_plane = params.method == IcpMethod::point_to_plane;
   // An even subsample of the target, with normals for point-to-plane.
-  Points tp;
+  PointSet tp;
   std::vector<Eigen::Vector3f> tnormals;
   {
     const std::size_t finite = target.count_finite();
@@ -90,7 +80,7 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
     r.timing.total_ms = ms_since(t0);
     return r;
   }
-  Tree tree(3, tp, nanoflann::KDTreeSingleIndexAdaptorParams(12));
+  PointTree tree(3, tp, nanoflann::KDTreeSingleIndexAdaptorParams(12));
   tree.buildIndex();
   const double max_d2 = params.max_correspondence_m * params.max_correspondence_m;
   core::Pose T = initial;
@@ -103,11 +93,7 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
     for (const auto& p : sp) {
       const Eigen::Vector3d q = T * p;
       const Eigen::Vector3f qf = q.cast<float>();
-      std::uint32_t idx = 0;
-      float d2 = 0;
-      nanoflann::KNNResultSet<float, std::uint32_t> rs(1);
-      rs.init(&idx, &d2);
-      tree.findNeighbors(rs, qf.data(), nanoflann::SearchParams(32));
+      const auto [idx, d2] = nearest(tree, qf);
       if (d2 > max_d2) continue;
       src.push_back(q);
       dst.push_back(tp.p[idx].cast<double>());

@@ -3,10 +3,12 @@
 
 #include <Eigen/Geometry>
 #include <chrono>
+#include <memory>
 #include <cmath>
 #include <stdexcept>
 
 #include "feature_matching.h"
+#include "overlap_check.h"
 #include "plane_refinement.h"
 #include "triangle_ransac.h"
 
@@ -31,11 +33,27 @@ struct SubsetResult {
   RansacResult ransac;
   std::vector<features::MatchPoint> pairs;
   std::size_t matches = 0;
+  std::size_t hypotheses = 0;
+  double overlap = -1;  ///< of the chosen hypothesis; −1 when not checked
+};
+
+// The points decide between distinct hypotheses (built on first use: one hypothesis, the usual
+// case, needs no kd-tree).
+struct LazyOverlap {
+  const core::Cloud* target = nullptr;
+  const core::Cloud* source = nullptr;
+  std::unique_ptr<OverlapCheck> check;
+  const OverlapCheck* get() {
+    if (target == nullptr || source == nullptr) return nullptr;
+    if (!check) check = std::make_unique<OverlapCheck>(*target, *source);
+    return check->usable() ? check.get() : nullptr;
+  }
 };
 
 SubsetResult register_subset(const features::KeypointSet& target, std::span<const std::uint32_t> subset,
                              const features::KeypointSet& source, const FeatureRegistrationParams& params,
-                             const std::optional<core::Pose>& initial, RegistrationTiming& timing) {
+                             const std::optional<core::Pose>& initial, LazyOverlap& overlap,
+                             RegistrationTiming& timing) {
   SubsetResult out;
   auto t0 = Clock::now();
   const std::vector<KeypointMatch> matches = match_keypoints(target, subset, source, params, initial);
@@ -49,7 +67,25 @@ SubsetResult register_subset(const features::KeypointSet& target, std::span<cons
     if (!s.allFinite() || !t.allFinite()) continue;
     out.pairs.push_back({s, t, s.norm()});
   }
-  out.ransac = triangle_ransac(out.pairs, params);
+  std::vector<RansacResult> candidates = triangle_ransac(out.pairs, params);
+  out.hypotheses = candidates.size();
+  if (candidates.empty()) {
+    timing.ransac_ms += ms_since(t0);
+    return out;
+  }
+  std::size_t chosen = 0;
+  if (candidates.size() > 1) {
+    if (const OverlapCheck* check = overlap.get()) {
+      // The most inliers wins unless another hypothesis puts clearly more points on the target.
+      std::vector<double> scores;
+      for (const RansacResult& c : candidates) scores.push_back(check->score(c.T_target_source, params.inlier_distance_m, params.noise_per_m2));
+      for (std::size_t i = 1; i < candidates.size(); ++i) {
+        if (scores[i] > scores[chosen] + params.overlap_margin) chosen = i;
+      }
+      out.overlap = scores[chosen];
+    }
+  }
+  out.ransac = std::move(candidates[chosen]);
   timing.ransac_ms += ms_since(t0);
   return out;
 }
@@ -158,16 +194,19 @@ RegistrationResult register_features(const RegistrationView& target, const Regis
   // (ii)-(iii) on the planar set, then, when it is too small or gives nothing, on all keypoints.
   SubsetResult best;
   bool used_planes = false;
+  LazyOverlap overlap{target.cloud, source.cloud, nullptr};
   if (params.use_planes && planar.size() >= params.min_planar_keypoints) {
-    best = register_subset(*target.keypoints, planar, *source.keypoints, params, initial, r.timing);
+    best = register_subset(*target.keypoints, planar, *source.keypoints, params, initial, overlap, r.timing);
     used_planes = best.ransac.found && best.ransac.inliers.size() >= params.min_inliers;
   }
   if (!used_planes) {
-    SubsetResult every = register_subset(*target.keypoints, all, *source.keypoints, params, initial, r.timing);
+    SubsetResult every = register_subset(*target.keypoints, all, *source.keypoints, params, initial, overlap, r.timing);
     if (!best.ransac.found || every.ransac.inliers.size() > best.ransac.inliers.size()) best = std::move(every);
   }
   r.used_planes = used_planes;
   r.matches = best.matches;
+  r.hypotheses = best.hypotheses;
+  r.overlap = best.overlap;
   r.iterations = best.ransac.iterations;
   if (!best.ransac.found || best.ransac.inliers.size() < params.min_inliers) {
     r.status = core::StatusCode::not_found;

@@ -21,9 +21,15 @@ struct RansacResult {
 };
 
 /// `pairs[i].model` is the source point, `.scene` the target point, `.range` the source
-/// point's distance from its sensor (the noise grows with it). Deterministic for params.seed.
-[[nodiscard]] RansacResult triangle_ransac(const std::vector<features::MatchPoint>& pairs,
-                                           const FeatureRegistrationParams& params);
+/// point's distance from its sensor (the noise grows with it). Returns the distinct hypotheses
+/// (poses more than 3 cm or 3° apart) with at least min_inliers inliers and at least a third of
+/// the best one's, each refitted to its inliers, most inliers first, at most `max_candidates`:
+/// repeated texture (a tiled floor, a printed cloth, a row of equal boxes) gives a wrong
+/// transform nearly as many matches as the right one, and only the points can tell them apart.
+/// Deterministic for params.seed.
+[[nodiscard]] std::vector<RansacResult> triangle_ransac(const std::vector<features::MatchPoint>& pairs,
+                                                        const FeatureRegistrationParams& params,
+                                                        std::size_t max_candidates = 6);
 
 /// The verification parameters of `params` (tolerances, inlier distance) in the form
 /// features::inliers_of takes.

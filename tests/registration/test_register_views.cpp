@@ -30,9 +30,7 @@ struct SimSequence {
   std::vector<PreparedView> views;
 };
 
-// `count` views around the target, 0.8 m away, 15° of azimuth apart (seed 000 §3.4). Views much
-// farther apart fail on the simulator's table: its printed cloth is tiled 4 × 4, and at 30°
-// apart the keypoints of a tile shifted by one period (30 cm) outnumber the true overlap.
+// `count` views around the target, 0.8 m away, 15° of azimuth apart (seed 000 §3.4).
 SimSequence simulate_sequence(sim::SensorKind kind, std::uint64_t seed, int count, double step_rad = 0.26) {
   const double spread_rad = step_rad * (count - 1);
   const sim::Scene scene = sim::generate_scene({.seed = seed, .known_objects = 4, .clutter_objects = 3});
@@ -112,6 +110,20 @@ TEST(Registration, FeaturesSucceedWhereIcpFromIdentityFails) {
   const RegistrationResult g = register_features(s.views[0].view(), moved.view(), gated, guess);
   ASSERT_EQ(g.status, core::StatusCode::ok);
   EXPECT_LT(error_of(truth, g.T_target_source).cm, 1.0);
+}
+
+// The simulator's table cloth is one print tiled 4 × 4. Views 45° and 60° apart share little,
+// and the transform shifted by one tile (30 cm) gets more keypoint matches than the true one
+// (135 against 82, 103 against 61 on this scene): sequential RANSAC finds both, and the views'
+// points choose the true one.
+TEST(Registration, RepeatedTextureIsToldApartByThePoints) {
+  const SimSequence s = simulate_sequence(sim::SensorKind::rgbd, 11, 5);
+  for (const std::size_t b : {std::size_t{3}, std::size_t{4}}) {
+    const RegistrationResult r = register_features(s.views[0].view(), s.views[b].view());
+    ASSERT_EQ(r.status, core::StatusCode::ok) << "view " << b;
+    EXPECT_GE(r.hypotheses, 2u) << "view " << b;
+    EXPECT_LT(error_of(s.poses[0].inverse() * s.poses[b], r.T_target_source).cm, 1.0) << "view " << b;
+  }
 }
 
 TEST(Registration, WithoutPlanesFallsBackToAllKeypoints) {

@@ -85,6 +85,10 @@ struct FeatureRegistrationParams {
   int max_iterations = 2000;
   double confidence = 0.999;
   std::uint64_t seed = 1;
+  /// With the views' points given, a hypothesis with fewer inliers replaces the one with most
+  /// when it puts this much larger a share of the source points on the target's (repeated
+  /// texture: a tiled cloth gives the transform shifted by one tile nearly as many matches).
+  double overlap_margin = 0.03;
   // Refinement.
   bool refine_with_planes = true;
   double plane_angle_rad = 0.17;      ///< plane pairs: normals within this after the RANSAC pose

@@ -40,6 +40,8 @@ struct RegistrationResult {
   std::size_t planar_keypoints = 0; ///< target keypoints on its planes (the reduced set S'_{t−1})
   bool used_planes = false;         ///< false: fell back to all keypoints
   std::size_t plane_pairs = 0;      ///< plane correspondences used in the refinement
+  std::size_t hypotheses = 0;       ///< distinct RANSAC hypotheses the points chose among
+  double overlap = -1;              ///< share of source points on the target at the chosen one (−1: one hypothesis)
   RegistrationTiming timing;
 };
 
