@@ -253,15 +253,15 @@ if(WSM_BUILD_CLI)
   # A simulated scene, no database: every view registered, near the scene's camera poses (the
   # median includes the first view, whose error is 0 by definition, so the worst is checked too).
   add_test(NAME cli_model_sim
-    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 3 --objects 1 --clutter 1 --seed 7 -q && \"$0\" model \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 3 --objects 1 --clutter 1 --seed 5 -q && \"$0\" model \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_model_sim PROPERTIES
     PASS_REGULAR_EXPRESSION "\"error_vs_truth\": {[^}]*\"max_translation_m\": ${below_2cm}[^}]*\"median_translation_m\": ${below_1cm}.*\"registered\": 3,"
     FAIL_REGULAR_EXPRESSION "\"registered\": false")
-  # Known failure, enable when fixed: with seed 5 the table's print, tiled 4 x 4, repeats every
-  # ~0.3 m, and views 1 and 2 are registered one tile off (~0.36 m) with status ok.
+  # Known failure, enable when fixed: with seed 6 the table's print, tiled 4 x 4, repeats every
+  # ~0.3 m, and views 1 and 2 are still registered one tile off (~0.36 m) with status ok.
   add_test(NAME cli_model_sim_repeated_print
-    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 3 --objects 1 --clutter 1 --seed 5 -q && \"$0\" model \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 3 --objects 1 --clutter 1 --seed 6 -q && \"$0\" model \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_model_sim_repeated_print PROPERTIES DISABLED TRUE
     PASS_REGULAR_EXPRESSION "\"error_vs_truth\": {[^}]*\"max_translation_m\": ${below_2cm}[^}]*\"median_translation_m\": ${below_1cm}.*\"registered\": 3,"
