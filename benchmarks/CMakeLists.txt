@@ -102,6 +102,13 @@ else()
   message(STATUS "wsm: OctoMap not installed (apt install liboctomap-dev): bench_octree without OctoMap")
 endif()
 
+# Multi-view fusion (issue 7) against the simulator's ground truth: 5-view sequences registered
+# into one model, the fused target pose's depth error, objects, the table plane (prints tables).
+add_executable(eval_fusion registration/eval_fusion.cpp)
+target_link_libraries(eval_fusion PRIVATE wsm::registration wsm::scene wsm::recognize wsm::segment wsm::sensing wsm::sim)
+target_include_directories(eval_fusion PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+wsm_set_warnings(eval_fusion)
+
 # View registration (issue 7) against the ground truth of 7-Scenes and the Stanford bunny, and
 # bad inputs (not a Google Benchmark: prints the tables).
 add_executable(eval_registration registration/eval_registration.cpp)

@@ -258,12 +258,14 @@ if(WSM_BUILD_CLI)
   set_tests_properties(cli_model_sim PROPERTIES
     PASS_REGULAR_EXPRESSION "\"error_vs_truth\": {[^}]*\"max_translation_m\": ${below_2cm}[^}]*\"median_translation_m\": ${below_1cm}.*\"registered\": 3,"
     FAIL_REGULAR_EXPRESSION "\"registered\": false")
-  # Known failure, enable when fixed: with seed 6 the table's print, tiled 4 x 4, repeats every
-  # ~0.3 m, and views 1 and 2 are still registered one tile off (~0.36 m) with status ok.
+  # Repeated texture: the table's print is tiled 4 x 4 (a ~0.3 m period) and these views are 60
+  # degrees apart; the transform one tile off has more keypoint matches than the true one, and
+  # the points must choose (it was registered 0.36 m off before sequential RANSAC kept all
+  # hypotheses of at least min_inliers).
   add_test(NAME cli_model_sim_repeated_print
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 3 --objects 1 --clutter 1 --seed 6 -q && \"$0\" model \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
-  set_tests_properties(cli_model_sim_repeated_print PROPERTIES DISABLED TRUE
+  set_tests_properties(cli_model_sim_repeated_print PROPERTIES
     PASS_REGULAR_EXPRESSION "\"error_vs_truth\": {[^}]*\"max_translation_m\": ${below_2cm}[^}]*\"median_translation_m\": ${below_1cm}.*\"registered\": 3,"
     FAIL_REGULAR_EXPRESSION "\"registered\": false")
   # 7-Scenes frames 0, 10, 20, 30 into one model: all four registered, within 2 cm of the poses.

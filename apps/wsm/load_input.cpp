@@ -91,14 +91,15 @@ StereoPairInput read_stereo_pair(const std::string& left, const std::string& rig
   return in;
 }
 
-LoadedInput load_input_frame(const std::string& path, const RgbdOptions& rgbd, std::size_t frame) {
+LoadedInput load_input_frame(const std::string& path, const RgbdOptions& rgbd, std::size_t frame,
+                             const std::string& option) {
   LoadedInput in = load_input(path, rgbd);
   if (in.kind != InputKind::dataset) {
-    if (frame > 0) throw std::invalid_argument("--frame is for dataset folders; " + path + " is one frame");
+    if (frame > 0) throw std::invalid_argument(option + " is for dataset folders; " + path + " is one frame");
     return in;
   }
   if (frame >= in.dataset->size()) {
-    throw std::invalid_argument("--frame " + std::to_string(frame) + ": " + path + " has " +
+    throw std::invalid_argument(option + " " + std::to_string(frame) + ": " + path + " has " +
                                 std::to_string(in.dataset->size()) + " frames");
   }
   if (frame > 0) {

@@ -42,8 +42,9 @@ struct LoadedInput {
 
 /// As load_input, with frame `frame` of a dataset folder in `first_frame` and `cloud` (frames
 /// without depth, such as stereo views, leave `cloud` empty). Throws std::invalid_argument for a
-/// frame past the end.
-[[nodiscard]] LoadedInput load_input_frame(const std::string& path, const RgbdOptions& rgbd, std::size_t frame);
+/// frame past the end, naming `option` (the command's option that chose the frame).
+[[nodiscard]] LoadedInput load_input_frame(const std::string& path, const RgbdOptions& rgbd, std::size_t frame,
+                                           const std::string& option = "--frame");
 
 /// A rectified stereo pair named on the command line, with the left camera and the baseline
 /// when intrinsics are given.

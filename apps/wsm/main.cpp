@@ -47,7 +47,10 @@ int run(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11 prints the message (or the help); a bad command line exits with 2, as documented,
+    // whichever of CLI11's own codes the error carries.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   } catch (const wsm::io::FileError& e) {
     std::fprintf(stderr, "wsm: error: %s\n", e.what());
     return 1;

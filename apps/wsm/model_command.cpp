@@ -78,7 +78,7 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
   cmd->footer(
       "Example:\n"
       "  wsm model kitchen --frames 0:100:10 --json\n"
-      "  wsm sim --out scene --views 5 && wsm db build scene --out db && wsm model scene --db db --json\n"
+      "  wsm sim --out scene --views 5 && wsm db build --sim-catalog --out db && wsm model scene --db db --json\n"
       "Views that do not register are reported and left out. With ground-truth camera poses in the input, each "
       "view's error relative to the first view is reported.");
   cmd->callback([opt, &global] {
@@ -245,7 +245,8 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
                   j["error_vs_truth"]["max_rotation_deg"].get<double>());
     }
     for (const auto& oj : objs) {
-      std::printf("  %s seen in %d views", oj["model"].get<std::string>().c_str(), oj["views"].get<int>());
+      const int seen = oj["views"].get<int>();
+      std::printf("  %s seen in %d view%s", oj["model"].get<std::string>().c_str(), seen, seen == 1 ? "" : "s");
       if (oj.contains("error_vs_truth")) {
         std::printf(": %.1f mm from the truth (%.1f mm in depth), %.1f°",
                     oj["error_vs_truth"]["translation_m"].get<double>() * 1000,

@@ -80,8 +80,8 @@ void add_register_command(CLI::App& app, const GlobalOptions& global) {
       "--method icp, with --guess when the views have poses) or too_few_points. When both inputs carry camera poses "
       "(datasets, `wsm sim`), the error against them is printed too.");
   cmd->callback([opt, &global] {
-    ViewInput a = load_view_input(opt->a, {}, opt->frame_a, opt->min_depth_m, opt->max_depth_m);
-    ViewInput b = load_view_input(opt->b, {}, opt->frame_b, opt->min_depth_m, opt->max_depth_m);
+    ViewInput a = load_view_input(opt->a, {}, opt->frame_a, "--frame-a", opt->min_depth_m, opt->max_depth_m);
+    ViewInput b = load_view_input(opt->b, {}, opt->frame_b, "--frame-b", opt->min_depth_m, opt->max_depth_m);
     registration::RegisterParams params;
     if (opt->method == "auto") {
       params.method = a.has_image && b.has_image ? registration::Method::features_icp : registration::Method::icp;
@@ -134,6 +134,10 @@ void add_register_command(CLI::App& app, const GlobalOptions& global) {
                         {"keypoints", {{"a", a.prepared.keypoints.size()}, {"b", b.prepared.keypoints.size()}}},
                         {"planes", {{"a", a.prepared.planes.size()}, {"b", b.prepared.planes.size()}}},
                         {"matches", r.matches},
+                        {"keypoint_inliers", r.keypoint_inliers},
+                        {"ransac_draws", r.ransac_draws},
+                        {"hypotheses", r.hypotheses},
+                        {"overlap", r.overlap >= 0 ? nlohmann::json(r.overlap) : nlohmann::json(nullptr)},
                         {"planar_keypoints", r.planar_keypoints},
                         {"used_planes", r.used_planes},
                         {"plane_pairs", r.plane_pairs},

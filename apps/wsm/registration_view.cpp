@@ -46,9 +46,9 @@ ViewInput frame_view(io::Frame frame, double min_depth_m, double max_depth_m) {
   return v;
 }
 
-ViewInput load_view_input(const std::string& path, const RgbdOptions& rgbd, std::size_t frame, double min_depth_m,
-                          double max_depth_m) {
-  LoadedInput in = load_input_frame(path, rgbd, frame);
+ViewInput load_view_input(const std::string& path, const RgbdOptions& rgbd, std::size_t frame,
+                          const std::string& frame_option, double min_depth_m, double max_depth_m) {
+  LoadedInput in = load_input_frame(path, rgbd, frame, frame_option);
   if (in.kind == InputKind::dataset || in.kind == InputKind::rgbd) {
     ViewInput v = frame_view(std::move(in.first_frame), min_depth_m, max_depth_m);
     if (in.kind == InputKind::rgbd) v.name = path;

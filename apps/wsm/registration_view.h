@@ -30,9 +30,9 @@ struct ViewInput {
 /// keypoints lifted in 3D, planes.
 [[nodiscard]] ViewInput frame_view(io::Frame frame, double min_depth_m, double max_depth_m);
 
-/// Whatever `wsm info` reads, frame `frame` of a dataset. Clouds without an image registered
+/// Whatever `wsm info` reads, frame `frame` of a dataset (chosen by the command's `frame_option`). Clouds without an image registered
 /// with them (unorganized or colourless) give points and planes only.
 [[nodiscard]] ViewInput load_view_input(const std::string& path, const RgbdOptions& rgbd, std::size_t frame,
-                                        double min_depth_m, double max_depth_m);
+                                        const std::string& frame_option, double min_depth_m, double max_depth_m);
 
 }  // namespace wsm::cli

@@ -33,7 +33,7 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
   target.check_consistent("wsm::registration::icp");
   source.check_consistent("wsm::registration::icp");
   if (params.max_iterations < 1 || !(params.max_correspondence_m > 0) || params.translation_tolerance_m < 0 ||
-      params.rotation_tolerance_rad < 0 || params.max_source_points < 1 || params.max_target_points < 1 ||
+      params.rotation_tolerance_rad < 0 || params.reject_factor < 0 || params.max_source_points < 1 || params.max_target_points < 1 ||
       params.normal_neighbours < 3) {
     throw std::invalid_argument("wsm::registration::icp: a parameter is out of range");
   }
@@ -90,12 +90,27 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
     std::vector<Eigen::Vector3d> src, dst;
     std::vector<Eigen::Vector3d> nrm;
     double sq = 0;
-    for (const auto& p : sp) {
-      const Eigen::Vector3d q = T * p;
-      const Eigen::Vector3f qf = q.cast<float>();
-      const auto [idx, d2] = nearest(tree, qf);
-      if (d2 > max_d2) continue;
-      src.push_back(q);
+    std::vector<std::pair<std::uint32_t, float>> pairs(sp.size());
+    double sum_d = 0;
+    std::size_t within = 0;
+    for (std::size_t i = 0; i < sp.size(); ++i) {
+      pairs[i] = nearest(tree, (T * sp[i]).cast<float>());
+      if (pairs[i].second <= max_d2) {
+        sum_d += std::sqrt(static_cast<double>(pairs[i].second));
+        ++within;
+      }
+    }
+    // Outlier rejection at a multiple of the mean pair distance (seed 002 §IV-A): pairs across
+    // occlusion edges and onto other surfaces bias the pose even inside the distance bound.
+    double limit2 = max_d2;
+    if (params.reject_factor > 0 && within > 0) {
+      const double limit = params.reject_factor * sum_d / static_cast<double>(within);
+      limit2 = std::min(max_d2, limit * limit);
+    }
+    for (std::size_t i = 0; i < sp.size(); ++i) {
+      const auto [idx, d2] = pairs[i];
+      if (d2 > limit2) continue;
+      src.push_back(T * sp[i]);
       dst.push_back(tp.p[idx].cast<double>());
       if (!tnormals.empty()) nrm.push_back(tnormals[idx].cast<double>());
       sq += d2;

@@ -123,7 +123,9 @@ ModelStep ModelRegistrar::add(const RegistrationView& view, const std::optional<
   }
   const core::Pose start = guess.value_or(*last_registered_);
   step.result = register_views(target, view, rp, start);
-  step.registered = step.result.status == core::StatusCode::ok;
+  // ICP at its iteration limit still gives its best pose (not_converged); only views with no
+  // transform at all (not_found, too_few_points) are left out.
+  step.registered = step.result.status == core::StatusCode::ok || step.result.status == core::StatusCode::not_converged;
   step.T_world_view = step.registered ? step.result.T_target_source : start;
   if (step.registered) {
     const std::size_t before = planes_.size();

@@ -7,22 +7,35 @@ namespace wsm::registration {
 
 namespace {
 
-std::vector<Eigen::Vector3f> even_sample(const core::Cloud& c, std::size_t count) {
+std::vector<Eigen::Vector3f> even_sample(const core::Cloud& c, std::size_t count, const std::vector<std::uint8_t>* skip = nullptr) {
   std::vector<Eigen::Vector3f> out;
-  const std::size_t finite = c.count_finite();
-  if (finite == 0 || count == 0) return out;
-  const std::size_t stride = std::max<std::size_t>(1, finite / count);
+  std::size_t usable = 0;
+  for (std::size_t i = 0; i < c.size(); ++i) usable += c.is_finite(i) && (skip == nullptr || (*skip)[i] == 0) ? 1 : 0;
+  if (usable == 0 || count == 0) return out;
+  const std::size_t stride = std::max<std::size_t>(1, usable / count);
   for (std::size_t i = 0, k = 0; i < c.size(); ++i) {
-    if (c.is_finite(i) && k++ % stride == 0) out.push_back(c.positions[i]);
+    if (!c.is_finite(i) || (skip != nullptr && (*skip)[i] != 0)) continue;
+    if (k++ % stride == 0) out.push_back(c.positions[i]);
   }
   return out;
 }
 
 }  // namespace
 
-OverlapCheck::OverlapCheck(const core::Cloud& target, const core::Cloud& source, std::size_t source_samples,
-                           std::size_t target_points)
-    : samples_(even_sample(source, source_samples)) {
+OverlapCheck::OverlapCheck(const core::Cloud& target, const core::Cloud& source,
+                           std::span<const planes::ExtractedPlane> source_planes, std::size_t source_samples,
+                           std::size_t target_points) {
+  std::vector<std::uint8_t> on_plane(source.size(), 0);
+  std::size_t off_plane = source.count_finite();
+  for (const planes::ExtractedPlane& p : source_planes) {
+    for (const std::uint32_t i : p.inliers) {
+      if (i < on_plane.size() && on_plane[i] == 0 && source.is_finite(i)) {
+        on_plane[i] = 1;
+        --off_plane;
+      }
+    }
+  }
+  samples_ = off_plane >= 200 ? even_sample(source, source_samples, &on_plane) : even_sample(source, source_samples);
   targets_.p = even_sample(target, target_points);
   if (!usable()) return;
   tree_ = std::make_unique<PointTree>(3, targets_, nanoflann::KDTreeSingleIndexAdaptorParams(12));

@@ -42,10 +42,11 @@ struct SubsetResult {
 struct LazyOverlap {
   const core::Cloud* target = nullptr;
   const core::Cloud* source = nullptr;
+  std::span<const planes::ExtractedPlane> source_planes;
   std::unique_ptr<OverlapCheck> check;
   const OverlapCheck* get() {
     if (target == nullptr || source == nullptr) return nullptr;
-    if (!check) check = std::make_unique<OverlapCheck>(*target, *source);
+    if (!check) check = std::make_unique<OverlapCheck>(*target, *source, source_planes);
     return check->usable() ? check.get() : nullptr;
   }
 };
@@ -194,7 +195,7 @@ RegistrationResult register_features(const RegistrationView& target, const Regis
   // (ii)-(iii) on the planar set, then, when it is too small or gives nothing, on all keypoints.
   SubsetResult best;
   bool used_planes = false;
-  LazyOverlap overlap{target.cloud, source.cloud, nullptr};
+  LazyOverlap overlap{target.cloud, source.cloud, source.planes, nullptr};
   if (params.use_planes && planar.size() >= params.min_planar_keypoints) {
     best = register_subset(*target.keypoints, planar, *source.keypoints, params, initial, overlap, r.timing);
     used_planes = best.ransac.found && best.ransac.inliers.size() >= params.min_inliers;
@@ -224,7 +225,8 @@ RegistrationResult register_features(const RegistrationView& target, const Regis
   r.covariance = ref.covariance;
   r.plane_pairs = ref.plane_pairs;
   const std::vector<std::uint32_t> in = features::inliers_of(best.pairs, r.T_target_source, verify_params(params));
-  r.inliers = in.size();
+  r.inliers = r.keypoint_inliers = in.size();
+  r.ransac_draws = r.iterations;
   double sq = 0;
   for (const std::uint32_t i : in) sq += (r.T_target_source * best.pairs[i].model - best.pairs[i].scene).squaredNorm();
   r.rmse_m = in.empty() ? 0 : std::sqrt(sq / static_cast<double>(in.size()));
@@ -262,6 +264,7 @@ RegistrationResult register_views(const RegistrationView& target, const Registra
     r.rmse_m = fine.rmse_m;
     r.covariance = fine.covariance;
     r.converged = fine.converged;
+    r.iterations = fine.iterations;
   }
   r.timing.total_ms = ms_since(t_start);
   return r;

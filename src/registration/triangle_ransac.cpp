@@ -135,13 +135,13 @@ std::vector<RansacResult> triangle_ransac(const std::vector<MatchPoint>& pairs, 
   for (std::size_t round = 0; round < max_candidates; ++round) {
     RansacResult h = ransac_round(pairs, active, params, vp, rng);
     iterations += h.iterations;
-    const std::size_t floor = found.empty() ? 0 : found.front().inliers.size() / 3;
-    if (!h.found || h.inliers.size() < std::max<std::size_t>({3, params.min_inliers, floor})) break;
+    const std::size_t floor = std::max<std::size_t>(3, params.min_inliers);
+    if (!h.found || h.inliers.size() < floor) break;
     refit(pairs, h, vp);
     std::vector<std::uint8_t> explained(pairs.size(), 0);
     for (const std::uint32_t i : h.inliers) explained[i] = 1;
     std::erase_if(active, [&](std::uint32_t i) { return explained[i] != 0; });
-    if (h.inliers.size() >= std::max<std::size_t>({3, params.min_inliers, floor}) &&
+    if (h.inliers.size() >= floor &&
         std::all_of(found.begin(), found.end(), [&](const RansacResult& f) { return distinct(f.T_target_source, h.T_target_source); })) {
       found.push_back(std::move(h));
     }

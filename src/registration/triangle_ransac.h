@@ -22,8 +22,8 @@ struct RansacResult {
 
 /// `pairs[i].model` is the source point, `.scene` the target point, `.range` the source
 /// point's distance from its sensor (the noise grows with it). Returns the distinct hypotheses
-/// (poses more than 3 cm or 3° apart) with at least min_inliers inliers and at least a third of
-/// the best one's, each refitted to its inliers, most inliers first, at most `max_candidates`:
+/// (poses more than 3 cm or 3° apart) with at least min_inliers inliers, each refitted to its
+/// inliers, most inliers first, at most `max_candidates`:
 /// repeated texture (a tiled floor, a printed cloth, a row of equal boxes) gives a wrong
 /// transform nearly as many matches as the right one, and only the points can tell them apart.
 /// Deterministic for params.seed.

@@ -20,8 +20,11 @@ struct IcpParams {
   IcpMethod method = IcpMethod::point_to_plane;
   int max_iterations = 30;
   double max_correspondence_m = 0.05;   ///< pairs farther apart are rejected
-  double translation_tolerance_m = 1e-5;
-  double rotation_tolerance_rad = 1e-5;
+  /// Pairs farther apart than this × the mean distance of the pairs within the bound are
+  /// rejected too (seed 002 §IV-A uses 2); 0 disables.
+  double reject_factor = 2.0;
+  double translation_tolerance_m = 1e-4;  ///< converged when an iteration moves less than this
+  double rotation_tolerance_rad = 1e-4;  ///< and turns less than this
   std::size_t max_source_points = 5000; ///< an even subsample of the source's finite points
   /// An even subsample of the target's finite points. Point-to-plane needs no dense target: a
   /// VGA view's 300 k points cost normals and a kd-tree for no gain in accuracy.

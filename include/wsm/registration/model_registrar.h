@@ -32,7 +32,7 @@ struct ModelRegistrarParams {
 struct ModelStep {
   RegistrationResult result;      ///< T_target_source is T_world_view
   core::Pose T_world_view = core::Pose::Identity();
-  bool registered = false;        ///< false: not added to the model (T_world_view is the guess)
+  bool registered = false;        ///< status ok or not_converged; false: not added (T_world_view is the start pose)
   std::size_t planes_refined = 0; ///< model planes this view refined
   std::size_t planes_added = 0;
 };

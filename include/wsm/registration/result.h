@@ -27,9 +27,10 @@ struct RegistrationResult {
   /// the pose is still the best found).
   core::StatusCode status = core::StatusCode::not_found;
   core::Pose T_target_source = core::Pose::Identity();
+  // Of the last stage: the features for `features`, ICP for `icp` and `features+icp`.
   std::size_t inliers = 0;  ///< keypoint matches (features) or point pairs (ICP) at the result
   double rmse_m = 0;        ///< of those inliers
-  bool converged = false;
+  bool converged = false;   ///< features: a consistent transform; ICP: stopped on its tolerances
   int iterations = 0;       ///< RANSAC draws (features) or ICP iterations
   /// Covariance of a small correction δ = (rotation vector, rad; translation, m) applied on the
   /// left of T_target_source (T ← exp(δ)·T), in the target frame. Infinite diagonal entries mark
@@ -37,6 +38,8 @@ struct RegistrationResult {
   Eigen::Matrix<double, 6, 6> covariance = Eigen::Matrix<double, 6, 6>::Zero();
   // Features only.
   std::size_t matches = 0;          ///< descriptor matches after the ratio test
+  std::size_t keypoint_inliers = 0; ///< of them, consistent with the feature pose
+  int ransac_draws = 0;
   std::size_t planar_keypoints = 0; ///< target keypoints on its planes (the reduced set S'_{t−1})
   bool used_planes = false;         ///< false: fell back to all keypoints
   std::size_t plane_pairs = 0;      ///< plane correspondences used in the refinement
