@@ -9,6 +9,7 @@ endif()
 
 option(WSM_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(WSM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(WSM_BENCH_PEERS "Build the benchmarks' side-by-side parts against PCL and Open3D when installed" ON)
 option(WSM_BUILD_CLI "Build the wsm command-line tool" ${PROJECT_IS_TOP_LEVEL})
 option(WSM_WERROR "Treat compiler warnings as errors" OFF)
 option(WSM_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)

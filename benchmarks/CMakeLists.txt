@@ -22,8 +22,11 @@ wsm_set_warnings(bench_stereo)
 
 # Side-by-side with PCL, built only when scripts/install-peers has installed it. PCL's config
 # pulls in VTK, whose MPI part needs the C language enabled.
-find_file(WSM_PCL_CONFIG PCLConfig.cmake PATH_SUFFIXES cmake/pcl lib/x86_64-linux-gnu/cmake/pcl)
-if(WSM_PCL_CONFIG)
+# WSM_BENCH_PEERS=OFF skips them (the test suite does: PCL's headers are most of a build's time).
+if(WSM_BENCH_PEERS)
+  find_file(WSM_PCL_CONFIG PCLConfig.cmake PATH_SUFFIXES cmake/pcl lib/x86_64-linux-gnu/cmake/pcl)
+endif()
+if(WSM_BENCH_PEERS AND WSM_PCL_CONFIG)
   enable_language(C)
   find_package(PCL 1.13 QUIET COMPONENTS common io sample_consensus segmentation filters search kdtree surface)
 endif()
@@ -39,7 +42,9 @@ endif()
 
 # Planes and segmentation side by side with whichever peers are installed, in one binary so
 # that every ratio comes from one run.
-find_package(Open3D QUIET)
+if(WSM_BENCH_PEERS)
+  find_package(Open3D QUIET)
+endif()
 if(PCL_FOUND OR Open3D_FOUND)
   add_executable(bench_planes_vs_peers planes/bench_planes.cpp planes/bench_main.cpp)
   target_link_libraries(bench_planes_vs_peers PRIVATE wsm::segment wsm::sim wsm::io benchmark::benchmark)
