@@ -178,6 +178,8 @@ LoadedInput load_input_untimed(const std::string& path, const RgbdOptions& rgbd)
     in.kind = InputKind::mesh;
     in.format = ext.substr(1);
     in.mesh = io::load_mesh(path);
+  } else if (!fs::exists(path)) {
+    throw io::FileError(path, "does not exist (a file or a dataset folder)");
   } else {
     throw io::FileError(path, "has an extension wsm does not read (use .pcd, .ply, a mesh such as "
                               ".obj/.stl/.dae/.gltf, a dataset folder, or --depth/--intrinsics)");

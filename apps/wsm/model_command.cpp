@@ -154,8 +154,10 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
         const core::Pose truth = G0->inverse() * *v.T_world_camera;
         const core::Pose model = M0->inverse() * step.T_world_view;
         const core::Pose E = truth.inverse() * model;
-        vj["error_vs_truth"] = {{"translation_m", E.translation().norm()}, {"rotation_deg", angle_deg(E.linear())}};
+        // A view left out has no pose of its own to compare (it sits at its start pose).
+        vj["error_vs_truth"] = nullptr;
         if (step.registered) {
+          vj["error_vs_truth"] = {{"translation_m", E.translation().norm()}, {"rotation_deg", angle_deg(E.linear())}};
           t_err.push_back(E.translation().norm());
           r_err.push_back(angle_deg(E.linear()));
         }

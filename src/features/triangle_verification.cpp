@@ -12,7 +12,9 @@ namespace {
 
 double noise(const VerifyParams& p, double range) { return p.noise_per_m2 * range * range; }
 
-std::optional<core::Pose> fit(const std::vector<MatchPoint>& m, const std::vector<std::uint32_t>& idx) {
+}  // namespace
+
+std::optional<core::Pose> fit_matches(const std::vector<MatchPoint>& m, const std::vector<std::uint32_t>& idx) {
   std::vector<Eigen::Vector3d> a, b;
   a.reserve(idx.size());
   b.reserve(idx.size());
@@ -23,21 +25,24 @@ std::optional<core::Pose> fit(const std::vector<MatchPoint>& m, const std::vecto
   return core::horn_pose(a, b);
 }
 
-double rmse(const std::vector<MatchPoint>& m, const std::vector<std::uint32_t>& idx, const core::Pose& T) {
+double matches_rmse(const std::vector<MatchPoint>& m, const std::vector<std::uint32_t>& idx, const core::Pose& T) {
   double s = 0;
   for (const std::uint32_t i : idx) s += (T * m[i].model - m[i].scene).squaredNorm();
   return idx.empty() ? 0 : std::sqrt(s / static_cast<double>(idx.size()));
 }
 
-// Smallest height of the triangle (a, b, c): 2·area / longest side. Near-collinear triples
-// have a tiny height and give no stable rotation.
-double min_height(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+double triangle_min_height(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
   const double area2 = (b - a).cross(c - a).norm();
   const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
   return longest > 0 ? area2 / longest : 0;
 }
 
-}  // namespace
+bool lengths_agree(const MatchPoint& a, const MatchPoint& b, const VerifyParams& p) {
+  const double lm = (a.model - b.model).norm();
+  const double ls = (a.scene - b.scene).norm();
+  const double tol = p.length_tolerance_m + p.length_tolerance_rel * lm + noise(p, a.range) + noise(p, b.range);
+  return std::fabs(lm - ls) <= tol;
+}
 
 std::vector<std::uint32_t> inliers_of(const std::vector<MatchPoint>& m, const core::Pose& T, const VerifyParams& p,
                                       const std::vector<bool>* alive) {
@@ -62,9 +67,7 @@ std::vector<Hypothesis> verify_by_triangles(const std::vector<MatchPoint>& m, co
     for (std::size_t j = i + 1; j < n; ++j) {
       const double lm = (m[i].model - m[j].model).norm();
       if (lm < p.min_triangle_height_m) continue;  // the same model point twice: no constraint
-      const double ls = (m[i].scene - m[j].scene).norm();
-      const double tol = p.length_tolerance_m + p.length_tolerance_rel * lm + noise(p, m[i].range) + noise(p, m[j].range);
-      if (std::fabs(lm - ls) <= tol) {
+      if (lengths_agree(m[i], m[j], p)) {
         compat[i * n + j] = compat[j * n + i] = 1;
         partners[i].push_back(static_cast<std::uint32_t>(j));
         partners[j].push_back(static_cast<std::uint32_t>(i));
@@ -84,9 +87,9 @@ std::vector<Hypothesis> verify_by_triangles(const std::vector<MatchPoint>& m, co
       for (std::size_t y = x + 1; y < pa.size() && triangles < p.max_triangles_per_seed; ++y) {
         const std::uint32_t c = pa[y];
         if (!alive[c] || !compat[b * n + c]) continue;
-        if (min_height(m[a].model, m[b].model, m[c].model) < p.min_triangle_height_m) continue;
+        if (triangle_min_height(m[a].model, m[b].model, m[c].model) < p.min_triangle_height_m) continue;
         ++triangles;
-        const auto T = fit(m, {a, b, c});
+        const auto T = fit_matches(m, {a, b, c});
         ++poses;
         if (!T) continue;
         std::vector<std::uint32_t> in = inliers_of(m, *T, p, &alive);
@@ -102,14 +105,14 @@ std::vector<Hypothesis> verify_by_triangles(const std::vector<MatchPoint>& m, co
     }
     // Refit on all inliers, and collect again at the refined pose (twice settles it).
     for (int round = 0; round < 2; ++round) {
-      const auto T = fit(m, best.inliers);
+      const auto T = fit_matches(m, best.inliers);
       if (!T) break;
       std::vector<std::uint32_t> in = inliers_of(m, *T, p, &alive);
       if (static_cast<int>(in.size()) < p.min_matches) break;
       best.T_scene_object = *T;
       best.inliers = std::move(in);
     }
-    best.rmse_m = rmse(m, best.inliers, best.T_scene_object);
+    best.rmse_m = matches_rmse(m, best.inliers, best.T_scene_object);
     for (const std::uint32_t i : best.inliers) alive[i] = false;
     alive[a] = false;
     out.push_back(std::move(best));
@@ -123,7 +126,7 @@ std::vector<Hypothesis> fit_all_matches(const std::vector<MatchPoint>& m, const 
   std::vector<std::uint32_t> idx(m.size());
   for (std::uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
   while (static_cast<int>(idx.size()) >= std::max(3, p.min_matches)) {
-    const auto T = fit(m, idx);
+    const auto T = fit_matches(m, idx);
     if (!T) return out;
     double mean = 0;
     for (const std::uint32_t i : idx) mean += (*T * m[i].model - m[i].scene).norm();
@@ -133,7 +136,7 @@ std::vector<Hypothesis> fit_all_matches(const std::vector<MatchPoint>& m, const 
       if ((*T * m[i].model - m[i].scene).norm() <= 2 * mean) kept.push_back(i);
     }
     if (kept.size() == idx.size() || static_cast<int>(kept.size()) < std::max(3, p.min_matches)) {
-      out.push_back({*T, idx, rmse(m, idx, *T)});
+      out.push_back({*T, idx, matches_rmse(m, idx, *T)});
       return out;
     }
     idx = std::move(kept);

@@ -10,41 +10,7 @@
 
 namespace wsm::registration {
 
-namespace {
-
 using features::MatchPoint;
-
-bool sides_agree(const MatchPoint& a, const MatchPoint& b, const features::VerifyParams& p) {
-  const double lt = (a.scene - b.scene).norm(), ls = (a.model - b.model).norm();
-  const double range = std::max(a.range, b.range);
-  const double tol = p.length_tolerance_m + p.length_tolerance_rel * ls + 2 * p.noise_per_m2 * range * range;
-  return std::abs(lt - ls) <= tol;
-}
-
-double min_height(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const double area2 = (b - a).cross(c - a).norm();
-  const double longest = std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
-  return longest > 0 ? area2 / longest : 0;
-}
-
-std::optional<core::Pose> fit(const std::vector<MatchPoint>& pairs, const std::vector<std::uint32_t>& idx) {
-  std::vector<Eigen::Vector3d> src, dst;
-  src.reserve(idx.size());
-  dst.reserve(idx.size());
-  for (const std::uint32_t i : idx) {
-    src.push_back(pairs[i].model);
-    dst.push_back(pairs[i].scene);
-  }
-  return core::horn_pose(src, dst);
-}
-
-double rmse(const std::vector<MatchPoint>& pairs, const std::vector<std::uint32_t>& idx, const core::Pose& T) {
-  double s = 0;
-  for (const std::uint32_t i : idx) s += (T * pairs[i].model - pairs[i].scene).squaredNorm();
-  return idx.empty() ? 0 : std::sqrt(s / static_cast<double>(idx.size()));
-}
-
-}  // namespace
 
 features::VerifyParams verify_params(const FeatureRegistrationParams& params) {
   features::VerifyParams v;
@@ -82,9 +48,9 @@ RansacResult ransac_round(const std::vector<MatchPoint>& pairs, const std::vecto
     if (i == j || j == k || i == k) continue;
     const MatchPoint &a = pool[i], &b = pool[j], &c = pool[k];
     // The triangle constraint screens the sample before any pose is computed.
-    if (!sides_agree(a, b, vp) || !sides_agree(b, c, vp) || !sides_agree(a, c, vp)) continue;
-    if (min_height(a.scene, b.scene, c.scene) < params.min_triangle_height_m) continue;
-    const std::optional<core::Pose> T = fit(pool, {i, j, k});
+    if (!features::lengths_agree(a, b, vp) || !features::lengths_agree(b, c, vp) || !features::lengths_agree(a, c, vp)) continue;
+    if (features::triangle_min_height(a.scene, b.scene, c.scene) < params.min_triangle_height_m) continue;
+    const std::optional<core::Pose> T = features::fit_matches(pool, {i, j, k});
     if (!T) continue;
     std::vector<std::uint32_t> in = features::inliers_of(pool, *T, vp);
     if (in.size() <= best.inliers.size()) continue;
@@ -107,7 +73,7 @@ RansacResult ransac_round(const std::vector<MatchPoint>& pairs, const std::vecto
 void refit(const std::vector<MatchPoint>& pairs, RansacResult& h, const features::VerifyParams& vp) {
   h.inliers = features::inliers_of(pairs, h.T_target_source, vp);
   for (int round = 0; round < 5; ++round) {
-    const std::optional<core::Pose> T = fit(pairs, h.inliers);
+    const std::optional<core::Pose> T = features::fit_matches(pairs, h.inliers);
     if (!T) break;
     std::vector<std::uint32_t> in = features::inliers_of(pairs, *T, vp);
     if (in.size() < 3) break;
@@ -116,7 +82,7 @@ void refit(const std::vector<MatchPoint>& pairs, RansacResult& h, const features
     h.inliers = std::move(in);
     if (same) break;
   }
-  h.rmse_m = rmse(pairs, h.inliers, h.T_target_source);
+  h.rmse_m = features::matches_rmse(pairs, h.inliers, h.T_target_source);
 }
 
 }  // namespace

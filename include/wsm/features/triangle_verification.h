@@ -4,6 +4,7 @@
 // hypotheses (one per object instance). Used by recognition (model to scene) and registration (view to view).
 
 #include <Eigen/Core>
+#include <optional>
 #include <vector>
 
 #include "wsm/core/pose.h"
@@ -32,6 +33,24 @@ struct Hypothesis {
   std::vector<std::uint32_t> inliers;  ///< indices into the MatchPoint list
   double rmse_m = 0;
 };
+
+/// The triangle constraint's test of one side: the distance between the two matches' model
+/// points and between their scene points agree within length_tolerance_m + length_tolerance_rel ×
+/// the model length + the range noise of both ends (a rigid motion keeps lengths).
+[[nodiscard]] WSM_FEATURES_EXPORT bool lengths_agree(const MatchPoint& a, const MatchPoint& b, const VerifyParams& p);
+
+/// Smallest height of the triangle (a, b, c): 2·area / longest side. Near-collinear triples have
+/// a tiny height and give no stable rotation.
+[[nodiscard]] WSM_FEATURES_EXPORT double triangle_min_height(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                                             const Eigen::Vector3d& c);
+
+/// Horn's pose (model → scene) of matches[idx]; empty as core::horn_pose is.
+[[nodiscard]] WSM_FEATURES_EXPORT std::optional<core::Pose> fit_matches(const std::vector<MatchPoint>& matches,
+                                                                        const std::vector<std::uint32_t>& idx);
+
+/// RMS distance of T·model from scene over matches[idx] (0 for none).
+[[nodiscard]] WSM_FEATURES_EXPORT double matches_rmse(const std::vector<MatchPoint>& matches,
+                                                      const std::vector<std::uint32_t>& idx, const core::Pose& T);
 
 /// The seed's pool procedure, made efficient: matches are tested in the given order (best
 /// descriptor distance first). A match seeds triangles with two of its compatible partners
