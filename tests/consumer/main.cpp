@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Links wsm::io, wsm::sensing (OpenCV's calib3d, privately) and wsm::recognize (features with
 // OpenCV's SIFT, render, nanoflann, privately) from an installed tree: writes a cloud and reads
-// it back, turns a disparity into depth, runs SIFT, and fits a pose.
+// it back, turns a disparity into depth, runs SIFT, fits a pose, builds an octree and runs ICP.
 #include <cstdio>
 #include <filesystem>
 
@@ -10,6 +10,7 @@
 #include "wsm/octree/build.h"
 #include "wsm/octree/octomap_file.h"
 #include "wsm/core/pose_fit.h"
+#include "wsm/registration/icp.h"
 #include "wsm/sensing/stereo.h"
 
 int main() {
@@ -36,7 +37,17 @@ int main() {
   const wsm::octree::Octree tree = builder.build();
   const bool octree_ok = tree.state_at({0.005, 0.005, 0.5}) == wsm::octree::CellState::occupied &&
                          !wsm::octree::to_octomap_bt(tree).empty();
-  const bool ok = octree_ok && back.size() == 2 && back.positions[1] == cloud.positions[1] && disparity.width == 32 &&
+  // ICP (wsm_registration, nanoflann privately) of a small grid onto itself: the identity.
+  wsm::core::Cloud grid;
+  for (int i = 0; i < 20; ++i) {
+    for (int j = 0; j < 20; ++j) grid.positions.emplace_back(0.01f * static_cast<float>(i), 0.01f * static_cast<float>(j), 0.02f * static_cast<float>((i * j) % 3));
+  }
+  grid.width = grid.positions.size();
+  grid.height = 1;
+  const wsm::registration::RegistrationResult icp =
+      wsm::registration::icp(grid, grid, Eigen::Isometry3d::Identity(), {.method = wsm::registration::IcpMethod::point_to_point});
+  const bool icp_ok = icp.inliers == grid.size() && icp.T_target_source.isApprox(Eigen::Isometry3d::Identity(), 1e-9);
+  const bool ok = octree_ok && icp_ok && back.size() == 2 && back.positions[1] == cloud.positions[1] && disparity.width == 32 &&
                   depth.data[0] == 5.0f && no_keypoints && pose && pose->isApprox(Eigen::Isometry3d::Identity());
   std::printf("wsm consumer: %s\n", ok ? "ok" : "MISMATCH");
   return ok ? 0 : 1;
