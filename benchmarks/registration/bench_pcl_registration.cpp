@@ -2,8 +2,8 @@
 // PCL's ICP on the pair's strided clouds (bench_pair.h), for ratios in the same run (built only
 // with PCL installed): pcl::IterativeClosestPoint (point-to-point, SVD) and
 // pcl::IterativeClosestPointWithNormals (point-to-plane, linear least squares, target normals),
-// 5 cm correspondences, 30 iterations at most, stopping like wsm when an iteration moves less
-// than 1e-5 m (transformation epsilon 1e-10 m²) and 1e-5 rad. Each iteration of the timing loop
+// 5 cm correspondences, 30 iterations at most, stopping as wsm does by default (an iteration
+// moving less than IcpParams' tolerances, 0.1 mm and 1e-4 rad). Each iteration of the timing loop
 // includes what PCL needs besides the ICP proper: the target's normals (NormalEstimationOMP,
 // 12 nearest neighbours, all hardware threads) for point-to-plane, and the kd-trees of the
 // target (normals; correspondences). The ICP itself runs on one thread.
@@ -18,6 +18,7 @@
 #include <cmath>
 
 #include "bench_pair.h"
+#include "wsm/registration/icp.h"
 
 namespace wsm::bench {
 namespace {
@@ -53,10 +54,13 @@ const Converted& converted(const RegistrationPair& p) {
 
 template <typename Icp>
 void configure(Icp& icp) {
+  const registration::IcpParams wsm;  // stop as wsm does by default
   icp.setMaxCorrespondenceDistance(kMaxCorrespondenceM);
   icp.setMaximumIterations(kMaxIterations);
-  icp.setTransformationEpsilon(1e-10);                   // squared translation of an iteration, m²
-  icp.setTransformationRotationEpsilon(std::cos(1e-5));  // cosine of an iteration's rotation
+  icp.setTransformationEpsilon(wsm.translation_tolerance_m *
+                               wsm.translation_tolerance_m);  // m² per iteration
+  icp.setTransformationRotationEpsilon(
+      std::cos(wsm.rotation_tolerance_rad));  // cosine of an iteration's rotation
 }
 
 core::Pose to_pose(const Eigen::Matrix4f& m) {

@@ -12,12 +12,15 @@
 //   icp_*_full/wsm         register_views, method icp, on the prepared views' full clouds;
 //   icp_*/<library>        ICP on the strided clouds of bench_pair.h, including what every ICP
 //                          needs besides its iterations: the target's normals (point-to-plane)
-//                          and kd-tree(s).
+//                          and kd-tree(s). wsm with its default parameters (pairs beyond twice
+//                          the mean pair distance rejected), and as wsm_reject0 without that
+//                          rejection, as Open3D and PCL run.
 // After the runs a summary prints each case's median time, errors and its time over the
 // feature registration's.
 //   bench_registration [--frames=A,B] [benchmark flags]
 #include <benchmark/benchmark.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -157,11 +160,12 @@ void bm_register(benchmark::State& state, registration::RegisterParams params) {
   }
 }
 
-void bm_wsm_icp(benchmark::State& state, registration::IcpMethod method) {
+void bm_wsm_icp(benchmark::State& state, registration::IcpMethod method, double reject_factor) {
   const RegistrationPair* p = pair_or_skip(state);
   if (!p) return;
   registration::IcpParams params;
   params.method = method;
+  params.reject_factor = reject_factor;
   params.max_iterations = kMaxIterations;
   params.max_correspondence_m = kMaxCorrespondenceM;
   params.normal_neighbours = kNormalNeighbours;
@@ -194,7 +198,11 @@ void register_all() {
     ip.method = Method::icp;
     ip.icp.method = m;
     benchmark::RegisterBenchmark((name + "_full/wsm").c_str(), bm_register, ip)->Unit(kMillisecond);
-    benchmark::RegisterBenchmark((name + "/wsm").c_str(), bm_wsm_icp, m)->Unit(kMillisecond);
+    benchmark::RegisterBenchmark((name + "/wsm").c_str(), bm_wsm_icp, m,
+                                 registration::IcpParams{}.reject_factor)
+        ->Unit(kMillisecond);
+    benchmark::RegisterBenchmark((name + "/wsm_reject0").c_str(), bm_wsm_icp, m, 0.0)
+        ->Unit(kMillisecond);
   }
 #ifdef WSM_BENCH_OPEN3D
   register_open3d();
@@ -207,6 +215,7 @@ void register_all() {
 // The console output, plus each case's median (or only) time and errors, for the summary.
 class SummaryReporter : public benchmark::ConsoleReporter {
  public:
+  using ConsoleReporter::ConsoleReporter;
   void ReportRuns(const std::vector<Run>& runs) override {
     ConsoleReporter::ReportRuns(runs);
     for (const Run& r : runs) {
@@ -322,7 +331,9 @@ int main(int argc, char** argv) {
   );
 #endif
   if (console) {
-    wsm::bench::SummaryReporter reporter;
+    wsm::bench::SummaryReporter reporter(isatty(STDOUT_FILENO)
+                                             ? benchmark::ConsoleReporter::OO_ColorTabular
+                                             : benchmark::ConsoleReporter::OO_Tabular);
     benchmark::RunSpecifiedBenchmarks(&reporter);
   } else {
     benchmark::RunSpecifiedBenchmarks();

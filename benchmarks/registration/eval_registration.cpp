@@ -7,9 +7,10 @@
 //       SIFT keypoints, then prepare_view's planes; timed apart). Methods: features (planes on),
 //       features with use_planes = false (the seed's "SIFT" variant), the same with the plane
 //       refinement off too, features+icp, and ICP point-to-plane and point-to-point from the
-//       identity on the full clouds. Per gap and method: status ok count, success (< 2 cm and
-//       < 2°, whatever the status), median and 90th-percentile translation / rotation errors,
-//       median and 90th-percentile registration time (after keypoints and planes).
+//       identity on the full clouds (and point-to-plane without the rejection of pairs beyond
+//       twice the mean pair distance, reject_factor = 0). Per gap and method: status ok count,
+//       success (< 2 cm and < 2°, whatever the status), median and 90th-percentile translation /
+//       rotation errors, median and 90th-percentile registration time (after keypoints and planes).
 //   (2) Stanford bunny scans (bun.conf ground truth, no images, so ICP only): adjacent scans,
 //       ICP point-to-point and point-to-plane from the identity and from the ground truth
 //       perturbed by 5° and 5 mm about four axes, for each of three correspondence distances.
@@ -104,6 +105,9 @@ std::vector<MethodSpec> seven_scenes_methods() {
   m.push_back({"icp point-to-plane", p});
   p.icp.method = registration::IcpMethod::point_to_point;
   m.push_back({"icp point-to-point", p});
+  p.icp.method = registration::IcpMethod::point_to_plane;
+  p.icp.reject_factor = 0;
+  m.push_back({"icp pt-to-plane reject=0", p});
   return m;
 }
 
@@ -274,6 +278,51 @@ void seven_scenes(std::size_t step, const std::vector<std::size_t>& gaps) {
       }
     }
     std::printf("%s\n", shown == 0 ? " none" : "");
+  }
+  // The issue's criterion: features (planes on) against point-to-plane ICP, per gap.
+  {
+    const auto index_of = [&](const char* name) {
+      std::size_t k = 0;
+      while (k + 1 < methods.size() && std::strcmp(methods[k].name, name) != 0) ++k;
+      return k;
+    };
+    const std::size_t f = index_of("features"), icp = index_of("icp point-to-plane");
+    std::printf(
+        "\nfeatures against icp point-to-plane (issue 7: <= 20 ms per pair after keypoints, >= 4x "
+        "faster than\n"
+        "point-to-plane ICP at lower error): median time, time ratio, median t / r errors, success "
+        "rates\n");
+    std::printf("%-4s %9s %9s %7s %15s %15s %15s\n", "gap", "feat ms", "icp ms", "x",
+                "t cm feat/icp", "r deg feat/icp", "succ feat/icp");
+    for (std::size_t g = 0; g <= gaps.size(); ++g) {
+      std::vector<PairOutcome> a, b;
+      for (std::size_t k = 0; k < gaps.size(); ++k) {
+        if (g < gaps.size() && k != g) continue;
+        a.insert(a.end(), results[f][k].begin(), results[f][k].end());
+        b.insert(b.end(), results[icp][k].begin(), results[icp][k].end());
+      }
+      const auto stats = [](const std::vector<PairOutcome>& rows, double& ms, double& t, double& r,
+                            double& s) {
+        std::vector<double> vm, vt, vr;
+        double good = 0;
+        for (const auto& p : rows) {
+          vm.push_back(p.o.ms);
+          vt.push_back(p.o.t_err_m * 100);
+          vr.push_back(p.o.r_err_rad * kRadToDeg);
+          good += success(p.o) ? 1 : 0;
+        }
+        ms = median(vm);
+        t = median(vt);
+        r = median(vr);
+        s = 100 * good / static_cast<double>(std::max<std::size_t>(1, rows.size()));
+      };
+      double fm = 0, ft = 0, fr = 0, fs = 0, im = 0, it = 0, ir = 0, is = 0;
+      stats(a, fm, ft, fr, fs);
+      stats(b, im, it, ir, is);
+      const std::string gap = g < gaps.size() ? std::to_string(gaps[g]) : "all";
+      std::printf("%-4s %9.1f %9.1f %7.1f %7.2f/%-7.2f %7.2f/%-7.2f %6.0f/%.0f %%\n", gap.c_str(),
+                  fm, im, im / fm, ft, it, fr, ir, fs, is);
+    }
   }
   std::printf("\nStatus counts:\n");
   for (std::size_t m = 0; m < methods.size(); ++m) {
