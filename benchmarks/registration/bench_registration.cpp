@@ -245,7 +245,7 @@ class SummaryReporter : public benchmark::ConsoleReporter {
         "time of\n"
         "features/wsm (register_views after keypoints and planes); errors against the ground "
         "truth.\n");
-    std::printf("%-28s %-8s %12s %11s %9s %9s\n", "case", "library", "time", "x features",
+    std::printf("%-28s %-12s %12s %11s %9s %9s\n", "case", "library", "time", "x features",
                 "t err cm", "r err deg");
     for (const std::string& name : order_) {
       const std::size_t slash = name.rfind('/');
@@ -256,7 +256,7 @@ class SummaryReporter : public benchmark::ConsoleReporter {
       char t[32] = "", r[32] = "";
       if (std::isfinite(e.t_err_cm)) std::snprintf(t, sizeof t, "%.2f", e.t_err_cm);
       if (std::isfinite(e.r_err_deg)) std::snprintf(r, sizeof r, "%.2f", e.r_err_deg);
-      std::printf("%-28s %-8s %9.2f %-2s %11s %9s %9s\n", name.substr(0, slash).c_str(),
+      std::printf("%-28s %-12s %9.2f %-2s %11s %9s %9s\n", name.substr(0, slash).c_str(),
                   name.substr(slash + 1).c_str(), e.time, e.unit.c_str(), ratio, t, r);
     }
     // Each library's ICP against wsm's on the same clouds.
@@ -271,7 +271,7 @@ class SummaryReporter : public benchmark::ConsoleReporter {
         std::printf("\nICP on the same strided clouds: x wsm = time / wsm's time\n");
         header = true;
       }
-      std::printf("%-28s %-8s %8.2f x wsm\n", group.c_str(), lib.c_str(),
+      std::printf("%-28s %-12s %8.2f x wsm\n", group.c_str(), lib.c_str(),
                   entries_[name].time / w->time);
     }
   }

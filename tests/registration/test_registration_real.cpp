@@ -31,8 +31,9 @@ const test::FrameView& seven_scenes_frame(const io::DatasetReader& dataset, std:
 class SevenScenes : public ::testing::TestWithParam<std::size_t> {};
 
 // features+icp (the default method) within 2 cm and 2° of the ground truth on pairs spread over
-// the 100 frames. Measured (eval_registration, step 3): at gaps 5 and 20 every pair succeeds,
-// with median errors of a few millimetres and tenths of a degree.
+// the 100 frames. Measured (eval_registration at 3bc25b2, start frames every 3rd): gap 5, 32 of
+// 32 pairs within 2 cm and 2°, median 0.58 cm / 0.24°; gap 20, 24 of 27, median 1.09 cm /
+// 0.44°. Here: 0.4-1.3 cm at gap 5; 0.4, 0.4 and 1.5 cm (60-80, the closest to the bound) at 20.
 TEST_P(SevenScenes, FeaturesIcpWithinTwoCentimetresAndDegrees) {
   WSM_REQUIRE_DATA(folder, "sevenscenes_redkitchen");
   const auto dataset = io::open_dataset(folder);
@@ -66,7 +67,8 @@ INSTANTIATE_TEST_SUITE_P(Gaps, SevenScenes, ::testing::Values(5u, 20u),
 // A real frame registered onto itself: the identity by features; by ICP within a fraction of a
 // millimetre, because ICP subsamples the source (5000 points) and the target (40000)
 // independently, so most source points meet a neighbour of themselves, not themselves
-// (measured: 0.14 mm and 0.024° for icp, 0.27 mm and 0.016° for features+icp).
+// (measured at 3bc25b2: 0.10 mm and 0.002° for icp, 0.12 mm and 0.006° for features+icp; 0.02 mm
+// and 0.001° for features).
 TEST(SevenScenesSelf, IdenticalViewsGiveTheIdentity) {
   WSM_REQUIRE_DATA(folder, "sevenscenes_redkitchen");
   const auto dataset = io::open_dataset(folder);
@@ -85,9 +87,10 @@ TEST(SevenScenesSelf, IdenticalViewsGiveTheIdentity) {
 }
 
 // Point-to-plane ICP on the bunny's bun000 (target) and bun045 (34°, 5 cm apart by bun.conf;
-// 94 % overlap), 1 cm correspondences, 50 iterations. Measured: from the identity 0.2 mm and
-// 0.07° (14 iterations); from the ground truth perturbed by 5° and 5 mm about four axes
-// 0.24 mm and 0.07° each. Tolerances: 2 mm and 0.5°.
+// 94 % overlap), 1 cm correspondences, 50 iterations. Measured (eval_registration at 3bc25b2):
+// from the identity 0.1 mm and 0.07° (16 iterations); from the ground truth perturbed by 5° and
+// 5 mm about four axes 0.07 mm and 0.07° each (0.2-0.24 mm before the mean-distance rejection).
+// Tolerances: 2 mm and 0.5°.
 TEST(Bunny, PointToPlaneIcpAlignsBun045OntoBun000) {
   WSM_REQUIRE_DATA(folder, "stanford_bunny/data");
   const auto conf = test::read_bunny_conf(folder / "bun.conf");
