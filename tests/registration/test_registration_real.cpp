@@ -28,13 +28,13 @@ const test::FrameView& seven_scenes_frame(const io::DatasetReader& dataset, std:
   return *v;
 }
 
-class SevenScenes : public ::testing::TestWithParam<std::size_t> {};
+class RegistrationRealGap : public ::testing::TestWithParam<std::size_t> {};
 
 // features+icp (the default method) within 2 cm and 2° of the ground truth on pairs spread over
 // the 100 frames. Measured (eval_registration at 3bc25b2, start frames every 3rd): gap 5, 32 of
 // 32 pairs within 2 cm and 2°, median 0.58 cm / 0.24°; gap 20, 24 of 27, median 1.09 cm /
 // 0.44°. Here: 0.4-1.3 cm at gap 5; 0.4, 0.4 and 1.5 cm (60-80, the closest to the bound) at 20.
-TEST_P(SevenScenes, FeaturesIcpWithinTwoCentimetresAndDegrees) {
+TEST_P(RegistrationRealGap, SevenScenesFeaturesIcpWithin2cm2deg) {
   WSM_REQUIRE_DATA(folder, "sevenscenes_redkitchen");
   const auto dataset = io::open_dataset(folder);
   ASSERT_GE(dataset->size(), 100u);
@@ -59,7 +59,7 @@ TEST_P(SevenScenes, FeaturesIcpWithinTwoCentimetresAndDegrees) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Gaps, SevenScenes, ::testing::Values(5u, 20u),
+INSTANTIATE_TEST_SUITE_P(SevenScenes, RegistrationRealGap, ::testing::Values(5u, 20u),
                          [](const ::testing::TestParamInfo<std::size_t>& i) {
                            return "gap" + std::to_string(i.param);
                          });
@@ -69,7 +69,7 @@ INSTANTIATE_TEST_SUITE_P(Gaps, SevenScenes, ::testing::Values(5u, 20u),
 // independently, so most source points meet a neighbour of themselves, not themselves
 // (measured at 3bc25b2: 0.10 mm and 0.002° for icp, 0.12 mm and 0.006° for features+icp; 0.02 mm
 // and 0.001° for features).
-TEST(SevenScenesSelf, IdenticalViewsGiveTheIdentity) {
+TEST(RegistrationReal, SevenScenesIdenticalViewsGiveTheIdentity) {
   WSM_REQUIRE_DATA(folder, "sevenscenes_redkitchen");
   const auto dataset = io::open_dataset(folder);
   const test::FrameView& v = seven_scenes_frame(*dataset, 0);
@@ -91,7 +91,7 @@ TEST(SevenScenesSelf, IdenticalViewsGiveTheIdentity) {
 // from the identity 0.1 mm and 0.07° (16 iterations); from the ground truth perturbed by 5° and
 // 5 mm about four axes 0.07 mm and 0.07° each (0.2-0.24 mm before the mean-distance rejection).
 // Tolerances: 2 mm and 0.5°.
-TEST(Bunny, PointToPlaneIcpAlignsBun045OntoBun000) {
+TEST(RegistrationReal, BunnyPointToPlaneIcpAlignsBun045OntoBun000) {
   WSM_REQUIRE_DATA(folder, "stanford_bunny/data");
   const auto conf = test::read_bunny_conf(folder / "bun.conf");
   const core::Cloud target = io::read_ply_cloud(folder / "bun000.ply");
@@ -124,7 +124,7 @@ TEST(Bunny, PointToPlaneIcpAlignsBun045OntoBun000) {
 
 // ---- bad inputs (synthetic, no data needed) ---------------------------------------------------
 
-TEST(BadInputs, StatusAsDocumented) {
+TEST(RegistrationBadInputs, StatusAsDocumented) {
   for (const test::BadInputCase& c : test::bad_input_cases()) {
     SCOPED_TRACE(c.name + " / " + std::string(to_string(c.method)));
     RegisterParams p;
@@ -148,7 +148,7 @@ TEST(BadInputs, StatusAsDocumented) {
   }
 }
 
-TEST(BadInputs, NoOverlapWithAGuessKeepsTheGuess) {
+TEST(RegistrationBadInputs, NoOverlapWithAGuessKeepsTheGuess) {
   const test::SyntheticView a = test::synthetic_view(Eigen::Vector3f::Zero(), 1);
   const test::SyntheticView b = test::synthetic_view(Eigen::Vector3f(1.0f, 0, 0), 2);
   core::Pose guess = core::Pose::Identity();
@@ -160,7 +160,7 @@ TEST(BadInputs, NoOverlapWithAGuessKeepsTheGuess) {
   EXPECT_LT(core::translation_error_m(r.T_target_source, guess), 1e-12);
 }
 
-TEST(BadInputs, AMissingInputThrows) {
+TEST(RegistrationBadInputs, AMissingInputThrows) {
   const test::SyntheticView v = test::synthetic_view(Eigen::Vector3f::Zero(), 1);
   RegisterParams p;
   p.method = Method::features;
