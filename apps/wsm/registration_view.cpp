@@ -25,7 +25,7 @@ ViewInput with_keypoints(std::string name, core::ImageU8 image, const core::Imag
     v.has_image = true;
   }
   v.image = std::move(image);
-  v.prepared = registration::prepare_view(std::move(keys), std::move(cloud));
+  v.prepared = registration::prepare_view(std::move(keys), std::move(cloud), {}, camera);
   return v;
 }
 

@@ -38,6 +38,11 @@ RegistrationResult icp(const core::Cloud& target, const core::Cloud& source, con
     throw std::invalid_argument("wsm::registration::icp: a parameter is out of range");
   }
   const bool to_plane = params.method == IcpMethod::point_to_plane;
+  if (target.count_finite() < 10 || source.count_finite() < 10) {  // before any normal is estimated
+    r.status = core::StatusCode::too_few_points;
+    r.timing.total_ms = ms_since(t0);
+    return r;
+  }
   // An even subsample of the target, with normals for point-to-plane.
   PointSet tp;
   std::vector<Eigen::Vector3f> tnormals;

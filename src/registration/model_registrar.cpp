@@ -60,6 +60,10 @@ void ModelRegistrar::insert(const RegistrationView& view, const core::Pose& T_wo
       keypoint_planar_.push_back(on_plane[i]);
     }
   }
+  if (view.depth && view.depth->cloud != nullptr) {
+    reference_cloud_ = *view.depth->cloud;
+    reference_ = DepthReference{&reference_cloud_, view.depth->camera, T_world_view * view.depth->T_target_camera};
+  }
   if (view.cloud != nullptr) {
     view_points_.push_back(world_sample(*view.cloud, T_world_view, params_.points_per_view));
     const core::Cloud world = core::transformed(*view.cloud, T_world_view);
@@ -111,7 +115,7 @@ ModelStep ModelRegistrar::add(const RegistrationView& view, const std::optional<
   points.height = 1;
   std::vector<planes::ExtractedPlane> model_planes;
   for (const planes::TrackedPlane& p : planes_) model_planes.push_back({p.plane, {}, p.rmse_m, 0});
-  RegistrationView target{&keys, &points, model_planes, &planar};
+  RegistrationView target{&keys, &points, model_planes, &planar, reference_};
   RegisterParams rp = params_.registration;
   // Without keypoints in the model or the view, only ICP can register.
   if (rp.method != Method::icp && (view.keypoints == nullptr || keys.empty())) rp.method = Method::icp;

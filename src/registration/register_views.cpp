@@ -8,9 +8,10 @@
 #include <stdexcept>
 
 #include "feature_matching.h"
-#include "overlap_check.h"
+#include "hypothesis_checks.h"
 #include "plane_refinement.h"
 #include "triangle_ransac.h"
+#include "wsm/core/depth_to_cloud.h"
 
 namespace wsm::registration {
 
@@ -34,26 +35,35 @@ struct SubsetResult {
   std::vector<features::MatchPoint> pairs;
   std::size_t matches = 0;
   std::size_t hypotheses = 0;
-  double overlap = -1;  ///< of the chosen hypothesis; −1 when not checked
+  double overlap = -1;     ///< of the chosen hypothesis; −1 when not checked
+  double free_space = -1;  ///< violations of the chosen hypothesis; −1 when not checked
 };
 
-// The points decide between distinct hypotheses (built on first use: one hypothesis, the usual
-// case, needs no kd-tree).
-struct LazyOverlap {
-  const core::Cloud* target = nullptr;
-  const core::Cloud* source = nullptr;
-  std::span<const planes::ExtractedPlane> source_planes;
-  std::unique_ptr<OverlapCheck> check;
-  const OverlapCheck* get() {
-    if (target == nullptr || source == nullptr) return nullptr;
-    if (!check) check = std::make_unique<OverlapCheck>(*target, *source, source_planes);
-    return check->usable() ? check.get() : nullptr;
+// The points decide between distinct hypotheses: by free space against the target's depth view
+// when there is one, else by overlap. Built on first use.
+struct LazyChecks {
+  const RegistrationView* target = nullptr;
+  const RegistrationView* source = nullptr;
+  bool built = false;
+  std::unique_ptr<FreeSpaceCheck> free_space;
+  std::unique_ptr<OverlapCheck> overlap;
+  void build() {
+    if (built) return;
+    built = true;
+    if (source->cloud == nullptr) return;
+    std::vector<Eigen::Vector3f> samples = off_plane_samples(*source->cloud, source->planes, 1500);
+    if (target->depth && target->depth->cloud != nullptr && target->depth->cloud->is_organized()) {
+      free_space = std::make_unique<FreeSpaceCheck>(*target->depth, std::move(samples));
+    } else if (target->cloud != nullptr) {
+      overlap = std::make_unique<OverlapCheck>(*target->cloud, std::move(samples));
+      if (!overlap->usable()) overlap.reset();
+    }
   }
 };
 
 SubsetResult register_subset(const features::KeypointSet& target, std::span<const std::uint32_t> subset,
                              const features::KeypointSet& source, const FeatureRegistrationParams& params,
-                             const std::optional<core::Pose>& initial, LazyOverlap& overlap,
+                             const std::optional<core::Pose>& initial, LazyChecks& checks,
                              RegistrationTiming& timing) {
   SubsetResult out;
   auto t0 = Clock::now();
@@ -75,16 +85,27 @@ SubsetResult register_subset(const features::KeypointSet& target, std::span<cons
     return out;
   }
   std::size_t chosen = 0;
-  if (candidates.size() > 1) {
-    if (const OverlapCheck* check = overlap.get()) {
-      // The most inliers wins unless another hypothesis puts clearly more points on the target.
-      std::vector<double> scores;
-      for (const RansacResult& c : candidates) scores.push_back(check->score(c.T_target_source, params.inlier_distance_m, params.noise_per_m2));
-      for (std::size_t i = 1; i < candidates.size(); ++i) {
-        if (scores[i] > scores[chosen] + params.overlap_margin) chosen = i;
-      }
-      out.overlap = scores[chosen];
+  checks.build();
+  if (checks.free_space) {
+    // The most inliers wins unless another hypothesis contradicts the target's free space
+    // clearly less.
+    std::vector<double> through;
+    for (const RansacResult& c : candidates) {
+      through.push_back(checks.free_space->violations(c.T_target_source, params.inlier_distance_m, params.noise_per_m2));
     }
+    for (std::size_t i = 1; i < candidates.size(); ++i) {
+      if (through[i] >= 0 && (through[chosen] < 0 || through[i] < through[chosen] - params.free_space_margin)) chosen = i;
+    }
+    out.free_space = through[chosen];
+  } else if (checks.overlap && candidates.size() > 1) {
+    // The most inliers wins unless another hypothesis puts clearly more points on the target:
+    // a share at least overlap_ratio times as large and overlap_margin larger.
+    std::vector<double> scores;
+    for (const RansacResult& c : candidates) scores.push_back(checks.overlap->score(c.T_target_source, params.inlier_distance_m, params.noise_per_m2));
+    for (std::size_t i = 1; i < candidates.size(); ++i) {
+      if (scores[i] > scores[chosen] * params.overlap_ratio + params.overlap_margin) chosen = i;
+    }
+    out.overlap = scores[chosen];
   }
   out.ransac = std::move(candidates[chosen]);
   timing.ransac_ms += ms_since(t0);
@@ -120,7 +141,8 @@ std::string_view to_string(Method method) {
 }
 
 PreparedView prepare_view(features::KeypointSet keypoints, core::Cloud cloud,
-                          const planes::PlaneExtractionParams& params) {
+                          const planes::PlaneExtractionParams& params,
+                          const std::optional<core::PinholeCamera>& camera) {
   keypoints.check_consistent("wsm::registration::prepare_view");
   cloud.check_consistent("wsm::registration::prepare_view");
   PreparedView v;
@@ -141,6 +163,14 @@ PreparedView prepare_view(features::KeypointSet keypoints, core::Cloud cloud,
     v.planes = std::move(ex.planes);
   }
   v.planes_ms = ms_since(t0);
+  if (cloud.is_organized()) {
+    v.camera = camera;
+    if (!v.camera) v.camera = core::fit_pinhole(cloud);
+    if (v.camera && (static_cast<std::size_t>(v.camera->width) != cloud.width ||
+                     static_cast<std::size_t>(v.camera->height) != cloud.height)) {
+      throw std::invalid_argument("wsm::registration::prepare_view: the camera is not the organized cloud's size");
+    }
+  }
   v.keypoints = std::move(keypoints);
   v.cloud = std::move(cloud);
   return v;
@@ -178,7 +208,9 @@ RegistrationResult register_features(const RegistrationView& target, const Regis
   target.keypoints->check_consistent("wsm::registration::register_features (target)");
   source.keypoints->check_consistent("wsm::registration::register_features (source)");
   RegistrationResult r;
-  if (target.keypoints->size() < 3 || source.keypoints->size() < 3) {
+  // Fewer keypoints than the inliers a result needs can never register.
+  const std::size_t needed = std::max<std::size_t>(3, params.min_inliers);
+  if (target.keypoints->size() < needed || source.keypoints->size() < needed) {
     r.status = core::StatusCode::too_few_points;
     r.timing.total_ms = ms_since(t_start);
     return r;
@@ -195,19 +227,20 @@ RegistrationResult register_features(const RegistrationView& target, const Regis
   // (ii)-(iii) on the planar set, then, when it is too small or gives nothing, on all keypoints.
   SubsetResult best;
   bool used_planes = false;
-  LazyOverlap overlap{target.cloud, source.cloud, source.planes, nullptr};
+  LazyChecks checks{&target, &source, false, nullptr, nullptr};
   if (params.use_planes && planar.size() >= params.min_planar_keypoints) {
-    best = register_subset(*target.keypoints, planar, *source.keypoints, params, initial, overlap, r.timing);
+    best = register_subset(*target.keypoints, planar, *source.keypoints, params, initial, checks, r.timing);
     used_planes = best.ransac.found && best.ransac.inliers.size() >= params.min_inliers;
   }
   if (!used_planes) {
-    SubsetResult every = register_subset(*target.keypoints, all, *source.keypoints, params, initial, overlap, r.timing);
+    SubsetResult every = register_subset(*target.keypoints, all, *source.keypoints, params, initial, checks, r.timing);
     if (!best.ransac.found || every.ransac.inliers.size() > best.ransac.inliers.size()) best = std::move(every);
   }
   r.used_planes = used_planes;
   r.matches = best.matches;
   r.hypotheses = best.hypotheses;
   r.overlap = best.overlap;
+  r.free_space_violations = best.free_space;
   r.iterations = best.ransac.iterations;
   if (!best.ransac.found || best.ransac.inliers.size() < params.min_inliers) {
     r.status = core::StatusCode::not_found;

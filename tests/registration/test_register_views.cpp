@@ -164,10 +164,10 @@ TEST(Registration, BadInputsGiveStatusesNotCrashes) {
     EXPECT_EQ(register_views(a.view(), empty, p).status, core::StatusCode::too_few_points) << to_string(m);
     EXPECT_EQ(register_views(empty, a.view(), p).status, core::StatusCode::too_few_points) << to_string(m);
   }
-  // Too few keypoints: four of them.
+  // Too few keypoints: fewer than the 8 inliers a result needs.
   features::KeypointSet few;
-  for (std::size_t i = 0; i < 4; ++i) few.push_back(a.keypoints, i);
-  EXPECT_NE(register_features(a.view(), {&few, nullptr, {}, nullptr}).status, core::StatusCode::ok);
+  for (std::size_t i = 0; i < 7; ++i) few.push_back(a.keypoints, i);
+  EXPECT_EQ(register_features(a.view(), {&few, nullptr, {}, nullptr}).status, core::StatusCode::too_few_points);
   // No overlap: the same keypoints with descriptors from another place entirely (every
   // descriptor byte rotated): nothing consistent matches.
   features::KeypointSet other = a.keypoints;

@@ -177,10 +177,7 @@ struct BadInputCase {
   registration::Method method = registration::Method::features;
   core::StatusCode expected = core::StatusCode::not_found;
   bool expect_identity = false;  ///< the pose must be the identity (within 1e-4 m and rad)
-  /// not_found is accepted too: fewer keypoints than FeatureRegistrationParams::min_inliers
-  /// can never give a pose, which result.h calls too_few_points, while register_features
-  /// checks only for fewer than 3 and lets RANSAC fail (not_found).
-  bool or_not_found = false;
+  bool or_not_found = false;  ///< not_found is accepted too
   std::shared_ptr<const SyntheticView> target, source;
 };
 
@@ -205,7 +202,7 @@ inline std::vector<BadInputCase> bad_input_cases() {
   c.push_back(
       {"2 keypoints each", Method::features, StatusCode::too_few_points, false, false, two, two});
   c.push_back(
-      {"5 keypoints each", Method::features, StatusCode::too_few_points, false, true, five, five});
+      {"5 keypoints each", Method::features, StatusCode::too_few_points, false, false, five, five});
   c.push_back({"identical views", Method::features, StatusCode::ok, true, false, scene, scene});
   c.push_back({"identical views", Method::features_icp, StatusCode::ok, true, false, scene, scene});
   c.push_back({"identical views", Method::icp, StatusCode::ok, true, false, scene, scene});

@@ -21,8 +21,11 @@ struct IcpParams {
   int max_iterations = 30;
   double max_correspondence_m = 0.05;   ///< pairs farther apart are rejected
   /// Pairs farther apart than this × the mean distance of the pairs within the bound are
-  /// rejected too (seed 002 §IV-A uses 2); 0 disables.
-  double reject_factor = 2.0;
+  /// rejected too; 0 disables. Seed 002 §IV-A uses 2: on 7-Scenes pairs (Kinect) that doubled
+  /// the error at small gaps and cut ICP's success at a gap of 10 frames from 90 % to 67 %; with
+  /// none, ICP started at the true pose of simulated RGB-D views drifted 6-12 mm (pairs across
+  /// occlusion edges). 3 keeps both: 0.9-1.6 mm there, and 7-Scenes within 10 % of none.
+  double reject_factor = 3.0;
   double translation_tolerance_m = 1e-4;  ///< converged when an iteration moves less than this
   double rotation_tolerance_rad = 1e-4;  ///< and turns less than this
   std::size_t max_source_points = 5000; ///< an even subsample of the source's finite points

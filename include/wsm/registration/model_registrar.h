@@ -63,6 +63,9 @@ class WSM_REGISTRATION_EXPORT ModelRegistrar {
   std::vector<core::Cloud> view_points_;  ///< per view: world-frame subsample with normals
   std::vector<core::Pose> poses_;
   std::optional<core::Pose> last_registered_;
+  /// The latest registered view with a depth view: the model's free-space reference.
+  core::Cloud reference_cloud_;
+  std::optional<DepthReference> reference_;
   int views_ = 0;
 };
 

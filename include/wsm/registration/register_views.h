@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "wsm/core/cloud.h"
+#include "wsm/core/pinhole_camera.h"
 #include "wsm/core/pose.h"
 #include "wsm/features/keypoints.h"
 #include "wsm/planes/extract_planes.h"
@@ -25,6 +26,16 @@
 #include "wsm/registration/result.h"
 
 namespace wsm::registration {
+
+/// A depth view of a target: its organized cloud (its camera's frame, pixel (u, v) = camera
+/// pixel), the camera, and the camera's pose in the target's frame. Feature hypotheses are
+/// tested against it for free space: a true transform puts no source point where this camera saw
+/// through to a surface behind it.
+struct DepthReference {
+  const core::Cloud* cloud = nullptr;
+  core::PinholeCamera camera{};
+  core::Pose T_target_camera = core::Pose::Identity();
+};
 
 /// One view as registration sees it, all in the view's own frame. Nothing is copied: the
 /// pointed-to data must outlive the call.
@@ -35,6 +46,9 @@ struct RegistrationView {
   /// Target only: the keypoints known to lie on its planes (a model that keeps them across
   /// views); null computes them with keypoints_on_planes.
   const std::vector<std::uint32_t>* planar_keypoints = nullptr;
+  /// Target only: a depth view for the free-space test; without one, hypotheses are compared by
+  /// the share of source points near target points.
+  std::optional<DepthReference> depth{};
 };
 
 /// A view with the data it owns: what `prepare_view` gives.
@@ -42,15 +56,22 @@ struct PreparedView {
   features::KeypointSet keypoints;
   core::Cloud cloud;
   std::vector<planes::ExtractedPlane> planes;
+  std::optional<core::PinholeCamera> camera;  ///< of an organized cloud
   double planes_ms = 0;
-  [[nodiscard]] RegistrationView view() const { return {&keypoints, &cloud, planes}; }
+  [[nodiscard]] RegistrationView view() const {
+    RegistrationView v{&keypoints, &cloud, planes, nullptr, std::nullopt};
+    if (camera && cloud.is_organized()) v.depth = DepthReference{&cloud, *camera, core::Pose::Identity()};
+    return v;
+  }
 };
 
 /// Extracts the planes of `cloud` (its keypoints, when organized, seed stage 1 of the
-/// extraction, seed 001 §III) and keeps all three together. Planes are optional to
-/// registration: a view without any still registers by all its keypoints.
+/// extraction, seed 001 §III) and keeps all three together, with the camera of an organized
+/// cloud (`camera`, or else the pinhole its points fit). Planes are optional to registration: a
+/// view without any still registers by all its keypoints.
 [[nodiscard]] WSM_REGISTRATION_EXPORT PreparedView prepare_view(features::KeypointSet keypoints, core::Cloud cloud,
-                                                                const planes::PlaneExtractionParams& params = {});
+                                                                const planes::PlaneExtractionParams& params = {},
+                                                                const std::optional<core::PinholeCamera>& camera = std::nullopt);
 
 enum class Method { features, icp, features_icp };
 
@@ -86,9 +107,19 @@ struct FeatureRegistrationParams {
   double confidence = 0.999;
   std::uint64_t seed = 1;
   /// With the views' points given, a hypothesis with fewer inliers replaces the one with most
-  /// when it puts this much larger a share of the source points on the target's (repeated
-  /// texture: a tiled cloth gives the transform shifted by one tile nearly as many matches).
+  /// when it puts a share of the source points (off their planes) on the target's points at
+  /// least overlap_ratio times as large, and overlap_margin larger. Repeated texture (a tiled
+  /// cloth) gives a transform shifted by a tile more matches than the true one; such shifts put
+  /// 0-20 % of the points on the target, the true transforms 13-80 % (simulated tables), while
+  /// on real views the hypotheses near the truth differ by less than 1.3 × (7-Scenes 20-30 frames
+  /// apart, where a margin alone chose a 26-inlier pose over a 230-inlier one).
+  double overlap_ratio = 1.5;
   double overlap_margin = 0.03;
+  /// With a depth view of the target (RegistrationView::depth): a hypothesis with fewer inliers
+  /// replaces the one with most when the share of source points off their planes that the
+  /// target's camera saw through is lower by this much. True transforms: 0-5 % (simulated
+  /// tables, 7-Scenes 20-30 frames apart); tile shifts 25-100 %; a 10 cm-off 7-Scenes pose 14 %.
+  double free_space_margin = 0.05;
   // Refinement.
   bool refine_with_planes = true;
   double plane_angle_rad = 0.17;      ///< plane pairs: normals within this after the RANSAC pose
@@ -122,7 +153,8 @@ struct RegisterParams {
     const RegistrationView& target, const RegistrationView& source, const RegisterParams& params = {},
     const std::optional<core::Pose>& initial = std::nullopt);
 
-/// The feature + plane registration alone (steps i-iii and refinement).
+/// The feature + plane registration alone (steps i-iii and refinement). Status too_few_points
+/// when a view has fewer keypoints than min_inliers, not_found when no transform has that many.
 [[nodiscard]] WSM_REGISTRATION_EXPORT RegistrationResult register_features(
     const RegistrationView& target, const RegistrationView& source, const FeatureRegistrationParams& params = {},
     const std::optional<core::Pose>& initial = std::nullopt);

@@ -44,7 +44,10 @@ struct RegistrationResult {
   bool used_planes = false;         ///< false: fell back to all keypoints
   std::size_t plane_pairs = 0;      ///< plane correspondences used in the refinement
   std::size_t hypotheses = 0;       ///< distinct RANSAC hypotheses the points chose among
-  double overlap = -1;              ///< share of source points on the target at the chosen one (−1: one hypothesis)
+  double overlap = -1;              ///< share of source points on the target at the chosen one (−1: not measured)
+  /// Share of the source points off their planes that the target's depth view saw through at
+  /// the result (−1: no depth view of the target). Near 0 for a true transform.
+  double free_space_violations = -1;
   RegistrationTiming timing;
 };
 
