@@ -511,8 +511,7 @@ int bad_inputs() {
       const double ms = test::elapsed_ms(t0);
       const double t = r.T_target_source.translation().norm();
       const double rot = core::rotation_error_rad(r.T_target_source, core::Pose::Identity());
-      const bool status_ok =
-          r.status == c.expected || (c.or_not_found && r.status == core::StatusCode::not_found);
+      const bool status_ok = r.status == c.expected;
       const bool pass = status_ok && (!c.expect_identity || (t < 1e-4 && rot < 1e-4));
       failures += !pass;
       std::printf("%-18s %-13s %-15s %-15s %10.2g %10.2g %7.2f %s\n", c.name.c_str(),
@@ -550,11 +549,7 @@ int bad_inputs() {
                   method_name(m.method), "invalid_argument", e.what());
     }
   }
-  std::printf(
-      "%d unexpected. accepted: not_found where result.h's too_few_points (\"an input without "
-      "enough keypoints\")\n"
-      "would fit: fewer keypoints than min_inliers (8) can never give a pose.\n\n",
-      failures);
+  std::printf("%d unexpected.\n\n", failures);
   return failures;
 }
 

@@ -87,14 +87,20 @@ SubsetResult register_subset(const features::KeypointSet& target, std::span<cons
   std::size_t chosen = 0;
   checks.build();
   if (checks.free_space) {
-    // The most inliers wins unless another hypothesis contradicts the target's free space
-    // clearly less.
+    // The most inliers wins unless another hypothesis, itself well supported, contradicts the
+    // target's free space clearly less: at most half as often and free_space_margin less.
     std::vector<double> through;
     for (const RansacResult& c : candidates) {
       through.push_back(checks.free_space->violations(c.T_target_source, params.inlier_distance_m, params.noise_per_m2));
     }
+    const std::size_t support = std::max<std::size_t>(params.min_alternative_inliers,
+                                                      candidates.front().inliers.size() / 10);
     for (std::size_t i = 1; i < candidates.size(); ++i) {
-      if (through[i] >= 0 && (through[chosen] < 0 || through[i] < through[chosen] - params.free_space_margin)) chosen = i;
+      if (through[i] < 0 || candidates[i].inliers.size() < support) continue;
+      if (through[chosen] < 0 ||
+          (through[i] <= 0.5 * through[chosen] && through[i] < through[chosen] - params.free_space_margin)) {
+        chosen = i;
+      }
     }
     out.free_space = through[chosen];
   } else if (checks.overlap && candidates.size() > 1) {

@@ -131,11 +131,7 @@ TEST(RegistrationBadInputs, StatusAsDocumented) {
     p.method = c.method;
     RegistrationResult r;
     ASSERT_NO_THROW(r = register_views(c.target->view(), c.source->view(), p));
-    if (c.or_not_found && r.status == core::StatusCode::not_found) {
-      // Fewer keypoints than min_inliers: never a pose (see BadInputCase::or_not_found).
-    } else {
-      EXPECT_EQ(r.status, c.expected) << "got " << core::to_string(r.status);
-    }
+    EXPECT_EQ(r.status, c.expected) << "got " << core::to_string(r.status);
     EXPECT_TRUE(core::is_rigid(r.T_target_source, 1e-6));
     if (c.expect_identity) {
       EXPECT_LT(r.T_target_source.translation().norm(), 1e-4);

@@ -177,7 +177,6 @@ struct BadInputCase {
   registration::Method method = registration::Method::features;
   core::StatusCode expected = core::StatusCode::not_found;
   bool expect_identity = false;  ///< the pose must be the identity (within 1e-4 m and rad)
-  bool or_not_found = false;  ///< not_found is accepted too
   std::shared_ptr<const SyntheticView> target, source;
 };
 
@@ -197,25 +196,24 @@ inline std::vector<BadInputCase> bad_input_cases() {
       std::make_shared<const SyntheticView>(synthetic_view(Eigen::Vector3f::Zero(), 3, 5));
   const auto empty = std::make_shared<const SyntheticView>();
   std::vector<BadInputCase> c;
-  c.push_back({"no overlap", Method::features, StatusCode::not_found, false, false, scene, away});
-  c.push_back({"no overlap", Method::icp, StatusCode::too_few_points, false, false, scene, away});
+  c.push_back({"no overlap", Method::features, StatusCode::not_found, false, scene, away});
+  c.push_back({"no overlap", Method::icp, StatusCode::too_few_points, false, scene, away});
   c.push_back(
-      {"2 keypoints each", Method::features, StatusCode::too_few_points, false, false, two, two});
+      {"2 keypoints each", Method::features, StatusCode::too_few_points, false, two, two});
   c.push_back(
-      {"5 keypoints each", Method::features, StatusCode::too_few_points, false, false, five, five});
-  c.push_back({"identical views", Method::features, StatusCode::ok, true, false, scene, scene});
-  c.push_back({"identical views", Method::features_icp, StatusCode::ok, true, false, scene, scene});
-  c.push_back({"identical views", Method::icp, StatusCode::ok, true, false, scene, scene});
+      {"5 keypoints each", Method::features, StatusCode::too_few_points, false, five, five});
+  c.push_back({"identical views", Method::features, StatusCode::ok, true, scene, scene});
+  c.push_back({"identical views", Method::features_icp, StatusCode::ok, true, scene, scene});
+  c.push_back({"identical views", Method::icp, StatusCode::ok, true, scene, scene});
   c.push_back(
-      {"empty target", Method::features, StatusCode::too_few_points, false, false, empty, scene});
+      {"empty target", Method::features, StatusCode::too_few_points, false, empty, scene});
   c.push_back(
-      {"empty source", Method::features, StatusCode::too_few_points, false, false, scene, empty});
+      {"empty source", Method::features, StatusCode::too_few_points, false, scene, empty});
   c.push_back(
-      {"empty target", Method::icp, StatusCode::too_few_points, false, false, empty, scene});
+      {"empty target", Method::icp, StatusCode::too_few_points, false, empty, scene});
   c.push_back(
-      {"empty source", Method::icp, StatusCode::too_few_points, false, false, scene, empty});
-  c.push_back({"empty source", Method::features_icp, StatusCode::too_few_points, false, false,
-               scene, empty});
+      {"empty source", Method::icp, StatusCode::too_few_points, false, scene, empty});
+  c.push_back({"empty source", Method::features_icp, StatusCode::too_few_points, false, scene, empty});
   return c;
 }
 

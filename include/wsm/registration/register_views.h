@@ -116,10 +116,14 @@ struct FeatureRegistrationParams {
   double overlap_ratio = 1.5;
   double overlap_margin = 0.03;
   /// With a depth view of the target (RegistrationView::depth): a hypothesis with fewer inliers
-  /// replaces the one with most when the share of source points off their planes that the
-  /// target's camera saw through is lower by this much. True transforms: 0-5 % (simulated
-  /// tables, 7-Scenes 20-30 frames apart); tile shifts 25-100 %; a 10 cm-off 7-Scenes pose 14 %.
+  /// (at least min_alternative_inliers and a tenth of the best's) replaces the one with most
+  /// when the share of source points off their planes that the target's camera saw through is
+  /// at most half as large and lower by free_space_margin. True transforms: 0-5 % on RGB-D
+  /// (simulated tables, 7-Scenes 20-30 frames apart), 13-33 % on dense stereo (its fattened
+  /// object edges float in front of the background); tile shifts 25-100 %; a 10 cm-off 7-Scenes
+  /// pose 14 %.
   double free_space_margin = 0.05;
+  std::size_t min_alternative_inliers = 12;
   // Refinement.
   bool refine_with_planes = true;
   double plane_angle_rad = 0.17;      ///< plane pairs: normals within this after the RANSAC pose
