@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
 
 #include "wsm/registration/icp.h"
 
@@ -71,6 +73,30 @@ TEST(Icp, IdenticalAndEmptyClouds) {
   core::Pose far = core::Pose::Identity();
   far.pretranslate(Eigen::Vector3d(1, 0, 0));
   EXPECT_EQ(icp(c, core::transformed(c, far)).status, core::StatusCode::too_few_points);
+}
+
+TEST(Icp, NonFinitePointsAreSkipped) {
+  const core::Cloud target = corner_and_sphere();
+  core::Pose T_true = core::Pose::Identity();
+  T_true.rotate(Eigen::AngleAxisd(0.03, Eigen::Vector3d(0, 1, 1).normalized()));
+  T_true.pretranslate(Eigen::Vector3d(-0.006, 0.01, 0.004));
+  core::Cloud source = core::transformed(target, T_true.inverse());
+  core::Cloud holed = target;
+  const float inf = std::numeric_limits<float>::infinity(), nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t i = 0; i < source.size(); i += 7) source.positions[i].x() = (i % 2 == 0) ? nan : inf;
+  for (std::size_t i = 3; i < holed.size(); i += 11) holed.positions[i].z() = (i % 2 == 0) ? -inf : nan;
+  const RegistrationResult r = icp(holed, source);
+  EXPECT_EQ(r.status, core::StatusCode::ok);
+  EXPECT_LT(core::translation_error_m(r.T_target_source, T_true), 1e-3);
+  EXPECT_LT(core::rotation_error_rad(r.T_target_source, T_true), 1e-3);
+  // All points non-finite: too few.
+  core::Cloud none = target;
+  for (auto& p : none.positions) p.y() = nan;
+  EXPECT_EQ(icp(target, none).status, core::StatusCode::too_few_points);
+  // Bad parameters throw.
+  IcpParams bad;
+  bad.max_correspondence_m = 0;
+  EXPECT_THROW(icp(target, source, core::Pose::Identity(), bad), std::invalid_argument);
 }
 
 }  // namespace
