@@ -42,7 +42,7 @@ ModelRegistrar::ModelRegistrar(const ModelRegistrarParams& params) : params_(par
   }
 }
 
-void ModelRegistrar::insert(const RegistrationView& view, const core::Pose& T_world_view, int index) {
+void ModelRegistrar::insert(const RegistrationView& view, const core::Pose& T_world_view, int index, ModelStep& step) {
   if (view.keypoints != nullptr) {
     const std::vector<std::uint32_t> planar =
         keypoints_on_planes(*view.keypoints, view.planes, params_.registration.features);
@@ -70,7 +70,11 @@ void ModelRegistrar::insert(const RegistrationView& view, const core::Pose& T_wo
     planes::PlaneUpdateParams pp = params_.planes;
     pp.view = index;
     planes::PlaneUpdate up = planes::update_planes(planes_, world, {}, pp);
-    if (up.status == core::StatusCode::ok) planes_ = std::move(up.planes);
+    if (up.status == core::StatusCode::ok) {
+      planes_ = std::move(up.planes);
+      step.planes_refined = up.refined;
+      step.planes_added = up.added;
+    }
   } else {
     view_points_.emplace_back();
   }
@@ -86,9 +90,7 @@ ModelStep ModelRegistrar::add(const RegistrationView& view, const std::optional<
     step.result.status = core::StatusCode::ok;
     step.result.T_target_source = step.T_world_view;
     step.result.converged = true;
-    const std::size_t before = planes_.size();
-    insert(view, step.T_world_view, index);
-    step.planes_added = planes_.size() - before;
+    insert(view, step.T_world_view, index, step);
     poses_.push_back(step.T_world_view);
     last_registered_ = step.T_world_view;
     return step;
@@ -132,9 +134,7 @@ ModelStep ModelRegistrar::add(const RegistrationView& view, const std::optional<
   step.registered = step.result.status == core::StatusCode::ok || step.result.status == core::StatusCode::not_converged;
   step.T_world_view = step.registered ? step.result.T_target_source : start;
   if (step.registered) {
-    const std::size_t before = planes_.size();
-    insert(view, step.T_world_view, index);
-    step.planes_added = planes_.size() >= before ? planes_.size() - before : 0;
+    insert(view, step.T_world_view, index, step);
     last_registered_ = step.T_world_view;
   }
   poses_.push_back(step.T_world_view);

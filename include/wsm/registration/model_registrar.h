@@ -53,7 +53,8 @@ class WSM_REGISTRATION_EXPORT ModelRegistrar {
   [[nodiscard]] std::size_t keypoint_count() const { return keypoints_.size(); }
 
  private:
-  void insert(const RegistrationView& view, const core::Pose& T_world_view, int index);
+  /// Adds a registered view to the model; records the plane update in `step`.
+  void insert(const RegistrationView& view, const core::Pose& T_world_view, int index, ModelStep& step);
 
   ModelRegistrarParams params_;
   features::KeypointSet keypoints_;       ///< world frame
