@@ -84,35 +84,64 @@ class FeatureMerger {
   std::unordered_map<std::int64_t, std::vector<std::uint32_t>> grid_;
 };
 
+// One default access candidate: the direction, the closing axis across it, the width the jaws
+// must span and the grasp height.
+struct AccessCandidate {
+  Eigen::Vector3d dir, closing;
+  double width, height;
+};
+
 // Seed 000 Fig. 11: a small parallel-jaw gripper reaches a box along ±x or ±y of its frame when
 // the width across (the other horizontal extent) fits its opening, and from the top when the
 // narrower horizontal extent fits. Quality: the share of the opening left free.
-void default_access(ObjectEntry& e, const core::Bounds3& b, double opening) {
+std::vector<AccessCandidate> access_candidates(const core::Bounds3& b) {
   const Eigen::Vector3d lo = b.min, hi = b.max;
-  const Eigen::Vector3d ext = hi - lo, mid = 0.5 * (lo + hi);
-  auto add = [&](const Eigen::Vector3d& dir, const Eigen::Vector3d& closing, double width, double height) {
-    if (width > opening) return;
-    const double q = std::clamp(1.0 - width / opening, 0.05, 1.0);
-    e.access.push_back({dir, q});
+  const Eigen::Vector3d ext = hi - lo;
+  const double side_h = lo.z() + 0.5 * ext.z();
+  const bool x_narrow = ext.x() <= ext.y();
+  return {{{1, 0, 0}, {0, 1, 0}, ext.y(), side_h},
+          {{-1, 0, 0}, {0, 1, 0}, ext.y(), side_h},
+          {{0, 1, 0}, {1, 0, 0}, ext.x(), side_h},
+          {{0, -1, 0}, {1, 0, 0}, ext.x(), side_h},
+          {{0, 0, 1}, x_narrow ? Eigen::Vector3d(1, 0, 0) : Eigen::Vector3d(0, 1, 0), std::min(ext.x(), ext.y()),
+           hi.z() - std::min(0.03, ext.z() / 3)}};
+}
+
+double access_quality(double width, double opening) { return std::clamp(1.0 - width / opening, 0.05, 1.0); }
+
+void default_access(ObjectEntry& e, const core::Bounds3& b, double opening) {
+  const Eigen::Vector3d mid = 0.5 * (b.min + b.max);
+  for (const AccessCandidate& c : access_candidates(b)) {
+    if (c.width > opening) continue;
+    const double q = access_quality(c.width, opening);
+    e.access.push_back({c.dir, q});
     core::Pose T = core::Pose::Identity();
-    const Eigen::Vector3d z = -dir, y = closing.normalized();
+    const Eigen::Vector3d z = -c.dir, y = c.closing.normalized();
     T.linear().col(0) = y.cross(z);
     T.linear().col(1) = y;
     T.linear().col(2) = z;
-    T.translation() = Eigen::Vector3d(mid.x(), mid.y(), height);
-    e.grasps.push_back({T, width, q});
-  };
-  const double side_h = lo.z() + 0.5 * ext.z();
-  add({1, 0, 0}, {0, 1, 0}, ext.y(), side_h);
-  add({-1, 0, 0}, {0, 1, 0}, ext.y(), side_h);
-  add({0, 1, 0}, {1, 0, 0}, ext.x(), side_h);
-  add({0, -1, 0}, {1, 0, 0}, ext.x(), side_h);
-  const bool x_narrow = ext.x() <= ext.y();
-  add({0, 0, 1}, x_narrow ? Eigen::Vector3d(1, 0, 0) : Eigen::Vector3d(0, 1, 0), std::min(ext.x(), ext.y()),
-      hi.z() - std::min(0.03, ext.z() / 3));
+    T.translation() = Eigen::Vector3d(mid.x(), mid.y(), c.height);
+    e.grasps.push_back({T, c.width, q});
+  }
 }
 
 }  // namespace
+
+std::vector<AccessDirection> default_access_directions(const core::Bounds3& bounds, double gripper_max_opening_m) {
+  if (!bounds.valid || !bounds.min.allFinite() || !bounds.max.allFinite()) {
+    throw std::invalid_argument("[wsm::recognize::default_access_directions] bounds are empty or not finite");
+  }
+  if (!(std::isfinite(gripper_max_opening_m) && gripper_max_opening_m > 0)) {
+    throw std::invalid_argument(core::format_message("wsm::recognize::default_access_directions",
+                                                     "gripper_max_opening_m=", gripper_max_opening_m,
+                                                     " must be finite and > 0"));
+  }
+  std::vector<AccessDirection> out;
+  for (const AccessCandidate& c : access_candidates(bounds)) {
+    if (c.width <= gripper_max_opening_m) out.push_back({c.dir, access_quality(c.width, gripper_max_opening_m)});
+  }
+  return out;
+}
 
 ObjectEntry build_object_entry(const std::string& name, const core::Mesh& mesh, const BuildParams& p) {
   check(mesh, p);

@@ -91,6 +91,13 @@ struct BuildParams {
   double gripper_max_opening_m = 0.085;  ///< for the default accessible directions and grasps
 };
 
+/// The default accessible directions of an object whose mesh has `bounds` (object frame,
+/// standing on z = 0): ±x, ±y where the width across fits `gripper_max_opening_m`, and +z where
+/// the narrower horizontal extent fits (seed 000 Fig. 11), quality 1 − width / opening (at least
+/// 0.05). Throws std::invalid_argument for invalid or non-finite bounds or an opening ≤ 0.
+[[nodiscard]] WSM_RECOGNIZE_EXPORT std::vector<AccessDirection> default_access_directions(
+    const core::Bounds3& bounds, double gripper_max_opening_m);
+
 /// Renders the textured `mesh` (object frame: standing on z = 0) from `params.views` views,
 /// detects SIFT in each, back-projects each keypoint with the rendered depth into the object
 /// frame (keypoints whose neighbourhood touches the silhouette are dropped: their descriptors
