@@ -39,6 +39,7 @@ add_subdirectory(src/recognize)
 add_subdirectory(src/octree)
 add_subdirectory(src/registration)
 add_subdirectory(src/scene)
+add_subdirectory(src/access)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

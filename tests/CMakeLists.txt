@@ -181,6 +181,12 @@ wsm_add_test(test_scene
   SOURCES scene/test_self_filter.cpp scene/test_self_filter_sim.cpp scene/test_object_fusion.cpp
   LIBS wsm::scene wsm::sim)
 
+# Accessibility by visibility tests (seed 000 §4): walls, thin poles, neighbours, unknown
+# space and the ranking of eq. (1) on scenes with known answers.
+wsm_add_test(test_access
+  SOURCES access/test_accessibility.cpp access/test_gripper.cpp
+  LIBS wsm::access)
+
 if(WSM_BUILD_CLI)
   # wsm octree: a simulated scene fused from two views with the known objects masked by truth,
   # written as .bt; real PCL mug scene; bad target and radius.

@@ -299,7 +299,8 @@ RenderResult Renderer::render(const View& view, std::span<const Instance> instan
   return r;
 }
 
-DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance> instances) {
+DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance> instances,
+                                      const VisibilityParams& params) {
   constexpr std::size_t kMaxInstances = 255;  // stencil values 1..255 name the instances
   if (instances.size() > kMaxInstances) {
     throw std::invalid_argument(core::format_message("wsm::render::Renderer::render_depth_span", "instances=",
@@ -339,7 +340,7 @@ DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance
   glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
   for (std::size_t i = 0; i < instances.size(); ++i) {
     glStencilFunc(GL_ALWAYS, static_cast<GLint>(i + 1), 0xFF);
-    s.draw(view, instances[i], false);
+    s.draw(view, instances[i], params.line_pass);
   }
   gl::check("depth span: near pass");
   glReadBuffer(GL_COLOR_ATTACHMENT1);
@@ -359,7 +360,7 @@ DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance
   glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
   for (std::size_t i = 0; i < instances.size(); ++i) {
     glStencilFunc(GL_EQUAL, static_cast<GLint>(i + 1), 0xFF);
-    s.draw(view, instances[i], false);
+    s.draw(view, instances[i], params.line_pass);
   }
   gl::check("depth span: far pass");
   glReadBuffer(GL_COLOR_ATTACHMENT1);

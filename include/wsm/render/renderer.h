@@ -92,8 +92,10 @@ class WSM_RENDER_EXPORT Renderer {
   /// (for a non-convex mesh the interval spans its concavities, e.g. a mug's handle opening
   /// seen edge-on). Surfaces beyond the view's far_m or before its near_m are clipped as in
   /// `render`. Skips colour. At most 255 instances (an 8-bit stencil); more, or an unknown
-  /// mesh or non-finite pose, throw std::invalid_argument.
-  [[nodiscard]] DepthSpan render_depth_span(const View& view, std::span<const Instance> instances);
+  /// mesh or non-finite pose, throw std::invalid_argument. `params.line_pass` adds every
+  /// triangle's edges in both passes (seed 000 §4.2), so thin parts cover the pixels they cross.
+  [[nodiscard]] DepthSpan render_depth_span(const View& view, std::span<const Instance> instances,
+                                            const VisibilityParams& params = {});
 
   /// True when `id` names an uploaded mesh (not removed).
   [[nodiscard]] bool has_mesh(MeshId id) const;
