@@ -349,7 +349,8 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
           }
           if (b_lo > b_hi) continue;
           const double width = (b_hi - b_lo + 1) * dv.pixel;
-          if (width + 2 * params.clearance_m > g.max_opening_m) continue;
+          // The jaws open by the clearance each side where the stroke allows, by at least a pixel.
+          if (width + 2 * dv.pixel > g.max_opening_m) continue;
           samples.push_back({a0, b_lo + b_hi + 1, width, front, back});
         }
         if (samples.empty()) continue;
@@ -423,8 +424,10 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     const bool any = std::any_of(result.directions.begin(), result.directions.end(),
                                  [](const DirectionResult& r) { return r.accessible; });
     result.status = {core::StatusCode::not_found,
-                     any ? "the target is visible along some direction but no gripper sample reaches it"
-                         : "the target is not fully visible along any accessible direction"};
+                     directions.empty() ? "the target has no accessible direction: it is wider than the jaws' "
+                                          "opening across every side"
+                     : any ? "the target is visible along some direction but no gripper sample reaches it"
+                           : "the target is not fully visible along any accessible direction"};
   }
   result.timing.total_ms = ms_since(t_start);
   return result;

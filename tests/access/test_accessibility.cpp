@@ -198,18 +198,23 @@ TEST_F(Access, PartialAccessStopsShortAndScoresLower) {
   m.objects.push_back(object(2, post, Vector3d(0.03, 0.06, 0)));
   m.objects.push_back(object(3, post, Vector3d(0.03, -0.06, 0)));
   const AccessResult r = analyze_access(renderer, m, 0);
-  double partial_go = -1, full_go = -1;
+  // Among the partial grasps, those held back by the posts alone (not also by the table, low
+  // down) stop with the fingertips a clearance before the posts at x = 0: 2.5 cm past the face.
+  double partial_go = -1, full_go = -1, partial_overlap = -1;
   for (const GraspCandidate& g : r.grasps) {
     if (r.directions[static_cast<std::size_t>(g.direction)].direction_world.x() > -0.5) continue;
     if (g.gripper_visible_px < g.gripper_px) {
-      partial_go = g.go;
       EXPECT_GT(g.shortfall_m, 0.0);
-      // The fingertips stop a clearance before the posts at x = 0: 2.5 cm past the face.
-      EXPECT_NEAR(g.overlap_m, 0.03 - 0.005, 0.003);
+      EXPECT_LE(g.overlap_m, 0.025 + 0.003);
+      if (g.overlap_m > partial_overlap) {
+        partial_overlap = g.overlap_m;
+        partial_go = g.go;
+      }
     } else {
       full_go = g.go;
     }
   }
+  EXPECT_NEAR(partial_overlap, 0.03 - 0.005, 0.003);
   ASSERT_GE(partial_go, 0) << "no partial grasp found";
   ASSERT_GE(full_go, 0) << "no full grasp found";
   EXPECT_LT(partial_go, full_go);

@@ -12,10 +12,10 @@ namespace wsm::access {
 /// +z the approach (from the palm toward the fingertips, into the object), +y the closing
 /// axis, +x across the fingers. The fingers span z ∈ [−finger_length_m, 0]; the palm lies
 /// behind them, the wrist (the arm's last link, which follows the hand down the same line)
-/// behind the palm. Defaults are close to a Franka Panda hand (80 mm stroke, fingers 2 cm
-/// wide, about 5 cm long).
+/// behind the palm. Defaults: an 85 mm stroke (a Robotiq 2F-85; the Franka hand has 80 mm, and
+/// the object database's default directions assume 85 mm), fingers 2 cm wide and 5 cm long.
 struct GripperParams {
-  double max_opening_m = 0.08;      ///< jaw stroke: widest gap between the fingers
+  double max_opening_m = 0.085;     ///< jaw stroke: widest gap between the fingers
   double finger_length_m = 0.05;    ///< along z
   double finger_width_m = 0.02;     ///< along x
   double finger_thickness_m = 0.01; ///< along y
