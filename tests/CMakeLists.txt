@@ -176,10 +176,12 @@ if(octomap_FOUND)
 endif()
 
 # Self filter (masking, seed 002 §V-B): the rules on analytic cases, bad inputs, and known
-# objects / robot links / detections in free space against the simulator's ground truth.
+# objects / robot links / detections in free space against the simulator's ground truth; the
+# workspace model's files (a sim folder's ground truth, save / load round trip, bad files).
 wsm_add_test(test_scene
   SOURCES scene/test_self_filter.cpp scene/test_self_filter_sim.cpp scene/test_object_fusion.cpp
-  LIBS wsm::scene wsm::sim)
+          scene/test_workspace_file.cpp
+  LIBS wsm::scene wsm::sim nlohmann_json::nlohmann_json)
 
 # Accessibility by visibility tests (seed 000 §4): walls, thin poles, neighbours, unknown
 # space and the ranking of eq. (1) on scenes with known answers.
