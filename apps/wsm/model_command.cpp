@@ -18,6 +18,7 @@
 #include "registration_view.h"
 #include "wsm/octree/build.h"
 #include "wsm/octree/octomap_file.h"
+#include "wsm/scene/workspace_file.h"
 #include "wsm/recognize/object_database.h"
 #include "wsm/recognize/recognizer.h"
 #include "wsm/registration/model_registrar.h"
@@ -36,6 +37,7 @@ struct ModelOptions {
   std::vector<double> target;
   double radius_m = 0.4;
   std::string octree_out;
+  std::string out;  ///< workspace model folder (workspace.json, models/, obstacles.bt)
   double min_depth_m = 0.3, max_depth_m = 3.0;
 };
 
@@ -51,6 +53,49 @@ std::vector<std::uint8_t> obstacle_mask(const registration::PreparedView& v, con
     if (explained[i] != 0) keep[i] = 0;
   }
   return keep;
+}
+
+// The fused model as a workspace model: the tracked planes, the merged objects with their
+// database meshes and accessible directions (the one nearest the --target point within 10 cm is
+// the target), and the octree with its locality sphere.
+void write_workspace(const std::string& dir, scene::WorkspaceModel& m, const registration::ModelRegistrar& registrar,
+                     const std::vector<scene::FusedObject>& objects, const recognize::Recognizer* recognizer,
+                     const std::vector<double>& target, double radius_m) {
+  for (std::size_t i = 0; i < registrar.planes().size(); ++i) {
+    m.planes.push_back({"plane_" + std::to_string(i), registrar.planes()[i].plane});
+  }
+  std::optional<Eigen::Vector3d> target_point;
+  if (!target.empty()) {
+    target_point = Eigen::Vector3d(target[0], target[1], target[2]);
+    m.locality = octree::LocalitySphere{*target_point, radius_m};
+  }
+  int nearest = -1;
+  double best = 0.1;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    const scene::FusedObject& o = objects[i];
+    scene::ModelObject mo;
+    mo.id = static_cast<int>(i);
+    mo.name = o.model;
+    mo.T_world_object = o.T_world_object;
+    if (recognizer != nullptr && o.model_index >= 0) {
+      const recognize::ObjectEntry& e = recognizer->database().objects[static_cast<std::size_t>(o.model_index)];
+      mo.mesh = e.mesh;
+      mo.mesh.texture = {};  // the workspace keeps geometry only
+      mo.mesh.uvs.clear();
+      mo.access = e.access;
+    }
+    if (target_point) {
+      const core::Bounds3 b = mo.mesh.bounds();
+      const double d = (o.T_world_object * (0.5 * (b.min + b.max)) - *target_point).norm();
+      if (d < best) {
+        best = d;
+        nearest = static_cast<int>(i);
+      }
+    }
+    m.objects.push_back(std::move(mo));
+  }
+  if (nearest >= 0) m.objects[static_cast<std::size_t>(nearest)].target = true;
+  scene::save_workspace(dir, m);
 }
 
 }  // namespace
@@ -73,6 +118,8 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
       ->expected(3);
   cmd->add_option("--radius", opt->radius_m, "Locality sphere radius for --target, metres")->capture_default_str();
   cmd->add_option("--octree-out", opt->octree_out, "Write the fused octree as OctoMap .bt (needs --target)");
+  cmd->add_option("--out", opt->out, "Write the workspace model to this folder (workspace.json: planes, objects with "
+                                     "their meshes, the octree and locality sphere with --target), for wsm access");
   cmd->add_option("--min-depth", opt->min_depth_m, "Stereo views: nearest depth matched, metres")->capture_default_str();
   cmd->add_option("--max-depth", opt->max_depth_m, "Stereo views: farthest depth matched, metres")->capture_default_str();
   cmd->footer(
@@ -203,14 +250,19 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
       objs.push_back(oj);
     }
     nlohmann::json octree_json = nullptr;
+    scene::WorkspaceModel workspace;
     if (builder) {
       const octree::Octree tree = builder->build();
+      if (!opt->out.empty()) workspace.obstacles = tree;
       const octree::StateCounts c = tree.counts();
       octree_json = {{"occupied", c.occupied}, {"empty", c.empty}, {"unknown", c.unknown}, {"views", builder->view_count()}};
       if (!opt->octree_out.empty()) {
         octree::write_octomap_bt(tree, opt->octree_out);
         octree_json["file"] = opt->octree_out;
       }
+    }
+    if (!opt->out.empty()) {
+      write_workspace(opt->out, workspace, registrar, objects, recognizer.get(), opt->target, opt->radius_m);
     }
     auto median = [](std::vector<double> x) -> nlohmann::json {
       if (x.empty()) return nullptr;
