@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "access/environment.h"
@@ -123,6 +124,8 @@ void AccessParams::validate(const char* where) const {
   check_finite_nonnegative(where, "contact_tolerance_m", contact_tolerance_m);
   check_finite_nonnegative(where, "min_overlap_m", min_overlap_m);
   check_finite_positive(where, "plane_thickness_m", plane_thickness_m);
+  check_finite_nonnegative(where, "target_margin_m", target_margin_m);
+  check_finite_nonnegative(where, "target_unknown_margin_m", target_unknown_margin_m);
   check_finite_nonnegative(where, "k_o", k_o);
   check_finite_nonnegative(where, "k_d", k_d);
   if (robot_base && !robot_base->allFinite()) {
@@ -187,34 +190,6 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
   const double R = std::max(result.locality.radius_m, target.radius + g.finger_length_m + 0.02);
   result.locality.radius_m = R;
 
-  // --- the environment, uploaded once ---------------------------------------------------------
-  std::vector<render::Instance> env;
-  std::vector<const core::Plane*> supports;
-  for (const scene::ModelPlane& p : model.planes) {
-    env.push_back({uploads.add(detail::plane_slab(p.plane, params.plane_thickness_m, target.centre_world, R)),
-                   core::Pose::Identity(), 1});
-    supports.push_back(&p.plane);
-  }
-  for (std::size_t i = 0; i < model.objects.size(); ++i) {
-    if (i == target_index) continue;
-    const scene::ModelObject& o = model.objects[i];
-    if (o.mesh.triangles.empty()) continue;
-    env.push_back({uploads.add(o.mesh), o.T_world_object, 2});
-  }
-  if (model.obstacles) {
-    const octree::StateMask states =
-        params.unknown_is_obstacle ? (octree::CellState::occupied | octree::CellState::unknown)
-                                   : octree::StateMask(octree::CellState::occupied);
-    // Cells wholly inside the target's box (grown by a finest cell) are the target itself.
-    core::Bounds3 excl = target.bounds;
-    excl.min.array() -= model.obstacles->resolution();
-    excl.max.array() += model.obstacles->resolution();
-    const core::Mesh cells = detail::octree_cells_mesh(*model.obstacles, states, result.locality,
-                                                       target.T_world_object, excl, result.obstacle_cells);
-    if (!cells.triangles.empty()) env.push_back({uploads.add(cells), core::Pose::Identity(), 3});
-  }
-  const render::Instance target_instance{uploads.add(obj.mesh), target.T_world_object, 10};
-
   // --- image geometry shared by all directions --------------------------------------------------
   const double hand_half = std::max({0.5 * g.max_opening_m + g.finger_thickness_m, 0.5 * g.palm_width_m,
                                      0.5 * g.wrist_size_m * std::sqrt(2.0)});
@@ -230,6 +205,42 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
   ortho.far_m = R + target.radius + hand_length + 0.05;
   dv.view.camera = ortho;
   const render::VisibilityParams vis{params.line_pass};
+  // --- the environment, uploaded once ---------------------------------------------------------
+  std::vector<render::Instance> env;
+  std::vector<const core::Plane*> supports;
+  for (const scene::ModelPlane& p : model.planes) {
+    env.push_back({uploads.add(detail::plane_slab(p.plane, params.plane_thickness_m, target.centre_world, R)),
+                   core::Pose::Identity(), 1});
+    supports.push_back(&p.plane);
+  }
+  for (std::size_t i = 0; i < model.objects.size(); ++i) {
+    if (i == target_index) continue;
+    const scene::ModelObject& o = model.objects[i];
+    if (o.mesh.triangles.empty()) continue;
+    env.push_back({uploads.add(o.mesh), o.T_world_object, 2});
+  }
+  std::vector<detail::Quad> cell_faces;
+  if (model.obstacles) {
+    const octree::StateMask states =
+        params.unknown_is_obstacle ? (octree::CellState::occupied | octree::CellState::unknown)
+                                   : octree::StateMask(octree::CellState::occupied);
+    // Cells in the target's box, grown by the pose's uncertainty, are the target's own: its
+    // points the masking missed and its hidden inside; unknown cells reach farther out, as
+    // free-space carving leaves an unknown shell around every surface it measured.
+    auto grown = [&](double margin) {
+      core::Bounds3 b = target.bounds;
+      b.min.array() -= margin;
+      b.max.array() += margin;
+      return b;
+    };
+    // Grown by half a pixel's diagonal: the boundary offset without drawing the cells' edges.
+    cell_faces = detail::octree_obstacle_faces(*model.obstacles, states, result.locality, target.T_world_object,
+                                               grown(params.target_margin_m), grown(params.target_unknown_margin_m),
+                                               params.line_pass ? dv.pixel * std::sqrt(0.5) : 0.0,
+                                               result.obstacle_cells);
+  }
+  const render::Instance target_instance{uploads.add(obj.mesh), target.T_world_object, 10};
+
   result.timing.prepare_ms = ms_since(t_start);
 
   // Gripper footprints per (closing axis, opening), rendered once and shifted to every sample.
@@ -282,7 +293,18 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     const core::Pose& T_wc = dv.view.T_world_camera;
 
     // Seed 000 §4.1: the environment once, then the target alone (m) and against it (n).
-    const render::DepthSpan env_span = renderer.render_depth_span(dv.view, env, vis);
+    // The obstacle cells in this view's column only: one small mesh per direction.
+    std::vector<render::Instance> env_here = env;
+    std::optional<render::MeshId> column;
+    if (!cell_faces.empty()) {
+      const core::Mesh m = detail::faces_in_view(cell_faces, T_wc.inverse(), 0.5 * ortho.width_m, ortho.far_m);
+      if (!m.triangles.empty()) {
+        column = uploads.add(m);
+        env_here.push_back({*column, core::Pose::Identity(), 3, false});
+      }
+    }
+    const core::ImageF32 env_near = renderer.render_depth(dv.view, env_here, vis);
+    if (column) uploads.remove(*column);
     const render::DepthSpan tgt = renderer.render_depth_span(dv.view, {&target_instance, 1}, vis);
     for (int v = 0; v < N; ++v) {
       for (int u = 0; u < N; ++u) {
@@ -294,7 +316,7 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
         });
         if (contact) continue;
         ++dr.target_px;
-        if (!(finite_or_inf(env_span.near_depth.at(u, v)) < tn)) ++dr.visible_px;
+        if (!(finite_or_inf(env_near.at(u, v)) < tn)) ++dr.visible_px;
       }
     }
     dr.accessible = dr.target_px > 0 && dr.visible_px == dr.target_px;
@@ -306,7 +328,7 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
       for (int v = 0; v < N; ++v) {
         for (int u = 0; u < N; ++u) {
           obstacle[static_cast<std::size_t>(v) * static_cast<std::size_t>(N) + static_cast<std::size_t>(u)] =
-              std::min(finite_or_inf(env_span.near_depth.at(u, v)), finite_or_inf(tgt.near_depth.at(u, v)));
+              std::min(finite_or_inf(env_near.at(u, v)), finite_or_inf(tgt.near_depth.at(u, v)));
         }
       }
       for (int k = 0; k < 2; ++k) {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 namespace wsm::access::detail {
 
@@ -24,22 +25,6 @@ void append_prism(core::Mesh& m, const std::vector<Eigen::Vector3d>& top, const 
     const std::uint32_t j = (i + 1) % n;
     m.triangles.push_back({base + i, base + n + i, base + n + j});
     m.triangles.push_back({base + i, base + n + j, base + j});
-  }
-}
-
-void append_box(core::Mesh& m, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  const auto base = static_cast<std::uint32_t>(m.vertices.size());
-  for (int i = 0; i < 8; ++i) {
-    m.vertices.emplace_back(static_cast<float>((i & 1) ? hi.x() : lo.x()), static_cast<float>((i & 2) ? hi.y() : lo.y()),
-                            static_cast<float>((i & 4) ? hi.z() : lo.z()));
-  }
-  // Corner index = x | y << 1 | z << 2; two triangles per face (winding does not matter: the
-  // visibility renders do not cull).
-  static constexpr std::array<std::array<std::uint32_t, 4>, 6> kFaces{
-      {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}}};
-  for (const auto& f : kFaces) {
-    m.triangles.push_back({base + f[0], base + f[1], base + f[2]});
-    m.triangles.push_back({base + f[0], base + f[2], base + f[3]});
   }
 }
 
@@ -66,27 +51,145 @@ core::Mesh plane_slab(const core::Plane& plane, double thickness_m, const Eigen:
   return m;
 }
 
-core::Mesh octree_cells_mesh(const octree::Octree& tree, octree::StateMask states, const octree::LocalitySphere& sphere,
-                             const core::Pose& T_world_exclude, const core::Bounds3& exclude, std::size_t& cells) {
+namespace {
+
+enum class Drawn { none, whole, part };
+
+// Which part of a leaf is drawn as an obstacle: none when its state is not asked, it stays out
+// of the sphere, or it lies wholly inside the target's grown box (the target's own points the
+// masking missed, its hidden inside, the unknown shell free-space carving leaves around its
+// surface); part when it straddles that box; whole otherwise.
+struct CellFilter {
+  octree::StateMask states;
+  const octree::LocalitySphere& sphere;
+  core::Pose T_exclude_world;
+  core::Bounds3 exclude_occupied, exclude_unknown;
+
+  [[nodiscard]] const core::Bounds3& exclude(octree::CellState s) const {
+    return s == octree::CellState::occupied ? exclude_occupied : exclude_unknown;
+  }
+  // 0: outside the box, 1: straddling, 2: inside.
+  [[nodiscard]] int inside(const Eigen::AlignedBox3d& b, const core::Bounds3& box) const {
+    if (!box.valid) return 0;
+    int in = 0;
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
+    for (int i = 0; i < 8; ++i) {
+      const Eigen::Vector3d p = T_exclude_world * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
+      in += (p.array() >= box.min.array()).all() && (p.array() <= box.max.array()).all();
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    if (in == 8) return 2;
+    const bool overlap = (hi.array() >= box.min.array()).all() && (lo.array() <= box.max.array()).all();
+    return overlap ? 1 : 0;
+  }
+  [[nodiscard]] Drawn drawn(const octree::Cell& c) const {
+    if (!states.has(c.state)) return Drawn::none;
+    if (c.box().squaredExteriorDistance(sphere.centre) > sphere.radius_m * sphere.radius_m) return Drawn::none;
+    const int in = inside(c.box(), exclude(c.state));
+    return in == 2 ? Drawn::none : in == 1 ? Drawn::part : Drawn::whole;
+  }
+};
+
+// Appends one face of the box [lo, hi] grown by `grow`: axis `a`, side `s` (0: low, 1: high).
+void append_face(std::vector<Quad>& out, const Eigen::AlignedBox3d& box, double grow, int a, int s) {
+  const Eigen::Vector3d lo = box.min().array() - grow, hi = box.max().array() + grow;
+  const int b = (a + 1) % 3, c = (a + 2) % 3;
+  Quad q;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector3d p;
+    p[a] = s ? hi[a] : lo[a];
+    p[b] = (k == 1 || k == 2) ? hi[b] : lo[b];
+    p[c] = (k >= 2) ? hi[c] : lo[c];
+    q[static_cast<std::size_t>(k)] = p.cast<float>();
+  }
+  out.push_back(q);
+}
+
+void append_box(std::vector<Quad>& out, const Eigen::AlignedBox3d& b, double grow) {
+  for (int a = 0; a < 3; ++a) {
+    for (int s = 0; s < 2; ++s) append_face(out, b, grow, a, s);
+  }
+}
+
+// A leaf straddling the target's box, split down to the finest cells: those wholly inside the
+// box are left out, the rest drawn whole (clipped to the sphere's cube).
+void append_split(std::vector<Quad>& m, const CellFilter& f, const Eigen::AlignedBox3d& b, const core::Bounds3& box,
+                  double finest, const Eigen::AlignedBox3d& cube, double grow) {
+  const int in = f.inside(b, box);
+  if (in == 2) return;
+  const double size = b.max().x() - b.min().x();
+  if (in == 0 || size <= finest * 1.5) {
+    const Eigen::AlignedBox3d clipped = b.intersection(cube);
+    if (!clipped.isEmpty()) append_box(m, clipped, grow);
+    return;
+  }
+  const Eigen::Vector3d c = b.center();
+  for (int i = 0; i < 8; ++i) {
+    const Eigen::Vector3d corner = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
+    append_split(m, f, Eigen::AlignedBox3d(c.cwiseMin(corner), c.cwiseMax(corner)), box, finest, cube, grow);
+  }
+}
+
+}  // namespace
+
+std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, octree::StateMask states,
+                                        const octree::LocalitySphere& sphere, const core::Pose& T_world_exclude,
+                                        const core::Bounds3& exclude_occupied, const core::Bounds3& exclude_unknown,
+                                        double grow_m, std::size_t& cells) {
   const Eigen::Vector3d r = Eigen::Vector3d::Constant(sphere.radius_m);
   const Eigen::AlignedBox3d cube(sphere.centre - r, sphere.centre + r);
-  const core::Pose T_exclude_world = T_world_exclude.inverse();
-  core::Mesh m;
+  const CellFilter filter{states, sphere, T_world_exclude.inverse(), exclude_occupied, exclude_unknown};
+  std::vector<Quad> m;
   cells = 0;
   for (const octree::Cell& c : tree.cells_in_box(cube, states)) {
+    const Drawn d = filter.drawn(c);
+    if (d == Drawn::none) continue;
+    ++cells;
     const Eigen::AlignedBox3d b = c.box();
-    if (b.squaredExteriorDistance(sphere.centre) > sphere.radius_m * sphere.radius_m) continue;
-    if (exclude.valid) {
-      bool inside = true;
-      for (int i = 0; i < 8 && inside; ++i) {
-        const Eigen::Vector3d p = T_exclude_world * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
-        inside = (p.array() >= exclude.min.array()).all() && (p.array() <= exclude.max.array()).all();
-      }
-      if (inside) continue;
+    if (d == Drawn::part) {
+      append_split(m, filter, b, filter.exclude(c.state), tree.resolution(), cube, grow_m);
+      continue;
     }
     const Eigen::AlignedBox3d clipped = b.intersection(cube);
-    append_box(m, clipped.min(), clipped.max());
-    ++cells;
+    // Only the faces on the obstacles' boundary: a face whose neighbour across it is a wholly
+    // drawn leaf at least as large covers nothing that neighbour does not (the grids are
+    // aligned, so such a leaf spans the whole face). A solid block then costs its surface, not
+    // its volume, in triangles and in fill, which is what the rasterizer pays for on a CPU.
+    for (int a = 0; a < 3; ++a) {
+      for (int s = 0; s < 2; ++s) {
+        const bool clipped_here = s ? clipped.max()[a] < b.max()[a] : clipped.min()[a] > b.min()[a];
+        if (!clipped_here) {
+          Eigen::Vector3d across = c.centre;
+          across[a] += (s ? 1 : -1) * 0.5 * (c.size_m + tree.resolution());
+          const std::optional<octree::Cell> n = tree.cell_at(across);
+          if (n && n->size_m >= c.size_m - 1e-12 && filter.drawn(*n) == Drawn::whole) continue;
+        }
+        append_face(m, clipped, grow_m, a, s);
+      }
+    }
+  }
+  return m;
+}
+
+core::Mesh faces_in_view(const std::vector<Quad>& faces, const core::Pose& T_camera_world, double half_extent_m,
+                         double far_m) {
+  const Eigen::Isometry3f T = T_camera_world.cast<float>();
+  const auto h = static_cast<float>(half_extent_m), f = static_cast<float>(far_m);
+  core::Mesh m;
+  for (const Quad& q : faces) {
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(std::numeric_limits<float>::max()), hi = -lo;
+    std::array<Eigen::Vector3f, 4> c;
+    for (std::size_t k = 0; k < 4; ++k) {
+      c[k] = T * q[k];
+      lo = lo.cwiseMin(c[k]);
+      hi = hi.cwiseMax(c[k]);
+    }
+    if (hi.x() < -h || lo.x() > h || hi.y() < -h || lo.y() > h || hi.z() < 0 || lo.z() > f) continue;
+    const auto base = static_cast<std::uint32_t>(m.vertices.size());
+    for (const Eigen::Vector3f& p : q) m.vertices.push_back(p);
+    m.triangles.push_back({base, base + 1, base + 2});
+    m.triangles.push_back({base, base + 2, base + 3});
   }
   return m;
 }
@@ -117,6 +220,13 @@ Uploads::~Uploads() {
     } catch (...) {  // a destructor must not throw; the renderer frees the rest with its context
     }
   }
+}
+
+void Uploads::remove(render::MeshId id) {
+  const auto it = std::find(ids_.begin(), ids_.end(), id);
+  if (it == ids_.end()) return;
+  ids_.erase(it);
+  renderer_.remove_mesh(id);
 }
 
 render::MeshId Uploads::add(const core::Mesh& mesh) {

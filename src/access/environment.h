@@ -4,6 +4,7 @@
 // by, uploaded to a renderer for one analysis and removed again afterwards.
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -22,13 +23,30 @@ namespace wsm::access::detail {
 [[nodiscard]] core::Mesh plane_slab(const core::Plane& plane, double thickness_m, const Eigen::Vector3d& near_point,
                                     double half_size_m);
 
-/// The octree's leaves in `states` that overlap `sphere` as one mesh of boxes (each clipped to
-/// the sphere's bounding cube, so a coarse unknown leaf does not reach far out), leaving out
-/// leaves that lie wholly inside `exclude` (the target's box, in `T_world_exclude`'s frame).
-/// `cells` receives how many leaves went in.
-[[nodiscard]] core::Mesh octree_cells_mesh(const octree::Octree& tree, octree::StateMask states,
-                                           const octree::LocalitySphere& sphere, const core::Pose& T_world_exclude,
-                                           const core::Bounds3& exclude, std::size_t& cells);
+/// One square face of an obstacle cell, world frame.
+using Quad = std::array<Eigen::Vector3f, 4>;
+
+/// The octree's leaves in `states` that overlap `sphere`, as the faces on the obstacle
+/// volume's boundary (a face between two drawn leaves hides nothing), each leaf clipped to the
+/// sphere's bounding cube (a coarse unknown leaf does not reach far out) and grown by `grow_m`
+/// on every side: grown by half a pixel's diagonal, a box covers the centre of every pixel it
+/// touches, which is the line pass's boundary offset (seed 000 §4.2) for free. Leaves wholly
+/// inside the target's grown box (`exclude_occupied` for occupied leaves, `exclude_unknown`
+/// for unknown ones; object frame, placed by `T_world_exclude`) are the target's own and left
+/// out; leaves straddling it are split down to the finest cells and only the cells not wholly
+/// inside are drawn. `cells` receives how many leaves went in.
+[[nodiscard]] std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, octree::StateMask states,
+                                                      const octree::LocalitySphere& sphere,
+                                                      const core::Pose& T_world_exclude,
+                                                      const core::Bounds3& exclude_occupied,
+                                                      const core::Bounds3& exclude_unknown, double grow_m,
+                                                      std::size_t& cells);
+
+/// The faces whose bounds in the camera frame (`T_camera_world`) reach into the view's column
+/// |x|, |y| ≤ half_extent_m, 0 ≤ z ≤ far_m, as one mesh (world frame): what one direction's
+/// orthographic view can see, so each render draws its column only.
+[[nodiscard]] core::Mesh faces_in_view(const std::vector<Quad>& faces, const core::Pose& T_camera_world,
+                                       double half_extent_m, double far_m);
 
 /// Points on a mesh's surface (object frame → world by `T_world_mesh`): the vertices and a
 /// barycentric grid of about `spacing_m` on every triangle, for the locality heuristic.
@@ -43,6 +61,8 @@ class Uploads {
   Uploads(const Uploads&) = delete;
   Uploads& operator=(const Uploads&) = delete;
   render::MeshId add(const core::Mesh& mesh);
+  /// Frees one mesh added here before the others.
+  void remove(render::MeshId id);
 
  private:
   render::Renderer& renderer_;

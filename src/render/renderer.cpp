@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsm/render/renderer.h"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -20,7 +22,34 @@ struct GpuMesh {
   gl::Buffer vertices, indices;
   gl::Texture texture;
   GLsizei index_count = 0;
+  // The unique edges as GL_LINES, for the line pass: drawn as lines they take the rasterizer's
+  // line path, much cheaper on llvmpipe than the polygon-mode LINE stage, and each shared
+  // edge is drawn once rather than twice.
+  gl::VertexArray edge_vao;
+  gl::Buffer edge_indices;
+  GLsizei edge_index_count = 0;
 };
+
+// The triangles' edges, each once (as vertex index pairs, smaller index first).
+std::vector<std::uint32_t> unique_edges(const std::vector<std::array<std::uint32_t, 3>>& triangles) {
+  std::vector<std::uint64_t> keys;
+  keys.reserve(triangles.size() * 3);
+  for (const auto& t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)];
+      keys.push_back((static_cast<std::uint64_t>(std::min(a, b)) << 32) | std::max(a, b));
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  std::vector<std::uint32_t> out;
+  out.reserve(keys.size() * 2);
+  for (const std::uint64_t k : keys) {
+    out.push_back(static_cast<std::uint32_t>(k >> 32));
+    out.push_back(static_cast<std::uint32_t>(k & 0xffffffffu));
+  }
+  return out;
+}
 
 // Interleaved vertex layout: position, colour, uv, normal.
 struct Vertex {
@@ -140,12 +169,10 @@ struct Renderer::Impl {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, m.texture.get());
     glBindVertexArray(m.vao.get());
-    glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
     glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
-    if (lines) {
-      glPolygonMode(GL_FRONT_AND_BACK, GL_LINE);
-      glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
-      glPolygonMode(GL_FRONT_AND_BACK, GL_FILL);
+    if (lines && inst.outline) {
+      glBindVertexArray(m.edge_vao.get());
+      glDrawElements(GL_LINES, m.edge_index_count, GL_UNSIGNED_INT, nullptr);
     }
   }
 
@@ -233,8 +260,24 @@ MeshId Renderer::add_mesh(const core::Mesh& mesh) {
   attrib(1, 3, offsetof(Vertex, c));
   attrib(2, 2, offsetof(Vertex, uv));
   attrib(3, 3, offsetof(Vertex, n));
-  glBindVertexArray(0);
   g.index_count = static_cast<GLsizei>(mesh.triangles.size() * 3);
+  const std::vector<std::uint32_t> edges = unique_edges(mesh.triangles);
+  GLuint edge_vao = 0, edge_ids = 0;
+  glGenVertexArrays(1, &edge_vao);
+  g.edge_vao = gl::VertexArray(edge_vao);
+  glGenBuffers(1, &edge_ids);
+  g.edge_indices = gl::Buffer(edge_ids);
+  glBindVertexArray(edge_vao);
+  glBindBuffer(GL_ARRAY_BUFFER, ids[0]);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, edge_ids);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(edges.size() * sizeof(std::uint32_t)), edges.data(),
+               GL_STATIC_DRAW);
+  attrib(0, 3, offsetof(Vertex, p));
+  attrib(1, 3, offsetof(Vertex, c));
+  attrib(2, 2, offsetof(Vertex, uv));
+  attrib(3, 3, offsetof(Vertex, n));
+  glBindVertexArray(0);
+  g.edge_index_count = static_cast<GLsizei>(edges.size());
   if (mesh.has_texture()) {
     GLuint tex = 0;
     glGenTextures(1, &tex);
@@ -373,6 +416,38 @@ DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance
   glDrawBuffers(3, all_buffers);
   gl::check("depth span: read-back");
   return r;
+}
+
+core::ImageF32 Renderer::render_depth(const View& view, std::span<const Instance> instances,
+                                     const VisibilityParams& params) {
+  for (const Instance& inst : instances) {  // throw before any state changes
+    static_cast<void>(impl_->mesh(inst.mesh));
+    if (!inst.T_world_object.matrix().allFinite()) {
+      throw std::invalid_argument("[wsm::render::Renderer::render_depth] instance pose is not finite");
+    }
+  }
+  Impl& s = *impl_;
+  s.begin_pass(view);
+  s.have_occluders = false;  // the framebuffer's depth now holds this render
+  const float nan[4] = {std::numeric_limits<float>::quiet_NaN(), 0, 0, 0};
+  const GLenum buffers[] = {GL_NONE, GL_COLOR_ATTACHMENT1, GL_NONE};
+  glDrawBuffers(3, buffers);
+  glClearBufferfv(GL_COLOR, 1, nan);
+  glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
+  glUniform1i(s.u_shading, 0);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDepthMask(GL_TRUE);
+  for (const Instance& inst : instances) s.draw(view, inst, params.line_pass);
+  gl::check("depth render");
+  core::ImageF32 depth(s.fb_width, s.fb_height, 1);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_COLOR_ATTACHMENT1);
+  glReadPixels(0, 0, s.fb_width, s.fb_height, GL_RED, GL_FLOAT, depth.data.data());
+  const GLenum all_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glDrawBuffers(3, all_buffers);
+  gl::check("depth render: read-back");
+  return depth;
 }
 
 bool Renderer::has_mesh(MeshId id) const { return impl_->meshes.count(id) != 0; }

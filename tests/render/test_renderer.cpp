@@ -139,6 +139,40 @@ TEST(Renderer, LinePassSeesAThinObstacleThatFillMisses) {
   EXPECT_GE(all - visible, 300u);
 }
 
+TEST(Renderer, DepthRenderIsTheNearestSurfaceAndHonoursOutline) {
+  // render_depth: the nearest depth per pixel, as render_depth_span's near depth; the thin
+  // strip between pixel centres shows only with the line pass, and not for an instance whose
+  // outline is off (geometry grown by the boundary offset instead).
+  Renderer renderer;
+  const Instance target{renderer.add_mesh(core::make_rectangle(0.2, 0.2)), at({0, 0, 1}), 1};
+  Instance strip{renderer.add_mesh(core::make_rectangle(0.3 * kOrthoPixel, 0.25)), at({0, 0, 0.9}), 2};
+  const View view = ortho_view();
+  const std::vector<Instance> both{target, strip};
+  const core::ImageF32 d = renderer.render_depth(view, both);
+  const DepthSpan span = renderer.render_depth_span(view, both);
+  ASSERT_EQ(d.data.size(), span.near_depth.data.size());
+  std::size_t at_strip = 0, at_target = 0;
+  for (std::size_t i = 0; i < d.data.size(); ++i) {
+    const float a = d.data[i], b = span.near_depth.data[i];
+    ASSERT_TRUE((std::isnan(a) && std::isnan(b)) || a == b) << i;
+    at_strip += std::abs(a - 0.9f) < 1e-5f;
+    at_target += std::abs(a - 1.0f) < 1e-5f;
+  }
+  EXPECT_EQ(at_strip, 0u);  // filled, the strip covers no pixel centre
+  EXPECT_GT(at_target, 300u * 300u);
+  auto strip_pixels = [](const core::ImageF32& img) {
+    return std::count_if(img.data.begin(), img.data.end(), [](float z) { return std::abs(z - 0.9f) < 1e-5f; });
+  };
+  EXPECT_GE(strip_pixels(renderer.render_depth(view, both, {.line_pass = true})), 300);
+  strip.outline = false;
+  EXPECT_EQ(strip_pixels(renderer.render_depth(view, std::vector<Instance>{target, strip}, {.line_pass = true})), 0);
+  const Instance ghost{9999, at({0, 0, 1}), 1};
+  EXPECT_THROW(renderer.render_depth(view, {&ghost, 1}), std::invalid_argument);
+  Instance nan_pose = target;
+  nan_pose.T_world_object.translation().x() = std::nan("");
+  EXPECT_THROW(renderer.render_depth(view, {&nan_pose, 1}), std::invalid_argument);
+}
+
 TEST(Renderer, TexturesAreSampledUprightAndVertexColoursUsed) {
   Renderer renderer;
   core::Mesh quad = core::make_rectangle(0.2, 0.2);

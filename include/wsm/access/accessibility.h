@@ -47,6 +47,14 @@ struct AccessParams {
   double contact_tolerance_m = 0.004;
   double min_overlap_m = 0.01;    ///< least finger–object overlap along the approach for a grasp
   double plane_thickness_m = 0.03;///< planes are solid slabs this thick behind their surface
+  /// Occupied octree cells wholly inside the target's box grown by this are the target's own
+  /// (points the masking missed), not obstacles: about a recognized object's pose error plus a
+  /// finest cell.
+  double target_margin_m = 0.015;
+  /// The same for unknown cells, which reach farther: free-space carving leaves a shell of
+  /// unknown cells 1-3 cm thick around every surface it measured, the target's included (its
+  /// free margin plus the cells its oblique views see past the surface).
+  double target_unknown_margin_m = 0.03;
   /// Weights of seed 000 eq. (1), aq = k_o·go + k_d·ad.
   double k_o = 0.5, k_d = 0.5;
   /// World position of the robot base. When set, ad = quality · (1 + cos θ) / 2 with θ between
@@ -113,8 +121,9 @@ struct AccessResult {
 /// directions are the object's own (object frame), or the defaults from its mesh bounds when
 /// it has none. The environment is every plane (as a slab), every other object's solid model,
 /// and the obstacle octree's occupied cells (and unknown ones unless disallowed) that overlap
-/// the locality sphere, except cells inside the target's own bounding box (its model explains
-/// them). Uses `renderer` for all rasterization (meshes are uploaded and removed again).
+/// the locality sphere (drawn as the boundary faces of the obstacle volume), except the parts
+/// of cells inside the target's own box grown by `target_margin_m` (occupied) or
+/// `target_unknown_margin_m` (unknown): its model explains them. Uses `renderer` for all rasterization (meshes are uploaded and removed again).
 /// Throws std::invalid_argument for a target index out of range, an empty target mesh or
 /// invalid params.
 [[nodiscard]] WSM_ACCESS_EXPORT AccessResult analyze_access(render::Renderer& renderer,

@@ -25,6 +25,10 @@ struct Instance {
   MeshId mesh = 0;
   core::Pose T_world_object = core::Pose::Identity();
   std::uint32_t label = 1;
+  /// Whether a visibility pass with `line_pass` draws this instance's edges too. Off for
+  /// geometry that is already grown by the boundary offset (boxes enlarged by half a pixel's
+  /// diagonal cover every pixel they touch), which saves the edges' cost.
+  bool outline = true;
 };
 
 struct RenderParams {
@@ -95,6 +99,13 @@ class WSM_RENDER_EXPORT Renderer {
   /// mesh or non-finite pose, throw std::invalid_argument. `params.line_pass` adds every
   /// triangle's edges in both passes (seed 000 §4.2), so thin parts cover the pixels they cross.
   [[nodiscard]] DepthSpan render_depth_span(const View& view, std::span<const Instance> instances,
+                                            const VisibilityParams& params = {});
+
+  /// The nearest depth per pixel of `instances` (metres along +z, NaN where nothing is hit): one
+  /// depth-only pass, for a visibility test's environment (seed 000 §4.1). `params.line_pass`
+  /// adds the edges of the instances whose `outline` is set. Throws std::invalid_argument for
+  /// an unknown mesh or a non-finite pose.
+  [[nodiscard]] core::ImageF32 render_depth(const View& view, std::span<const Instance> instances,
                                             const VisibilityParams& params = {});
 
   /// True when `id` names an uploaded mesh (not removed).
