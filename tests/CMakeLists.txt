@@ -186,8 +186,8 @@ wsm_add_test(test_scene
 # Accessibility by visibility tests (seed 000 §4): walls, thin poles, neighbours, unknown
 # space and the ranking of eq. (1) on scenes with known answers.
 wsm_add_test(test_access
-  SOURCES access/test_accessibility.cpp access/test_gripper.cpp
-  LIBS wsm::access)
+  SOURCES access/test_accessibility.cpp access/test_gripper.cpp access/test_access_sim.cpp
+  LIBS wsm::access wsm::sim)
 
 if(WSM_BUILD_CLI)
   # wsm octree: a simulated scene fused from two views with the known objects masked by truth,

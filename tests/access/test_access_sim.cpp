@@ -1,0 +1,96 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Accessibility on a modelled workspace against the simulator's ground truth: the clutter seen
+// by simulated RGB-D views as an obstacle octree (unknown space an obstacle), the known objects
+// and the planes as in the truth. What is not seen may hold obstacles, so the modelled answer
+// must be conservative: every direction accessible in the model is accessible in the truth,
+// and every grasp the model offers exists in the truth and goes at least as deep.
+#include <gtest/gtest.h>
+
+#include "support/octree_eval.h"
+#include "support/test_support.h"
+#include "wsm/access/accessibility.h"
+#include "wsm/scene/workspace_file.h"
+#include "wsm/sim/scene_writer.h"
+
+namespace wsm::access {
+namespace {
+
+struct Models {
+  scene::WorkspaceModel truth, modelled;
+  std::size_t target = 0;
+};
+
+Models models_of(std::uint64_t seed, const test::ScratchDir& dir) {
+  const sim::Scene s = sim::generate_scene({.seed = seed, .known_objects = 3, .clutter_objects = 4});
+  sim::write_sim_output(dir.path() / std::to_string(seed), s, {}, {});
+  Models m;
+  m.truth = scene::load_sim_ground_truth(dir.path() / std::to_string(seed));
+  // The modelled workspace: the same planes and known objects, the clutter only as it was seen.
+  m.modelled.planes = m.truth.planes;
+  for (const scene::ModelObject& o : m.truth.objects) {
+    if (o.known) m.modelled.objects.push_back(o);
+  }
+  for (std::size_t i = 0; i < m.modelled.objects.size(); ++i) {
+    if (m.modelled.objects[i].target) m.target = i;
+  }
+  render::Renderer renderer;
+  sim::SceneRenderer sr(renderer, s);
+  const octree::LocalitySphere sphere{s.target().T_world_object.translation(), 0.4};
+  octree::OctreeBuilder builder({}, sphere);
+  // Eight views all around the target from 1.2 m, 34° down: far enough that the column above
+  // the target is inside their field of view up to the sphere (from 0.9 m it is not, and the
+  // space never seen is unknown, an obstacle).
+  for (const auto& v : test::simulate_octree_views(sr, s, 8, 1.2, 5.5, seed)) builder.add_view(v.view);
+  m.modelled.obstacles = builder.build();
+  m.modelled.locality = sphere;
+  m.truth.locality = sphere;
+  return m;
+}
+
+TEST(AccessSim, ModelledAnswerIsConservative) {
+  const test::ScratchDir dir;
+  render::Renderer renderer;
+  int accessible_modelled = 0, grasps_modelled = 0, accessible_truth = 0;
+  for (const std::uint64_t seed : {2u, 4u, 5u}) {
+    const Models m = models_of(seed, dir);
+    std::size_t truth_target = 0;
+    for (std::size_t i = 0; i < m.truth.objects.size(); ++i) {
+      if (m.truth.objects[i].target) truth_target = i;
+    }
+    AccessParams p;
+    const AccessResult truth = analyze_access(renderer, m.truth, truth_target, p);
+    const AccessResult modelled = analyze_access(renderer, m.modelled, m.target, p);
+    ASSERT_EQ(truth.directions.size(), modelled.directions.size());
+    EXPECT_GT(modelled.obstacle_cells, 100u) << "seed " << seed;
+    for (std::size_t i = 0; i < truth.directions.size(); ++i) {
+      accessible_truth += truth.directions[i].accessible;
+      if (!modelled.directions[i].accessible) continue;
+      ++accessible_modelled;
+      EXPECT_TRUE(truth.directions[i].accessible) << "seed " << seed << " direction " << i;
+    }
+    const double pixel = p.pixel_m;
+    for (const GraspCandidate& g : modelled.grasps) {
+      ++grasps_modelled;
+      const Eigen::Vector3d d = modelled.directions[static_cast<std::size_t>(g.direction)].direction_world;
+      const GraspCandidate* same = nullptr;
+      for (const GraspCandidate& t : truth.grasps) {
+        if (t.direction != g.direction) continue;
+        const Eigen::Vector3d off = t.T_world_grasp.translation() - g.T_world_grasp.translation();
+        if ((off - off.dot(d) * d).norm() < 1e-6 && t.T_world_grasp.linear().isApprox(g.T_world_grasp.linear())) {
+          same = &t;
+        }
+      }
+      ASSERT_NE(same, nullptr) << "seed " << seed << ": a modelled grasp the truth does not allow";
+      EXPECT_GE(same->overlap_m, g.overlap_m - pixel) << "seed " << seed;
+    }
+  }
+  // Not vacuous: the modelled workspace still finds ways in.
+  EXPECT_GT(accessible_modelled, 0);
+  EXPECT_GT(grasps_modelled, 0);
+  EXPECT_GE(accessible_truth, accessible_modelled);
+  std::printf("directions accessible: %d modelled, %d true; %d modelled grasps\n", accessible_modelled,
+              accessible_truth, grasps_modelled);
+}
+
+}  // namespace
+}  // namespace wsm::access
