@@ -283,6 +283,30 @@ if(WSM_BUILD_CLI)
   set_tests_properties(cli_model_sevenscenes PROPERTIES SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "\"error_vs_truth\": {[^}]*\"max_translation_m\": ${below_2cm}.*\"registered\": 4,.*\"frame\": \"frame-000030\""
     FAIL_REGULAR_EXPRESSION "\"registered\": false")
+
+  # wsm access (issue 8): a sim scene's ground truth (seed 4: its can is reachable along four of
+  # its five directions, and some grasps are found), bad target ids and folders.
+  add_test(NAME cli_access_sim
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" access \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_access_sim PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"directions\": \\[.*\"accessible\": true,.*\"grasps\": \\[.*\"T_access\": \\[.*\"T_grasp\": \\[.*\"T_removal\": \\[.*\"score\": 0\\.[0-9]+.*\"locality_radius_m\": 0\\.[0-9]+.*\"status\": \"ok\".*\"timing_ms\": {")
+  add_test(NAME cli_access_bad_target
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" access \"$d\" --target 99; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_access_bad_target PROPERTIES
+    PASS_REGULAR_EXPRESSION "--target 99: no object with that id in .* \\(ids: 0, 1, 2, 3, 4, 5\\)")
+  add_test(NAME cli_access_not_a_model
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" access \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc" $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_access_not_a_model PROPERTIES
+    PASS_REGULAR_EXPRESSION "holds neither workspace.json \\(a saved workspace model\\) nor scene.json")
+  # wsm model --out writes the workspace model that wsm access reads (the recognized box with
+  # its database directions).
+  add_test(NAME cli_model_sim_out_access
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 2 --objects 1 --clutter 1 --seed 5 -q && \"$0\" model \"$d/s\" --db \"$1\" --guess --out \"$d/w\" -q && test -s \"$d/w/workspace.json\" && \"$0\" access \"$d/w\" --target 0 --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
+  set_tests_properties(cli_model_sim_out_access PROPERTIES FIXTURES_REQUIRED catalog_db
+    PASS_REGULAR_EXPRESSION "\"accessible\": true,.*\"grasps\": \\[.*\"T_grasp\".*\"name\": \"cereal_box_3\"")
 endif()
 
 # Registration (issue 7): ICP against analytic motions; feature + plane registration and the
