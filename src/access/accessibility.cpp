@@ -258,12 +258,13 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     render::View v = dv.view;
     v.T_world_camera = core::Pose::Identity();
     const render::Instance inst{id, T_camera_gripper, 1};
-    const render::DepthSpan span = renderer.render_depth_span(v, {&inst, 1}, vis);
+    const render::DepthGroup hand_group{{&inst, 1}, true};
+    const core::ImageF32 far_depth = renderer.render_depth_groups(v, {&hand_group, 1}, vis).front();
     Footprint f;
     const int half = dv.size / 2;
     for (int vv = 0; vv < dv.size; ++vv) {
       for (int uu = 0; uu < dv.size; ++uu) {
-        const float far = span.far_depth.at(uu, vv);
+        const float far = far_depth.at(uu, vv);
         if (std::isfinite(far)) f.px.push_back({uu - half, vv - half, static_cast<float>(far - ref)});
       }
     }
@@ -303,12 +304,14 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
         env_here.push_back({*column, core::Pose::Identity(), 3, false});
       }
     }
-    const core::ImageF32 env_near = renderer.render_depth(dv.view, env_here, vis);
+    // One render: the environment's nearest surface, the target's nearest and farthest.
+    const render::DepthGroup groups[] = {{env_here, false}, {{&target_instance, 1}, false}, {{&target_instance, 1}, true}};
+    const std::vector<core::ImageF32> depth = renderer.render_depth_groups(dv.view, groups, vis);
     if (column) uploads.remove(*column);
-    const render::DepthSpan tgt = renderer.render_depth_span(dv.view, {&target_instance, 1}, vis);
+    const core::ImageF32 &env_near = depth[0], &tgt_near = depth[1], &tgt_far = depth[2];
     for (int v = 0; v < N; ++v) {
       for (int u = 0; u < N; ++u) {
-        const float tn = tgt.near_depth.at(u, v);
+        const float tn = tgt_near.at(u, v);
         if (!std::isfinite(tn)) continue;
         const Eigen::Vector3d pw = T_wc * dv.camera_point(u + 0.5, v + 0.5, tn);
         const bool contact = std::any_of(supports.begin(), supports.end(), [&](const core::Plane* pl) {
@@ -328,7 +331,7 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
       for (int v = 0; v < N; ++v) {
         for (int u = 0; u < N; ++u) {
           obstacle[static_cast<std::size_t>(v) * static_cast<std::size_t>(N) + static_cast<std::size_t>(u)] =
-              std::min(finite_or_inf(env_near.at(u, v)), finite_or_inf(tgt.near_depth.at(u, v)));
+              std::min(finite_or_inf(env_near.at(u, v)), finite_or_inf(tgt_near.at(u, v)));
         }
       }
       for (int k = 0; k < 2; ++k) {
@@ -339,7 +342,7 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
         int a_lo = N, a_hi = -N;
         for (int v = 0; v < N; ++v) {
           for (int u = 0; u < N; ++u) {
-            if (!std::isfinite(tgt.near_depth.at(u, v))) continue;
+            if (!std::isfinite(tgt_near.at(u, v))) continue;
             const int a = k == 0 ? u : -v - 1;
             a_lo = std::min(a_lo, a);
             a_hi = std::max(a_hi, a);
@@ -361,12 +364,12 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
             for (int b = -N; b < N; ++b) {
               const auto [u, v] = pixel_of(a, b);
               if (u < 0 || v < 0 || u >= N || v >= N) continue;
-              const float tn = tgt.near_depth.at(u, v);
+              const float tn = tgt_near.at(u, v);
               if (!std::isfinite(tn)) continue;
               b_lo = std::min(b_lo, b);
               b_hi = std::max(b_hi, b);
               front = std::min(front, tn);
-              back = std::max(back, tgt.far_depth.at(u, v));
+              back = std::max(back, tgt_far.at(u, v));
             }
           }
           if (b_lo > b_hi) continue;

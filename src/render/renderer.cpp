@@ -64,13 +64,14 @@ struct Renderer::Impl {
   EglContext context;
   gl::Program program;
   GLint u_camera_from_object = -1, u_clip_from_camera = -1, u_has_texture = -1, u_shading = -1,
-        u_orthographic = -1, u_label = -1, u_albedo = -1;
+        u_orthographic = -1, u_label = -1, u_albedo = -1, u_channel_sign = -1;
   std::map<MeshId, GpuMesh> meshes;
   MeshId next_id = 1;
 
-  // Offscreen framebuffer: colour RGBA8, metric depth R32F, labels R32UI, depth+stencil.
+  // Offscreen framebuffer: colour RGBA8, metric depth R32F, labels R32UI, depth groups
+  // RGBA32F, depth+stencil.
   gl::Framebuffer fbo;
-  gl::Renderbuffer color_rb, depth_rb, label_rb, zs_rb;
+  gl::Renderbuffer color_rb, depth_rb, label_rb, channels_rb, zs_rb;
   int fb_width = 0, fb_height = 0;
 
   // Visibility state: the view and params of the last set_occluders.
@@ -89,6 +90,7 @@ struct Renderer::Impl {
     u_orthographic = glGetUniformLocation(p, "orthographic");
     u_label = glGetUniformLocation(p, "label");
     u_albedo = glGetUniformLocation(p, "albedo");
+    u_channel_sign = glGetUniformLocation(p, "channel_sign");
     GLuint q = 0;
     glGenQueries(1, &q);
     query = gl::Query(q);
@@ -113,6 +115,7 @@ struct Renderer::Impl {
     color_rb = make_rb(GL_RGBA8);
     depth_rb = make_rb(GL_R32F);
     label_rb = make_rb(GL_R32UI);
+    channels_rb = make_rb(GL_RGBA32F);
     zs_rb = make_rb(GL_DEPTH32F_STENCIL8);
     GLuint id = 0;
     glGenFramebuffers(1, &id);
@@ -121,6 +124,7 @@ struct Renderer::Impl {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color_rb.get());
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT1, GL_RENDERBUFFER, depth_rb.get());
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT2, GL_RENDERBUFFER, label_rb.get());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT3, GL_RENDERBUFFER, channels_rb.get());
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, zs_rb.get());
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
@@ -416,6 +420,69 @@ DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance
   glDrawBuffers(3, all_buffers);
   gl::check("depth span: read-back");
   return r;
+}
+
+std::vector<core::ImageF32> Renderer::render_depth_groups(const View& view, std::span<const DepthGroup> groups,
+                                                          const VisibilityParams& params) {
+  constexpr const char* kWhere = "wsm::render::Renderer::render_depth_groups";
+  if (groups.empty() || groups.size() > 4) {
+    throw std::invalid_argument(core::format_message(kWhere, "groups=", groups.size(), " must be 1 to 4"));
+  }
+  for (const DepthGroup& g : groups) {  // throw before any state changes
+    for (const Instance& inst : g.instances) {
+      static_cast<void>(impl_->mesh(inst.mesh));
+      if (!inst.T_world_object.matrix().allFinite()) {
+        throw std::invalid_argument(core::format_message(kWhere, "instance pose is not finite"));
+      }
+    }
+  }
+  Impl& s = *impl_;
+  s.begin_pass(view);
+  s.have_occluders = false;
+  const GLenum buffers[] = {GL_NONE, GL_NONE, GL_NONE, GL_COLOR_ATTACHMENT3};
+  glDrawBuffers(4, buffers);
+  const float inf = std::numeric_limits<float>::infinity();
+  const float clear[4] = {inf, inf, inf, inf};
+  glClearBufferfv(GL_COLOR, 3, clear);
+  glDisable(GL_DEPTH_TEST);  // every fragment reaches the blend, which keeps the extreme
+  glDepthMask(GL_FALSE);
+  glEnablei(GL_BLEND, 3);
+  glBlendEquationi(3, GL_MIN);
+  glUniform1i(s.u_shading, 0);
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    float sign[4] = {0, 0, 0, 0};
+    sign[k] = groups[k].farthest ? -1.f : 1.f;
+    glUniform4fv(s.u_channel_sign, 1, sign);
+    for (const Instance& inst : groups[k].instances) s.draw(view, inst, params.line_pass);
+  }
+  const float none[4] = {0, 0, 0, 0};
+  glUniform4fv(s.u_channel_sign, 1, none);
+  glDisablei(GL_BLEND, 3);
+  glBlendEquationi(3, GL_FUNC_ADD);
+  glDepthMask(GL_TRUE);
+  glEnable(GL_DEPTH_TEST);
+  gl::check("depth groups");
+  const int w = s.fb_width, h = s.fb_height;
+  std::vector<float> rgba(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadBuffer(GL_COLOR_ATTACHMENT3);
+  glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
+  const GLenum all_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glDrawBuffers(3, all_buffers);
+  gl::check("depth groups: read-back");
+  std::vector<core::ImageF32> out;
+  out.reserve(groups.size());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    core::ImageF32 img(w, h, 1);
+    const float sign = groups[k].farthest ? -1.f : 1.f;
+    for (std::size_t i = 0; i < img.data.size(); ++i) {
+      const float v = rgba[i * 4 + k];
+      img.data[i] = v == inf ? nan : sign * v;
+    }
+    out.push_back(std::move(img));
+  }
+  return out;
 }
 
 core::ImageF32 Renderer::render_depth(const View& view, std::span<const Instance> instances,

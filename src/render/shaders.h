@@ -37,9 +37,14 @@ uniform bool shading;
 uniform bool orthographic;
 uniform sampler2D albedo;
 uniform uint label;
+// Depth groups (Renderer::render_depth_groups): per channel 0 (not this group), +1 (nearest:
+// the depth) or -1 (farthest: the negated depth), blended with MIN.
+uniform vec4 channel_sign;
 layout(location = 0) out vec4 out_color;
 layout(location = 1) out float out_depth;
 layout(location = 2) out uint out_label;
+layout(location = 3) out vec4 out_channels;
+float channel(float sign_, float z) { return sign_ == 0.0 ? uintBitsToFloat(0x7f800000u) : sign_ * z; }
 void main() {
   // Texture rows are uploaded top row first while uv has v up (OBJ/glTF): flip v.
   vec3 c = has_texture ? texture(albedo, vec2(v_uv.x, 1.0 - v_uv.y)).rgb : v_color;
@@ -51,6 +56,8 @@ void main() {
   out_color = vec4(c, 1.0);
   out_depth = v_position.z;  // metric depth along +z, perspective-correct
   out_label = label;
+  out_channels = vec4(channel(channel_sign.x, v_position.z), channel(channel_sign.y, v_position.z),
+                      channel(channel_sign.z, v_position.z), channel(channel_sign.w, v_position.z));
 }
 )";
 

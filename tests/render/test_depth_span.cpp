@@ -164,5 +164,41 @@ TEST(DepthSpan, BadInputsAreRejected) {
   EXPECT_FALSE(renderer.has_mesh(box));
 }
 
+TEST(DepthGroups, NearestAndFarthestPerGroupInOnePass) {
+  Renderer renderer;
+  const MeshId box = renderer.add_mesh(core::make_box({0.1, 0.1, 0.1}));
+  // Group 0: a cube 1 m ahead; groups 1, 2: a second cube behind it (z 1.15 ... 1.25) and
+  // half a cube to the side, nearest and farthest. Each group sees only its own surfaces.
+  const Instance front{box, at({0, 0, 1.0}), 1};
+  const Instance back{box, at({0.05, 0, 1.2}), 2};
+  const std::vector<DepthGroup> groups{{{&front, 1}, false}, {{&back, 1}, false}, {{&back, 1}, true}};
+  const std::vector<core::ImageF32> d = renderer.render_depth_groups(ortho_view(), groups);
+  ASSERT_EQ(d.size(), 3u);
+  std::size_t front_px = 0, back_px = 0;
+  for (std::size_t i = 0; i < d[0].data.size(); ++i) {
+    if (!std::isnan(d[0].data[i])) {
+      ++front_px;
+      ASSERT_NEAR(d[0].data[i], 0.95f, 1e-5f);
+    }
+    ASSERT_EQ(std::isnan(d[1].data[i]), std::isnan(d[2].data[i])) << i;
+    if (!std::isnan(d[1].data[i])) {
+      ++back_px;
+      ASSERT_NEAR(d[1].data[i], 1.15f, 1e-5f);
+      ASSERT_NEAR(d[2].data[i], 1.25f, 1e-5f);
+    }
+  }
+  EXPECT_EQ(front_px, 160u * 160u);  // 0.1 m at 0.625 mm a pixel
+  EXPECT_EQ(back_px, 160u * 160u);   // hidden behind the front cube in part, but its own group
+  EXPECT_THROW_WITH(renderer.render_depth_groups(ortho_view(), std::vector<DepthGroup>(5)), std::invalid_argument,
+                    "must be 1 to 4");
+  EXPECT_THROW_WITH(renderer.render_depth_groups(ortho_view(), {}), std::invalid_argument, "must be 1 to 4");
+  const Instance ghost{9999, at({0, 0, 1}), 1};
+  const DepthGroup bad{{&ghost, 1}, false};
+  EXPECT_THROW_WITH(renderer.render_depth_groups(ortho_view(), {&bad, 1}), std::invalid_argument, "is not uploaded");
+  // The renderer still renders normally afterwards.
+  const DepthSpan s = renderer.render_depth_span(ortho_view(), {&front, 1});
+  EXPECT_EQ(count_label(s, 1), 160u * 160u);
+}
+
 }  // namespace
 }  // namespace wsm::render

@@ -61,6 +61,12 @@ struct VisibilityParams {
   bool line_pass = false;
 };
 
+/// One group of instances of Renderer::render_depth_groups: its nearest or its farthest depth.
+struct DepthGroup {
+  std::span<const Instance> instances;
+  bool farthest = false;
+};
+
 /// Headless OpenGL 4.5 renderer (EGL surfaceless, or the EGL device platform). Owns one
 /// context. Not thread-safe: use each Renderer from one thread at a time; several Renderers
 /// may live in one process. Every error (no EGL display, no context, GL errors, shader
@@ -107,6 +113,17 @@ class WSM_RENDER_EXPORT Renderer {
   /// an unknown mesh or a non-finite pose.
   [[nodiscard]] core::ImageF32 render_depth(const View& view, std::span<const Instance> instances,
                                             const VisibilityParams& params = {});
+
+  /// Per pixel and for each of 1 to 4 groups, the nearest depth of the group's surfaces (or,
+  /// for a group marked `farthest`, the farthest), NaN where the group has none: one pass that
+  /// min-blends into the four channels of a float image, with no depth test, and one
+  /// read-back. For visibility tests that compare a target's depth interval with its
+  /// environment's nearest surface (seed 000 §4.1) at the cost of one render. Unlike
+  /// render_depth_span the farthest depth is the whole group's, not that of the instance
+  /// nearest on the ray. `params.line_pass` adds the edges of outlined instances. Throws
+  /// std::invalid_argument for no group or more than four, an unknown mesh or a non-finite pose.
+  [[nodiscard]] std::vector<core::ImageF32> render_depth_groups(const View& view, std::span<const DepthGroup> groups,
+                                                                const VisibilityParams& params = {});
 
   /// True when `id` names an uploaded mesh (not removed).
   [[nodiscard]] bool has_mesh(MeshId id) const;
