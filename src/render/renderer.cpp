@@ -485,38 +485,6 @@ std::vector<core::ImageF32> Renderer::render_depth_groups(const View& view, std:
   return out;
 }
 
-core::ImageF32 Renderer::render_depth(const View& view, std::span<const Instance> instances,
-                                     const VisibilityParams& params) {
-  for (const Instance& inst : instances) {  // throw before any state changes
-    static_cast<void>(impl_->mesh(inst.mesh));
-    if (!inst.T_world_object.matrix().allFinite()) {
-      throw std::invalid_argument("[wsm::render::Renderer::render_depth] instance pose is not finite");
-    }
-  }
-  Impl& s = *impl_;
-  s.begin_pass(view);
-  s.have_occluders = false;  // the framebuffer's depth now holds this render
-  const float nan[4] = {std::numeric_limits<float>::quiet_NaN(), 0, 0, 0};
-  const GLenum buffers[] = {GL_NONE, GL_COLOR_ATTACHMENT1, GL_NONE};
-  glDrawBuffers(3, buffers);
-  glClearBufferfv(GL_COLOR, 1, nan);
-  glClearBufferfi(GL_DEPTH_STENCIL, 0, 1.0f, 0);
-  glUniform1i(s.u_shading, 0);
-  glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
-  glDepthMask(GL_TRUE);
-  for (const Instance& inst : instances) s.draw(view, inst, params.line_pass);
-  gl::check("depth render");
-  core::ImageF32 depth(s.fb_width, s.fb_height, 1);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadBuffer(GL_COLOR_ATTACHMENT1);
-  glReadPixels(0, 0, s.fb_width, s.fb_height, GL_RED, GL_FLOAT, depth.data.data());
-  const GLenum all_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-  glDrawBuffers(3, all_buffers);
-  gl::check("depth render: read-back");
-  return depth;
-}
-
 bool Renderer::has_mesh(MeshId id) const { return impl_->meshes.count(id) != 0; }
 
 void Renderer::set_occluders(const View& view, std::span<const Instance> occluders,

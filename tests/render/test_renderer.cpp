@@ -139,8 +139,8 @@ TEST(Renderer, LinePassSeesAThinObstacleThatFillMisses) {
   EXPECT_GE(all - visible, 300u);
 }
 
-TEST(Renderer, DepthRenderIsTheNearestSurfaceAndHonoursOutline) {
-  // render_depth: the nearest depth per pixel, as render_depth_span's near depth; the thin
+TEST(Renderer, DepthGroupIsTheNearestSurfaceAndHonoursOutline) {
+  // A depth group: the nearest depth per pixel, as render_depth_span's near depth; the thin
   // strip between pixel centres shows only with the line pass, and not for an instance whose
   // outline is off (geometry grown by the boundary offset instead).
   Renderer renderer;
@@ -148,7 +148,11 @@ TEST(Renderer, DepthRenderIsTheNearestSurfaceAndHonoursOutline) {
   Instance strip{renderer.add_mesh(core::make_rectangle(0.3 * kOrthoPixel, 0.25)), at({0, 0, 0.9}), 2};
   const View view = ortho_view();
   const std::vector<Instance> both{target, strip};
-  const core::ImageF32 d = renderer.render_depth(view, both);
+  auto nearest = [&](const std::vector<Instance>& list, const VisibilityParams& p) {
+    const DepthGroup g{list, false};
+    return renderer.render_depth_groups(view, {&g, 1}, p).front();
+  };
+  const core::ImageF32 d = nearest(both, {});
   const DepthSpan span = renderer.render_depth_span(view, both);
   ASSERT_EQ(d.data.size(), span.near_depth.data.size());
   std::size_t at_strip = 0, at_target = 0;
@@ -163,14 +167,12 @@ TEST(Renderer, DepthRenderIsTheNearestSurfaceAndHonoursOutline) {
   auto strip_pixels = [](const core::ImageF32& img) {
     return std::count_if(img.data.begin(), img.data.end(), [](float z) { return std::abs(z - 0.9f) < 1e-5f; });
   };
-  EXPECT_GE(strip_pixels(renderer.render_depth(view, both, {.line_pass = true})), 300);
+  EXPECT_GE(strip_pixels(nearest(both, {.line_pass = true})), 300);
   strip.outline = false;
-  EXPECT_EQ(strip_pixels(renderer.render_depth(view, std::vector<Instance>{target, strip}, {.line_pass = true})), 0);
-  const Instance ghost{9999, at({0, 0, 1}), 1};
-  EXPECT_THROW(renderer.render_depth(view, {&ghost, 1}), std::invalid_argument);
+  EXPECT_EQ(strip_pixels(nearest({target, strip}, {.line_pass = true})), 0);
   Instance nan_pose = target;
   nan_pose.T_world_object.translation().x() = std::nan("");
-  EXPECT_THROW(renderer.render_depth(view, {&nan_pose, 1}), std::invalid_argument);
+  EXPECT_THROW(nearest({nan_pose}, {}), std::invalid_argument);
 }
 
 TEST(Renderer, TexturesAreSampledUprightAndVertexColoursUsed) {

@@ -107,13 +107,6 @@ class WSM_RENDER_EXPORT Renderer {
   [[nodiscard]] DepthSpan render_depth_span(const View& view, std::span<const Instance> instances,
                                             const VisibilityParams& params = {});
 
-  /// The nearest depth per pixel of `instances` (metres along +z, NaN where nothing is hit): one
-  /// depth-only pass, for a visibility test's environment (seed 000 §4.1). `params.line_pass`
-  /// adds the edges of the instances whose `outline` is set. Throws std::invalid_argument for
-  /// an unknown mesh or a non-finite pose.
-  [[nodiscard]] core::ImageF32 render_depth(const View& view, std::span<const Instance> instances,
-                                            const VisibilityParams& params = {});
-
   /// Per pixel and for each of 1 to 4 groups, the nearest depth of the group's surfaces (or,
   /// for a group marked `farthest`, the farthest), NaN where the group has none: one pass that
   /// min-blends into the four channels of a float image, with no depth test, and one
