@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "access/environment.h"
+#include "wsm/core/checks.h"
 #include "wsm/core/format.h"
 
 namespace wsm::access {
@@ -21,18 +22,6 @@ constexpr float kInf = std::numeric_limits<float>::infinity();
 
 double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
-void check_finite_positive(const char* where, const char* name, double v) {
-  if (!(std::isfinite(v) && v > 0)) {
-    throw std::invalid_argument(core::format_message(where, name, "=", v, " must be finite and > 0"));
-  }
-}
-
-void check_finite_nonnegative(const char* where, const char* name, double v) {
-  if (!(std::isfinite(v) && v >= 0)) {
-    throw std::invalid_argument(core::format_message(where, name, "=", v, " must be finite and >= 0"));
-  }
 }
 
 // One gripper footprint in the orthographic image: every pixel the gripper covers, relative to
@@ -108,7 +97,7 @@ struct Target {
 
 void AccessParams::validate(const char* where) const {
   gripper.validate(where);
-  check_finite_positive(where, "pixel_m", pixel_m);
+  core::require_finite_positive(where, "pixel_m", pixel_m);
   if (max_image_px < 16 || max_image_px > 4096) {
     throw std::invalid_argument(core::format_message(where, "max_image_px=", max_image_px, " must be in [16, 4096]"));
   }
@@ -116,18 +105,18 @@ void AccessParams::validate(const char* where) const {
     throw std::invalid_argument(core::format_message(where, "samples_per_axis=", samples_per_axis,
                                                      " must be in [1, 1000]"));
   }
-  check_finite_nonnegative(where, "clearance_m", clearance_m);
+  core::require_finite_nonnegative(where, "clearance_m", clearance_m);
   if (clearance_m >= gripper.finger_length_m) {
     throw std::invalid_argument(core::format_message(where, "clearance_m=", clearance_m,
                                                      " must be below finger_length_m=", gripper.finger_length_m));
   }
-  check_finite_nonnegative(where, "contact_tolerance_m", contact_tolerance_m);
-  check_finite_nonnegative(where, "min_overlap_m", min_overlap_m);
-  check_finite_positive(where, "plane_thickness_m", plane_thickness_m);
-  check_finite_nonnegative(where, "target_margin_m", target_margin_m);
-  check_finite_nonnegative(where, "target_unknown_margin_m", target_unknown_margin_m);
-  check_finite_nonnegative(where, "k_o", k_o);
-  check_finite_nonnegative(where, "k_d", k_d);
+  core::require_finite_nonnegative(where, "contact_tolerance_m", contact_tolerance_m);
+  core::require_finite_nonnegative(where, "min_overlap_m", min_overlap_m);
+  core::require_finite_positive(where, "plane_thickness_m", plane_thickness_m);
+  core::require_finite_nonnegative(where, "target_margin_m", target_margin_m);
+  core::require_finite_nonnegative(where, "target_unknown_margin_m", target_unknown_margin_m);
+  core::require_finite_nonnegative(where, "k_o", k_o);
+  core::require_finite_nonnegative(where, "k_d", k_d);
   if (robot_base && !robot_base->allFinite()) {
     throw std::invalid_argument(core::format_message(where, "robot_base is not finite"));
   }

@@ -4,18 +4,13 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "wsm/core/checks.h"
 #include "wsm/core/format.h"
 #include "wsm/core/mesh_primitives.h"
 
 namespace wsm::access {
 
 namespace {
-
-void check_positive(const char* where, const char* name, double v) {
-  if (!(std::isfinite(v) && v > 0)) {
-    throw std::invalid_argument(core::format_message(where, name, "=", v, " must be finite and > 0"));
-  }
-}
 
 // Appends an axis-aligned box of `size` centred at `centre` (gripper frame).
 void add_box(core::Mesh& mesh, const Eigen::Vector3d& size, const Eigen::Vector3d& centre) {
@@ -28,16 +23,14 @@ void add_box(core::Mesh& mesh, const Eigen::Vector3d& size, const Eigen::Vector3
 }  // namespace
 
 void GripperParams::validate(const char* where) const {
-  check_positive(where, "max_opening_m", max_opening_m);
-  check_positive(where, "finger_length_m", finger_length_m);
-  check_positive(where, "finger_width_m", finger_width_m);
-  check_positive(where, "finger_thickness_m", finger_thickness_m);
-  check_positive(where, "palm_width_m", palm_width_m);
-  check_positive(where, "palm_depth_m", palm_depth_m);
-  check_positive(where, "wrist_size_m", wrist_size_m);
-  if (!(std::isfinite(wrist_length_m) && wrist_length_m >= 0)) {
-    throw std::invalid_argument(core::format_message(where, "wrist_length_m=", wrist_length_m, " must be finite and >= 0"));
-  }
+  core::require_finite_positive(where, "max_opening_m", max_opening_m);
+  core::require_finite_positive(where, "finger_length_m", finger_length_m);
+  core::require_finite_positive(where, "finger_width_m", finger_width_m);
+  core::require_finite_positive(where, "finger_thickness_m", finger_thickness_m);
+  core::require_finite_positive(where, "palm_width_m", palm_width_m);
+  core::require_finite_positive(where, "palm_depth_m", palm_depth_m);
+  core::require_finite_positive(where, "wrist_size_m", wrist_size_m);
+  core::require_finite_nonnegative(where, "wrist_length_m", wrist_length_m);
 }
 
 core::Mesh parallel_jaw_mesh(const GripperParams& p, double opening_m) {
