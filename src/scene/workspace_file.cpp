@@ -272,6 +272,21 @@ std::string item(const char* list, std::size_t i) {
   return core::format_message("", list, "[", i, "]");
 }
 
+// The fields an object has in both files (the name under `name_key`: "name" in workspace.json,
+// "model" in a sim's scene.json), its mesh read from `dir`.
+ModelObject object_of(const json& oj, const char* name_key, const fs::path& dir, const std::string& file,
+                      const std::string& what, std::set<int>& ids) {
+  ModelObject o;
+  o.id = int_of(member(oj, "id", file, what), file, what + ".id");
+  check_unique(ids, o.id, file, what);
+  o.name = string_of(member(oj, name_key, file, what), file, what + "." + name_key);
+  o.known = bool_of(member(oj, "known", file, what), file, what + ".known");
+  o.target = bool_of(member(oj, "target", file, what), file, what + ".target");
+  o.T_world_object = pose_of(member(oj, "T_world_object", file, what), file, what + ".T_world_object");
+  o.mesh = mesh_of(inside(dir, member(oj, "mesh", file, what), file, what + ".mesh"), file, what + ".mesh");
+  return o;
+}
+
 // ---- the sim's planes as rectangles ------------------------------------------------------------
 
 // The bounds of the rectangle centred at `centre` on a plane with unit `normal`, with half
@@ -379,16 +394,7 @@ WorkspaceModel read_workspace_json(const fs::path& dir) {
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string what = item("objects", i);
     const json& oj = objects[i];
-    ModelObject o;
-    o.id = int_of(member(oj, "id", file, what), file, what + ".id");
-    check_unique(ids, o.id, file, what);
-    o.name = string_of(member(oj, "name", file, what), file, what + ".name");
-    o.known = bool_of(member(oj, "known", file, what), file, what + ".known");
-    o.target = bool_of(member(oj, "target", file, what), file, what + ".target");
-    o.T_world_object =
-        pose_of(member(oj, "T_world_object", file, what), file, what + ".T_world_object");
-    o.mesh = mesh_of(inside(dir, member(oj, "mesh", file, what), file, what + ".mesh"), file,
-                     what + ".mesh");
+    ModelObject o = object_of(oj, "name", dir, file, what, ids);
     const json& access = array_of(member(oj, "accessible_directions", file, what), file,
                                   what + ".accessible_directions");
     for (std::size_t k = 0; k < access.size(); ++k) {
@@ -442,17 +448,7 @@ WorkspaceModel load_sim_ground_truth(const fs::path& sim_folder) {
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const std::string what = item("objects", i);
     const json& oj = objects[i];
-    ModelObject o;
-    o.id = int_of(member(oj, "id", file, what), file, what + ".id");
-    check_unique(ids, o.id, file, what);
-    o.name = string_of(member(oj, "model", file, what), file, what + ".model");
-    o.known = bool_of(member(oj, "known", file, what), file, what + ".known");
-    o.target = bool_of(member(oj, "target", file, what), file, what + ".target");
-    o.T_world_object =
-        pose_of(member(oj, "T_world_object", file, what), file, what + ".T_world_object");
-    o.mesh = mesh_of(inside(sim_folder, member(oj, "mesh", file, what), file, what + ".mesh"), file,
-                     what + ".mesh");
-    m.objects.push_back(std::move(o));
+    m.objects.push_back(object_of(oj, "model", sim_folder, file, what, ids));
   }
 
   // The table's size and height (x, y, height), when the file has them.
