@@ -264,6 +264,8 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
   std::vector<recognize::AccessDirection> directions = obj.access;
   if (directions.empty()) directions = recognize::default_access_directions(target.bounds, g.max_opening_m);
   const auto t_dirs = Clock::now();
+  std::vector<core::ImageF32> depth;  // per direction: environment near, target near, target far
+  std::vector<float> obstacle;        // per direction: what the gripper must pass, per pixel
   const int N = dv.size;
   for (std::size_t di = 0; di < directions.size(); ++di) {
     const auto t_dir = Clock::now();
@@ -295,7 +297,7 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     }
     // One render: the environment's nearest surface, the target's nearest and farthest.
     const render::DepthGroup groups[] = {{env_here, false}, {{&target_instance, 1}, false}, {{&target_instance, 1}, true}};
-    const std::vector<core::ImageF32> depth = renderer.render_depth_groups(dv.view, groups, vis);
+    renderer.render_depth_groups(dv.view, groups, depth, vis);
     if (column) uploads.remove(*column);
     const core::ImageF32 &env_near = depth[0], &tgt_near = depth[1], &tgt_far = depth[2];
     for (int v = 0; v < N; ++v) {
@@ -316,7 +318,7 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     if (dr.accessible) {
       // What the gripper must pass: the environment and the target itself (the palm stops at
       // the target's face; fingers too narrow for it would hit it).
-      std::vector<float> obstacle(static_cast<std::size_t>(N) * static_cast<std::size_t>(N));
+      obstacle.resize(static_cast<std::size_t>(N) * static_cast<std::size_t>(N));
       for (int v = 0; v < N; ++v) {
         for (int u = 0; u < N; ++u) {
           obstacle[static_cast<std::size_t>(v) * static_cast<std::size_t>(N) + static_cast<std::size_t>(u)] =

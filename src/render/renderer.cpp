@@ -72,6 +72,7 @@ struct Renderer::Impl {
   // RGBA32F, depth+stencil.
   gl::Framebuffer fbo;
   gl::Renderbuffer color_rb, depth_rb, label_rb, channels_rb, zs_rb;
+  std::vector<float> channels_scratch;  // read-back of the depth groups
   int fb_width = 0, fb_height = 0;
 
   // Visibility state: the view and params of the last set_occluders.
@@ -424,6 +425,13 @@ DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance
 
 std::vector<core::ImageF32> Renderer::render_depth_groups(const View& view, std::span<const DepthGroup> groups,
                                                           const VisibilityParams& params) {
+  std::vector<core::ImageF32> out;
+  render_depth_groups(view, groups, out, params);
+  return out;
+}
+
+void Renderer::render_depth_groups(const View& view, std::span<const DepthGroup> groups,
+                                   std::vector<core::ImageF32>& out, const VisibilityParams& params) {
   constexpr const char* kWhere = "wsm::render::Renderer::render_depth_groups";
   if (groups.empty() || groups.size() > 4) {
     throw std::invalid_argument(core::format_message(kWhere, "groups=", groups.size(), " must be 1 to 4"));
@@ -463,26 +471,28 @@ std::vector<core::ImageF32> Renderer::render_depth_groups(const View& view, std:
   glEnable(GL_DEPTH_TEST);
   gl::check("depth groups");
   const int w = s.fb_width, h = s.fb_height;
-  std::vector<float> rgba(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
+  std::vector<float>& rgba = s.channels_scratch;  // kept: fresh pages cost more than the copy
+  rgba.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 4);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadBuffer(GL_COLOR_ATTACHMENT3);
   glReadPixels(0, 0, w, h, GL_RGBA, GL_FLOAT, rgba.data());
   const GLenum all_buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
   glDrawBuffers(3, all_buffers);
   gl::check("depth groups: read-back");
-  std::vector<core::ImageF32> out;
-  out.reserve(groups.size());
+  out.resize(groups.size());
   const float nan = std::numeric_limits<float>::quiet_NaN();
   for (std::size_t k = 0; k < groups.size(); ++k) {
-    core::ImageF32 img(w, h, 1);
+    core::ImageF32& img = out[k];
+    img.width = w;
+    img.height = h;
+    img.channels = 1;
+    img.data.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
     const float sign = groups[k].farthest ? -1.f : 1.f;
     for (std::size_t i = 0; i < img.data.size(); ++i) {
       const float v = rgba[i * 4 + k];
       img.data[i] = v == inf ? nan : sign * v;
     }
-    out.push_back(std::move(img));
   }
-  return out;
 }
 
 bool Renderer::has_mesh(MeshId id) const { return impl_->meshes.count(id) != 0; }

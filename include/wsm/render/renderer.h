@@ -117,6 +117,10 @@ class WSM_RENDER_EXPORT Renderer {
   /// std::invalid_argument for no group or more than four, an unknown mesh or a non-finite pose.
   [[nodiscard]] std::vector<core::ImageF32> render_depth_groups(const View& view, std::span<const DepthGroup> groups,
                                                                 const VisibilityParams& params = {});
+  /// The same into `out` (resized to the groups; images of the right size are overwritten in
+  /// place), for callers that render many views: no fresh memory per render.
+  void render_depth_groups(const View& view, std::span<const DepthGroup> groups, std::vector<core::ImageF32>& out,
+                           const VisibilityParams& params = {});
 
   /// True when `id` names an uploaded mesh (not removed).
   [[nodiscard]] bool has_mesh(MeshId id) const;
