@@ -12,6 +12,7 @@
 #include "access/environment.h"
 #include "wsm/core/checks.h"
 #include "wsm/core/format.h"
+#include "wsm/core/mesh_primitives.h"
 
 namespace wsm::access {
 
@@ -195,19 +196,28 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
   dv.view.camera = ortho;
   const render::VisibilityParams vis{params.line_pass};
   // --- the environment, uploaded once ---------------------------------------------------------
-  std::vector<render::Instance> env;
+  // Planes (as slabs) and the other objects' models, merged into one world-frame mesh: one
+  // draw per view (llvmpipe pays about 0.1 ms per draw call, more than for its triangles).
   std::vector<const core::Plane*> supports;
+  core::Mesh statics;
   for (const scene::ModelPlane& p : model.planes) {
-    env.push_back({uploads.add(detail::plane_slab(p.plane, params.plane_thickness_m, target.centre_world, R)),
-                   core::Pose::Identity(), 1});
+    core::append_mesh(statics, detail::plane_slab(p.plane, params.plane_thickness_m, target.centre_world, R));
     supports.push_back(&p.plane);
   }
   for (std::size_t i = 0; i < model.objects.size(); ++i) {
     if (i == target_index) continue;
     const scene::ModelObject& o = model.objects[i];
     if (o.mesh.triangles.empty()) continue;
-    env.push_back({uploads.add(o.mesh), o.T_world_object, 2});
+    o.mesh.check_consistent(kWhere);
+    core::Mesh placed;
+    placed.triangles = o.mesh.triangles;
+    placed.vertices.reserve(o.mesh.vertices.size());
+    const Eigen::Isometry3f T = o.T_world_object.cast<float>();
+    for (const Eigen::Vector3f& v : o.mesh.vertices) placed.vertices.push_back(T * v);
+    core::append_mesh(statics, placed);
   }
+  std::vector<render::Instance> env;
+  if (!statics.triangles.empty()) env.push_back({uploads.add(statics), core::Pose::Identity(), 1});
   std::vector<detail::Quad> cell_faces;
   if (model.obstacles) {
     const octree::StateMask states =
@@ -287,9 +297,10 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     // Seed 000 §4.1: the environment once, then the target alone (m) and against it (n).
     // The obstacle cells in this view's column only: one small mesh per direction.
     std::vector<render::Instance> env_here = env;
+    const core::Pose T_cw = T_wc.inverse();
     std::optional<render::MeshId> column;
     if (!cell_faces.empty()) {
-      const core::Mesh m = detail::faces_in_view(cell_faces, T_wc.inverse(), 0.5 * ortho.width_m, ortho.far_m);
+      const core::Mesh m = detail::faces_in_view(cell_faces, T_cw, 0.5 * ortho.width_m, ortho.far_m);
       if (!m.triangles.empty()) {
         column = uploads.add(m);
         env_here.push_back({*column, core::Pose::Identity(), 3, false});

@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace wsm::access::detail {
 
@@ -26,6 +27,63 @@ void append_prism(core::Mesh& m, const std::vector<Eigen::Vector3d>& top, const 
     m.triangles.push_back({base + i, base + n + i, base + n + j});
     m.triangles.push_back({base + i, base + n + j, base + j});
   }
+}
+
+// A box face on an integer grid of `unit`: axis `a`, side `s`, the plane's coordinate `p` and
+// its extent [b0, b1] × [c0, c1] along the other two axes (b = a + 1, c = a + 2, mod 3).
+struct Rect {
+  int a, s;
+  long p, b0, b1, c0, c1;
+};
+
+Rect rect_of(const Eigen::AlignedBox3d& box, int a, int s, double unit) {
+  const int b = (a + 1) % 3, c = (a + 2) % 3;
+  auto q = [unit](double x) { return std::lround(x / unit); };
+  return {a, s, q(s ? box.max()[a] : box.min()[a]), q(box.min()[b]), q(box.max()[b]), q(box.min()[c]), q(box.max()[c])};
+}
+
+// Merges coplanar faces that continue each other into larger rectangles: runs along b, then
+// runs of equal strips along c (greedy meshing). Fewer, larger triangles: a wall of unknown
+// cells becomes a few quads.
+void merge_rects(std::vector<Rect>& rects) {
+  auto sweep = [&rects](auto key, auto same_strip, auto extend) {
+    std::sort(rects.begin(), rects.end(), [&](const Rect& x, const Rect& y) { return key(x) < key(y); });
+    std::vector<Rect> out;
+    for (const Rect& r : rects) {
+      if (!out.empty() && same_strip(out.back(), r) && extend(out.back(), r)) continue;
+      out.push_back(r);
+    }
+    rects.swap(out);
+  };
+  auto same_plane = [](const Rect& x, const Rect& y) { return x.a == y.a && x.s == y.s && x.p == y.p; };
+  sweep([](const Rect& r) { return std::tuple(r.a, r.s, r.p, r.c0, r.c1, r.b0); },
+        [&](const Rect& x, const Rect& y) { return same_plane(x, y) && x.c0 == y.c0 && x.c1 == y.c1; },
+        [](Rect& x, const Rect& y) {
+          if (y.b0 > x.b1) return false;
+          x.b1 = std::max(x.b1, y.b1);
+          return true;
+        });
+  sweep([](const Rect& r) { return std::tuple(r.a, r.s, r.p, r.b0, r.b1, r.c0); },
+        [&](const Rect& x, const Rect& y) { return same_plane(x, y) && x.b0 == y.b0 && x.b1 == y.b1; },
+        [](Rect& x, const Rect& y) {
+          if (y.c0 > x.c1) return false;
+          x.c1 = std::max(x.c1, y.c1);
+          return true;
+        });
+}
+
+// The face as a quad, pushed out of its box by `grow` and grown by it in its plane.
+Quad quad_of(const Rect& r, double unit, double grow) {
+  const int b = (r.a + 1) % 3, c = (r.a + 2) % 3;
+  Quad q;
+  for (int k = 0; k < 4; ++k) {
+    Eigen::Vector3d p;
+    p[r.a] = static_cast<double>(r.p) * unit + (r.s ? grow : -grow);
+    p[b] = (k == 1 || k == 2) ? static_cast<double>(r.b1) * unit + grow : static_cast<double>(r.b0) * unit - grow;
+    p[c] = (k >= 2) ? static_cast<double>(r.c1) * unit + grow : static_cast<double>(r.c0) * unit - grow;
+    q[static_cast<std::size_t>(k)] = p.cast<float>();
+  }
+  return q;
 }
 
 }  // namespace
@@ -141,6 +199,8 @@ std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, octree::Stat
   const Eigen::AlignedBox3d cube(sphere.centre - r, sphere.centre + r);
   const CellFilter filter{states, sphere, T_world_exclude.inverse(), exclude_occupied, exclude_unknown};
   std::vector<Quad> m;
+  std::vector<Rect> rects;
+  const double unit = tree.resolution() / 1024;  // exact for the grid, fine for clipped edges
   cells = 0;
   for (const octree::Cell& c : tree.cells_in_box(cube, states)) {
     const Drawn d = filter.drawn(c);
@@ -165,10 +225,12 @@ std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, octree::Stat
           const std::optional<octree::Cell> n = tree.cell_at(across);
           if (n && n->size_m >= c.size_m - 1e-12 && filter.drawn(*n) == Drawn::whole) continue;
         }
-        append_face(m, clipped, grow_m, a, s);
+        rects.push_back(rect_of(clipped, a, s, unit));
       }
     }
   }
+  merge_rects(rects);
+  for (const Rect& face : rects) m.push_back(quad_of(face, unit, grow_m));
   return m;
 }
 
