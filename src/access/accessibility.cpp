@@ -209,6 +209,9 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     const scene::ModelObject& o = model.objects[i];
     if (o.mesh.triangles.empty()) continue;
     o.mesh.check_consistent(kWhere);
+    if (!o.T_world_object.matrix().allFinite()) {
+      throw std::invalid_argument(core::format_message(kWhere, "object '", o.name, "' pose is not finite"));
+    }
     core::Mesh placed;
     placed.triangles = o.mesh.triangles;
     placed.vertices.reserve(o.mesh.vertices.size());

@@ -339,6 +339,10 @@ TEST_F(Access, BadInputs) {
   bad.objects[0].mesh.vertices[0].x() = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(analyze_access(renderer, bad, 0), std::invalid_argument);
   bad = m;
+  bad.objects.push_back(wall(2, 0.2));
+  bad.objects[1].T_world_object.translation().y() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(analyze_access(renderer, bad, 0), std::invalid_argument);
+  bad = m;
   bad.objects[0].access = {{{0, 0, 0}, 1.0}};
   EXPECT_THROW(analyze_access(renderer, bad, 0), std::invalid_argument);
   bad = m;
