@@ -303,7 +303,10 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     const core::Pose T_cw = T_wc.inverse();
     std::optional<render::MeshId> column;
     if (!cell_faces.empty()) {
-      const core::Mesh m = detail::faces_in_view(cell_faces, T_cw, 0.5 * ortho.width_m, ortho.far_m);
+      // Nothing beyond the target's far side can hide it or meet the fingers (they reach no
+      // farther than its back), so the column ends there.
+      const double column_far = R + target.radius + params.clearance_m;
+      const core::Mesh m = detail::faces_in_view(cell_faces, T_cw, 0.5 * ortho.width_m, column_far);
       if (!m.triangles.empty()) {
         column = uploads.add(m);
         env_here.push_back({*column, core::Pose::Identity(), 3, false});
