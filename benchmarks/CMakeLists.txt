@@ -154,3 +154,11 @@ if(PCL_FOUND)
 else()
   message(STATUS "wsm: PCL (with registration, features) not installed: bench_registration without PCL")
 endif()
+
+# Accessibility analysis timings (Google Benchmark): one target of a sim scene with planes,
+# known objects and an obstacle octree of the clutter at three leaf sizes, against the clutter
+# as ground-truth meshes. The octree views come from tests/support/octree_eval.h.
+add_executable(bench_access access/bench_access.cpp)
+target_link_libraries(bench_access PRIVATE wsm::access wsm::sim benchmark::benchmark)
+target_include_directories(bench_access PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+wsm_set_warnings(bench_access)
