@@ -201,7 +201,7 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
   std::vector<const core::Plane*> supports;
   core::Mesh statics;
   for (const scene::ModelPlane& p : model.planes) {
-    core::append_mesh(statics, detail::plane_slab(p.plane, params.plane_thickness_m, target.centre_world, R));
+    core::append_mesh(statics, detail::plane_slab(p.plane, params.plane_thickness_m, target.centre_world, 2 * R));
     supports.push_back(&p.plane);
   }
   for (std::size_t i = 0; i < model.objects.size(); ++i) {
@@ -241,7 +241,11 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
                                                params.line_pass ? dv.pixel * std::sqrt(0.5) : 0.0,
                                                result.obstacle_cells);
   }
-  const render::Instance target_instance{uploads.add(obj.mesh), target.T_world_object, 10};
+  // Geometry only: the visibility renders need no texture (uploading one costs milliseconds).
+  core::Mesh target_shape;
+  target_shape.vertices = obj.mesh.vertices;
+  target_shape.triangles = obj.mesh.triangles;
+  const render::Instance target_instance{uploads.add(target_shape), target.T_world_object, 10};
 
   result.timing.prepare_ms = ms_since(t_start);
 
@@ -316,6 +320,10 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     const render::DepthGroup groups[] = {{env_here, false}, {{&target_instance, 1}, false}, {{&target_instance, 1}, true}};
     renderer.render_depth_groups(dv.view, groups, depth, vis);
     if (column) uploads.remove(*column);
+    // A slab the view's near plane cuts (a table reaching past the sphere, seen from the side)
+    // shows no face there: rasterization draws surfaces, not insides. Rays that start inside
+    // one are blocked from the start.
+    detail::block_rays_inside_slabs(depth[0], T_wc, dv.pixel, supports, params.plane_thickness_m);
     const core::ImageF32 &env_near = depth[0], &tgt_near = depth[1], &tgt_far = depth[2];
     for (int v = 0; v < N; ++v) {
       for (int u = 0; u < N; ++u) {

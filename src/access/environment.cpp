@@ -256,6 +256,32 @@ core::Mesh faces_in_view(const std::vector<Quad>& faces, const core::Pose& T_cam
   return m;
 }
 
+void block_rays_inside_slabs(core::ImageF32& depth, const core::Pose& T_world_camera, double pixel_m,
+                             const std::vector<const core::Plane*>& planes, double thickness_m) {
+  const int w = depth.width, h = depth.height;
+  for (const core::Plane* plane : planes) {
+    // Signed distance and hull test are affine in the pixel position: step them per pixel.
+    const Eigen::Vector3d ex = T_world_camera.linear().col(0) * pixel_m, ey = T_world_camera.linear().col(1) * pixel_m;
+    const Eigen::Vector3d origin = T_world_camera * Eigen::Vector3d((0.5 - 0.5 * w) * pixel_m, (0.5 - 0.5 * h) * pixel_m, 0);
+    const std::vector<Eigen::Vector3d>& hull = plane->bounds.hull;
+    const bool bounded = plane->has_bounds && hull.size() >= 3;
+    for (int v = 0; v < h; ++v) {
+      for (int u = 0; u < w; ++u) {
+        const Eigen::Vector3d p = origin + u * ex + v * ey;
+        const double sd = plane->signed_distance(p);
+        if (sd > 0 || sd < -thickness_m) continue;
+        bool inside = true;
+        for (std::size_t i = 0; bounded && inside && i < hull.size(); ++i) {
+          const Eigen::Vector3d& a = hull[i];
+          const Eigen::Vector3d& b = hull[(i + 1) % hull.size()];
+          inside = (b - a).cross(p - a).dot(plane->normal) >= 0;
+        }
+        if (inside) depth.at(u, v) = 0.f;
+      }
+    }
+  }
+}
+
 void sample_surface(const core::Mesh& mesh, const core::Pose& T_world_mesh, double spacing_m,
                     std::vector<Eigen::Vector3f>& out) {
   const Eigen::Isometry3f T = T_world_mesh.cast<float>();

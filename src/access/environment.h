@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "wsm/access/accessibility.h"
+#include "wsm/core/image.h"
 #include "wsm/core/mesh.h"
 #include "wsm/core/plane.h"
 #include "wsm/octree/build.h"
@@ -47,6 +48,13 @@ using Quad = std::array<Eigen::Vector3f, 4>;
 /// orthographic view can see, so each render draws its column only.
 [[nodiscard]] core::Mesh faces_in_view(const std::vector<Quad>& faces, const core::Pose& T_camera_world,
                                        double half_extent_m, double far_m);
+
+/// Sets the depth of every pixel of the orthographic `depth` image (pixel edge `pixel_m`,
+/// camera `T_world_camera`, square, centred on the axis) to 0 where the pixel's ray starts
+/// (on the near plane, depth 0) inside one of the planes' slabs: within `thickness_m` behind
+/// the plane and inside its hull (or anywhere for an unbounded plane).
+void block_rays_inside_slabs(core::ImageF32& depth, const core::Pose& T_world_camera, double pixel_m,
+                             const std::vector<const core::Plane*>& planes, double thickness_m);
 
 /// Points on a mesh's surface (object frame → world by `T_world_mesh`): the vertices and a
 /// barycentric grid of about `spacing_m` on every triangle, for the locality heuristic.

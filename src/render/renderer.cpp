@@ -73,6 +73,7 @@ struct Renderer::Impl {
   gl::Framebuffer fbo;
   gl::Renderbuffer color_rb, depth_rb, label_rb, channels_rb, zs_rb;
   std::vector<float> channels_scratch;  // read-back of the depth groups
+  bool depth_only = false;              // the current pass writes no colour
   int fb_width = 0, fb_height = 0;
 
   // Visibility state: the view and params of the last set_occluders.
@@ -138,6 +139,7 @@ struct Renderer::Impl {
 
   void begin_pass(const View& view) {
     context.make_current();
+    depth_only = false;  // set by the passes that write no colour, after this
     ensure_framebuffer(view.width(), view.height());
     glBindFramebuffer(GL_FRAMEBUFFER, fbo.get());
     glViewport(0, 0, fb_width, fb_height);
@@ -170,7 +172,9 @@ struct Renderer::Impl {
         (view.T_world_camera.inverse() * inst.T_world_object).matrix().cast<float>();
     glUniformMatrix4fv(u_camera_from_object, 1, GL_FALSE, camera_from_object.data());
     glUniform1ui(u_label, inst.label);
-    glUniform1i(u_has_texture, m.texture.get() != 0 ? 1 : 0);
+    // Depth-only passes never read the colour: skip the texture fetch (with no depth test every
+    // fragment runs the shader).
+    glUniform1i(u_has_texture, m.texture.get() != 0 && !depth_only ? 1 : 0);
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_2D, m.texture.get());
     glBindVertexArray(m.vao.get());
@@ -456,6 +460,7 @@ void Renderer::render_depth_groups(const View& view, std::span<const DepthGroup>
   glDepthMask(GL_FALSE);
   glEnablei(GL_BLEND, 3);
   glBlendEquationi(3, GL_MIN);
+  s.depth_only = true;
   glUniform1i(s.u_shading, 0);
   for (std::size_t k = 0; k < groups.size(); ++k) {
     float sign[4] = {0, 0, 0, 0};
@@ -463,6 +468,7 @@ void Renderer::render_depth_groups(const View& view, std::span<const DepthGroup>
     glUniform4fv(s.u_channel_sign, 1, sign);
     for (const Instance& inst : groups[k].instances) s.draw(view, inst, params.line_pass);
   }
+  s.depth_only = false;
   const float none[4] = {0, 0, 0, 0};
   glUniform4fv(s.u_channel_sign, 1, none);
   glDisablei(GL_BLEND, 3);

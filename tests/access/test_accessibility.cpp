@@ -145,6 +145,28 @@ TEST_F(Access, FullGraspGeometry) {
   EXPECT_GE(full, 12);  // of 2 directions × 10 samples over 15 cm of height
 }
 
+TEST_F(Access, ATableReachingPastTheSphereStillStopsTheHand) {
+  // A 3 × 3 m table (bounded, or unbounded): seen from the side, its slab is cut by the view's
+  // near plane and shows no face there; the hand must still not go below its top.
+  for (const bool bounded : {true, false}) {
+    for (const bool line_pass : {true, false}) {
+      scene::WorkspaceModel m = box_scene();
+      core::Plane& t = m.planes[0].plane;
+      t.has_bounds = bounded;
+      t.bounds.hull = {{-1.5, -1.5, 0}, {1.5, -1.5, 0}, {1.5, 1.5, 0}, {-1.5, 1.5, 0}};
+      AccessParams p;
+      p.line_pass = line_pass;
+      const AccessResult r = analyze_access(renderer, m, 0, p);
+      ASSERT_FALSE(r.grasps.empty());
+      const double hand_half = 0.5 * std::max(p.gripper.palm_width_m, p.gripper.wrist_size_m);
+      for (const GraspCandidate& g : r.grasps) {
+        EXPECT_GT(g.T_world_grasp.translation().z() - hand_half, -0.003)
+            << "bounded " << bounded << " line pass " << line_pass;
+      }
+    }
+  }
+}
+
 TEST_F(Access, ThinPoleBetweenPixelCentresFoundOnlyWithTheLinePass) {
   scene::WorkspaceModel m = box_scene();
   // A vertical pole 0.8 mm thick, 10 cm in front of the −x face, on the view's axis: the
