@@ -156,8 +156,11 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
 
   // --- the locality sphere (seed 000 §3.4) ---------------------------------------------------
   if (model.locality) {
+    // The model's radius, centred on the target itself: the views stand on this sphere and the
+    // access poses are where the lines leave it (a model's sphere may be centred on a point
+    // given near the target, e.g. `wsm model --target`).
     model.locality->validate(kWhere);
-    result.locality = *model.locality;
+    result.locality = {target.centre_world, model.locality->radius_m};
   } else {
     std::vector<Eigen::Vector3f> points;
     for (std::size_t i = 0; i < model.objects.size(); ++i) {

@@ -110,6 +110,7 @@ struct AccessTiming {
 struct AccessResult {
   /// ok: at least one grasp; not_found: no direction accessible or no grasp on any.
   core::Status status;
+  /// Centred on the target's bounds centre; the radius is the model's, or estimated.
   octree::LocalitySphere locality;
   std::vector<DirectionResult> directions;
   std::vector<GraspCandidate> grasps;   ///< best first (score, then direction, then sample order)
