@@ -180,9 +180,44 @@ struct Renderer::Impl {
     glBindVertexArray(m.vao.get());
     glDrawElements(GL_TRIANGLES, m.index_count, GL_UNSIGNED_INT, nullptr);
     if (lines && inst.outline) {
+      ensure_edges(meshes.find(inst.mesh)->second);
       glBindVertexArray(m.edge_vao.get());
       glDrawElements(GL_LINES, m.edge_index_count, GL_UNSIGNED_INT, nullptr);
     }
+  }
+
+  // The edge list of a mesh, built when a line pass first draws it (most meshes never are: the
+  // sim's views, the access module's octree columns): the triangles read back from the index
+  // buffer, each edge once, sharing the mesh's vertex buffer.
+  void ensure_edges(GpuMesh& g) {
+    if (g.edge_vao.get() != 0) return;
+    std::vector<std::array<std::uint32_t, 3>> triangles(static_cast<std::size_t>(g.index_count / 3));
+    glGetNamedBufferSubData(g.indices.get(), 0, static_cast<GLsizeiptr>(triangles.size() * 12), triangles.data());
+    const std::vector<std::uint32_t> edges = unique_edges(triangles);
+    GLuint vao = 0, ids = 0;
+    glGenVertexArrays(1, &vao);
+    g.edge_vao = gl::VertexArray(vao);
+    glGenBuffers(1, &ids);
+    g.edge_indices = gl::Buffer(ids);
+    glBindVertexArray(vao);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vertices.get());
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ids);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(edges.size() * sizeof(std::uint32_t)), edges.data(),
+                 GL_STATIC_DRAW);
+    attach_vertex_attributes();
+    g.edge_index_count = static_cast<GLsizei>(edges.size());
+  }
+
+  // The interleaved Vertex layout on the bound VAO and GL_ARRAY_BUFFER.
+  static void attach_vertex_attributes() {
+    const auto attrib = [](GLuint loc, GLint n, std::size_t offset) {
+      glEnableVertexAttribArray(loc);
+      glVertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offset));
+    };
+    attrib(0, 3, offsetof(Vertex, p));
+    attrib(1, 3, offsetof(Vertex, c));
+    attrib(2, 2, offsetof(Vertex, uv));
+    attrib(3, 3, offsetof(Vertex, n));
   }
 
   // Counts the pixels of `target` that pass the current depth test, each pixel once: the
@@ -261,32 +296,9 @@ MeshId Renderer::add_mesh(const core::Mesh& mesh) {
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ids[1]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(mesh.triangles.size() * 12),
                mesh.triangles.data(), GL_STATIC_DRAW);
-  const auto attrib = [](GLuint loc, GLint n, std::size_t offset) {
-    glEnableVertexAttribArray(loc);
-    glVertexAttribPointer(loc, n, GL_FLOAT, GL_FALSE, sizeof(Vertex), reinterpret_cast<const void*>(offset));
-  };
-  attrib(0, 3, offsetof(Vertex, p));
-  attrib(1, 3, offsetof(Vertex, c));
-  attrib(2, 2, offsetof(Vertex, uv));
-  attrib(3, 3, offsetof(Vertex, n));
+  Impl::attach_vertex_attributes();
   g.index_count = static_cast<GLsizei>(mesh.triangles.size() * 3);
-  const std::vector<std::uint32_t> edges = unique_edges(mesh.triangles);
-  GLuint edge_vao = 0, edge_ids = 0;
-  glGenVertexArrays(1, &edge_vao);
-  g.edge_vao = gl::VertexArray(edge_vao);
-  glGenBuffers(1, &edge_ids);
-  g.edge_indices = gl::Buffer(edge_ids);
-  glBindVertexArray(edge_vao);
-  glBindBuffer(GL_ARRAY_BUFFER, ids[0]);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, edge_ids);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, static_cast<GLsizeiptr>(edges.size() * sizeof(std::uint32_t)), edges.data(),
-               GL_STATIC_DRAW);
-  attrib(0, 3, offsetof(Vertex, p));
-  attrib(1, 3, offsetof(Vertex, c));
-  attrib(2, 2, offsetof(Vertex, uv));
-  attrib(3, 3, offsetof(Vertex, n));
   glBindVertexArray(0);
-  g.edge_index_count = static_cast<GLsizei>(edges.size());
   if (mesh.has_texture()) {
     GLuint tex = 0;
     glGenTextures(1, &tex);
