@@ -149,43 +149,29 @@ struct CellFilter {
   }
 };
 
-// Appends one face of the box [lo, hi] grown by `grow`: axis `a`, side `s` (0: low, 1: high).
-void append_face(std::vector<Quad>& out, const Eigen::AlignedBox3d& box, double grow, int a, int s) {
-  const Eigen::Vector3d lo = box.min().array() - grow, hi = box.max().array() + grow;
-  const int b = (a + 1) % 3, c = (a + 2) % 3;
-  Quad q;
-  for (int k = 0; k < 4; ++k) {
-    Eigen::Vector3d p;
-    p[a] = s ? hi[a] : lo[a];
-    p[b] = (k == 1 || k == 2) ? hi[b] : lo[b];
-    p[c] = (k >= 2) ? hi[c] : lo[c];
-    q[static_cast<std::size_t>(k)] = p.cast<float>();
-  }
-  out.push_back(q);
-}
-
-void append_box(std::vector<Quad>& out, const Eigen::AlignedBox3d& b, double grow) {
+// All six faces of a box, for a leaf split near the target (its neighbours are not looked up).
+void append_box(std::vector<Rect>& rects, const Eigen::AlignedBox3d& b, double unit) {
   for (int a = 0; a < 3; ++a) {
-    for (int s = 0; s < 2; ++s) append_face(out, b, grow, a, s);
+    for (int s = 0; s < 2; ++s) rects.push_back(rect_of(b, a, s, unit));
   }
 }
 
 // A leaf straddling the target's box, split down to the finest cells: those wholly inside the
 // box are left out, the rest drawn whole (clipped to the sphere's cube).
-void append_split(std::vector<Quad>& m, const CellFilter& f, const Eigen::AlignedBox3d& b, const core::Bounds3& box,
-                  double finest, const Eigen::AlignedBox3d& cube, double grow) {
+void append_split(std::vector<Rect>& rects, const CellFilter& f, const Eigen::AlignedBox3d& b, const core::Bounds3& box,
+                  double finest, const Eigen::AlignedBox3d& cube, double unit) {
   const int in = f.inside(b, box);
   if (in == 2) return;
   const double size = b.max().x() - b.min().x();
   if (in == 0 || size <= finest * 1.5) {
     const Eigen::AlignedBox3d clipped = b.intersection(cube);
-    if (!clipped.isEmpty()) append_box(m, clipped, grow);
+    if (!clipped.isEmpty()) append_box(rects, clipped, unit);
     return;
   }
   const Eigen::Vector3d c = b.center();
   for (int i = 0; i < 8; ++i) {
     const Eigen::Vector3d corner = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
-    append_split(m, f, Eigen::AlignedBox3d(c.cwiseMin(corner), c.cwiseMax(corner)), box, finest, cube, grow);
+    append_split(rects, f, Eigen::AlignedBox3d(c.cwiseMin(corner), c.cwiseMax(corner)), box, finest, cube, unit);
   }
 }
 
@@ -208,7 +194,7 @@ std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, octree::Stat
     ++cells;
     const Eigen::AlignedBox3d b = c.box();
     if (d == Drawn::part) {
-      append_split(m, filter, b, filter.exclude(c.state), tree.resolution(), cube, grow_m);
+      append_split(rects, filter, b, filter.exclude(c.state), tree.resolution(), cube, unit);
       continue;
     }
     const Eigen::AlignedBox3d clipped = b.intersection(cube);
