@@ -363,8 +363,7 @@ RenderResult Renderer::render(const View& view, std::span<const Instance> instan
   return r;
 }
 
-DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance> instances,
-                                      const VisibilityParams& params) {
+DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance> instances) {
   constexpr std::size_t kMaxInstances = 255;  // stencil values 1..255 name the instances
   if (instances.size() > kMaxInstances) {
     throw std::invalid_argument(core::format_message("wsm::render::Renderer::render_depth_span", "instances=",
@@ -404,7 +403,7 @@ DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance
   glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
   for (std::size_t i = 0; i < instances.size(); ++i) {
     glStencilFunc(GL_ALWAYS, static_cast<GLint>(i + 1), 0xFF);
-    s.draw(view, instances[i], params.line_pass);
+    s.draw(view, instances[i], false);
   }
   gl::check("depth span: near pass");
   glReadBuffer(GL_COLOR_ATTACHMENT1);
@@ -424,7 +423,7 @@ DepthSpan Renderer::render_depth_span(const View& view, std::span<const Instance
   glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
   for (std::size_t i = 0; i < instances.size(); ++i) {
     glStencilFunc(GL_EQUAL, static_cast<GLint>(i + 1), 0xFF);
-    s.draw(view, instances[i], params.line_pass);
+    s.draw(view, instances[i], false);
   }
   gl::check("depth span: far pass");
   glReadBuffer(GL_COLOR_ATTACHMENT1);

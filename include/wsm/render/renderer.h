@@ -102,10 +102,8 @@ class WSM_RENDER_EXPORT Renderer {
   /// (for a non-convex mesh the interval spans its concavities, e.g. a mug's handle opening
   /// seen edge-on). Surfaces beyond the view's far_m or before its near_m are clipped as in
   /// `render`. Skips colour. At most 255 instances (an 8-bit stencil); more, or an unknown
-  /// mesh or non-finite pose, throw std::invalid_argument. `params.line_pass` adds every
-  /// triangle's edges in both passes (seed 000 §4.2), so thin parts cover the pixels they cross.
-  [[nodiscard]] DepthSpan render_depth_span(const View& view, std::span<const Instance> instances,
-                                            const VisibilityParams& params = {});
+  /// mesh or non-finite pose, throw std::invalid_argument.
+  [[nodiscard]] DepthSpan render_depth_span(const View& view, std::span<const Instance> instances);
 
   /// Per pixel and for each of 1 to 4 groups, the nearest depth of the group's surfaces (or,
   /// for a group marked `farthest`, the farthest), NaN where the group has none: one pass that
