@@ -204,7 +204,7 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
   std::vector<const core::Plane*> supports;
   core::Mesh statics;
   for (const scene::ModelPlane& p : model.planes) {
-    core::append_mesh(statics, detail::plane_slab(p.plane, params.plane_thickness_m, target.centre_world, 2 * R));
+    core::append_mesh(statics, scene::plane_slab(p.plane, params.plane_thickness_m, target.centre_world, 2 * R));
     supports.push_back(&p.plane);
   }
   for (std::size_t i = 0; i < model.objects.size(); ++i) {
@@ -226,22 +226,11 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
   if (!statics.triangles.empty()) env.push_back({uploads.add(statics), core::Pose::Identity(), 1});
   std::vector<detail::Quad> cell_faces;
   if (model.obstacles) {
-    const octree::StateMask states =
-        params.unknown_is_obstacle ? (octree::CellState::occupied | octree::CellState::unknown)
-                                   : octree::StateMask(octree::CellState::occupied);
-    // Cells in the target's box, grown by the pose's uncertainty, are the target's own: its
-    // points the masking missed and its hidden inside; unknown cells reach farther out, as
-    // free-space carving leaves an unknown shell around every surface it measured.
-    auto grown = [&](double margin) {
-      core::Bounds3 b = target.bounds;
-      b.min.array() -= margin;
-      b.max.array() += margin;
-      return b;
-    };
+    const scene::ObstacleCellFilter filter = scene::ObstacleCellFilter::around_target(
+        target.bounds, target.T_world_object, result.locality, params.unknown_is_obstacle, params.target_margin_m,
+        params.target_unknown_margin_m);
     // Grown by half a pixel's diagonal: the boundary offset without drawing the cells' edges.
-    cell_faces = detail::octree_obstacle_faces(*model.obstacles, states, result.locality, target.T_world_object,
-                                               grown(params.target_margin_m), grown(params.target_unknown_margin_m),
-                                               params.line_pass ? dv.pixel * std::sqrt(0.5) : 0.0,
+    cell_faces = detail::octree_obstacle_faces(*model.obstacles, filter, params.line_pass ? dv.pixel * std::sqrt(0.5) : 0.0,
                                                result.obstacle_cells);
   }
   // Geometry only: the visibility renders need no texture (uploading one costs milliseconds).
@@ -343,14 +332,16 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     }
     dr.accessible = dr.target_px > 0 && dr.visible_px == dr.target_px;
 
-    if (dr.accessible) {
+    if (dr.accessible || params.database_grasps) {
       // What the gripper must pass: the environment and the target itself (the palm stops at
-      // the target's face; fingers too narrow for it would hit it).
+      // the target's face; fingers too narrow for it would hit it). The baseline looks at the
+      // target alone.
       obstacle.resize(static_cast<std::size_t>(N) * static_cast<std::size_t>(N));
       for (int v = 0; v < N; ++v) {
         for (int u = 0; u < N; ++u) {
           obstacle[static_cast<std::size_t>(v) * static_cast<std::size_t>(N) + static_cast<std::size_t>(u)] =
-              std::min(finite_or_inf(env_near.at(u, v)), finite_or_inf(tgt_near.at(u, v)));
+              params.database_grasps ? finite_or_inf(tgt_near.at(u, v))
+                                     : std::min(finite_or_inf(env_near.at(u, v)), finite_or_inf(tgt_near.at(u, v)));
         }
       }
       for (int k = 0; k < 2; ++k) {
@@ -462,8 +453,10 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
     result.directions.push_back(dr);
   }
   result.timing.directions_ms = ms_since(t_dirs);
-  std::stable_sort(result.grasps.begin(), result.grasps.end(),
-                   [](const GraspCandidate& a, const GraspCandidate& b) { return a.score > b.score; });
+  if (!params.database_grasps) {
+    std::stable_sort(result.grasps.begin(), result.grasps.end(),
+                     [](const GraspCandidate& a, const GraspCandidate& b) { return a.score > b.score; });
+  }
   if (result.grasps.empty()) {
     const bool any = std::any_of(result.directions.begin(), result.directions.end(),
                                  [](const DirectionResult& r) { return r.accessible; });

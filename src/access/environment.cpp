@@ -11,24 +11,6 @@ namespace wsm::access::detail {
 
 namespace {
 
-// Appends a closed prism over the convex polygon `top` (counter-clockwise seen from +normal)
-// extruded by `-offset`.
-void append_prism(core::Mesh& m, const std::vector<Eigen::Vector3d>& top, const Eigen::Vector3d& offset) {
-  const auto n = static_cast<std::uint32_t>(top.size());
-  const auto base = static_cast<std::uint32_t>(m.vertices.size());
-  for (const Eigen::Vector3d& p : top) m.vertices.push_back(p.cast<float>());
-  for (const Eigen::Vector3d& p : top) m.vertices.push_back((p - offset).cast<float>());
-  for (std::uint32_t i = 1; i + 1 < n; ++i) {
-    m.triangles.push_back({base, base + i, base + i + 1});               // top
-    m.triangles.push_back({base + n, base + n + i + 1, base + n + i});   // bottom
-  }
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t j = (i + 1) % n;
-    m.triangles.push_back({base + i, base + n + i, base + n + j});
-    m.triangles.push_back({base + i, base + n + j, base + j});
-  }
-}
-
 // A box face on an integer grid of `unit`: axis `a`, side `s`, the plane's coordinate `p` and
 // its extent [b0, b1] × [c0, c1] along the other two axes (b = a + 1, c = a + 2, mod 3).
 struct Rect {
@@ -88,66 +70,7 @@ Quad quad_of(const Rect& r, double unit, double grow) {
 
 }  // namespace
 
-core::Mesh plane_slab(const core::Plane& plane, double thickness_m, const Eigen::Vector3d& near_point,
-                      double half_size_m) {
-  std::vector<Eigen::Vector3d> top;
-  if (plane.has_bounds && plane.bounds.hull.size() >= 3) {
-    top = plane.bounds.hull;
-    // The hull is counter-clockwise seen from the normal side; keep it so, whatever its source.
-    Eigen::Vector3d area = Eigen::Vector3d::Zero();
-    for (std::size_t i = 0; i < top.size(); ++i) area += top[i].cross(top[(i + 1) % top.size()]);
-    if (area.dot(plane.normal) < 0) std::reverse(top.begin(), top.end());
-  } else {
-    const Eigen::Vector3d c = plane.project(near_point);
-    const Eigen::Vector3d helper = std::abs(plane.normal.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
-    const Eigen::Vector3d u = plane.normal.cross(helper).normalized(), v = plane.normal.cross(u);
-    top = {c - half_size_m * u - half_size_m * v, c + half_size_m * u - half_size_m * v,
-           c + half_size_m * u + half_size_m * v, c - half_size_m * u + half_size_m * v};
-  }
-  core::Mesh m;
-  append_prism(m, top, plane.normal * thickness_m);
-  return m;
-}
-
 namespace {
-
-enum class Drawn { none, whole, part };
-
-// Which part of a leaf is drawn as an obstacle: none when its state is not asked, it stays out
-// of the sphere, or it lies wholly inside the target's grown box (the target's own points the
-// masking missed, its hidden inside, the unknown shell free-space carving leaves around its
-// surface); part when it straddles that box; whole otherwise.
-struct CellFilter {
-  octree::StateMask states;
-  const octree::LocalitySphere& sphere;
-  core::Pose T_exclude_world;
-  core::Bounds3 exclude_occupied, exclude_unknown;
-
-  [[nodiscard]] const core::Bounds3& exclude(octree::CellState s) const {
-    return s == octree::CellState::occupied ? exclude_occupied : exclude_unknown;
-  }
-  // 0: outside the box, 1: straddling, 2: inside.
-  [[nodiscard]] int inside(const Eigen::AlignedBox3d& b, const core::Bounds3& box) const {
-    if (!box.valid) return 0;
-    int in = 0;
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e300), hi = -lo;
-    for (int i = 0; i < 8; ++i) {
-      const Eigen::Vector3d p = T_exclude_world * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
-      in += (p.array() >= box.min.array()).all() && (p.array() <= box.max.array()).all();
-      lo = lo.cwiseMin(p);
-      hi = hi.cwiseMax(p);
-    }
-    if (in == 8) return 2;
-    const bool overlap = (hi.array() >= box.min.array()).all() && (lo.array() <= box.max.array()).all();
-    return overlap ? 1 : 0;
-  }
-  [[nodiscard]] Drawn drawn(const octree::Cell& c) const {
-    if (!states.has(c.state)) return Drawn::none;
-    if (c.box().squaredExteriorDistance(sphere.centre) > sphere.radius_m * sphere.radius_m) return Drawn::none;
-    const int in = inside(c.box(), exclude(c.state));
-    return in == 2 ? Drawn::none : in == 1 ? Drawn::part : Drawn::whole;
-  }
-};
 
 // All six faces of a box, for a leaf split near the target (its neighbours are not looked up).
 void append_box(std::vector<Rect>& rects, const Eigen::AlignedBox3d& b, double unit) {
@@ -156,45 +79,28 @@ void append_box(std::vector<Rect>& rects, const Eigen::AlignedBox3d& b, double u
   }
 }
 
-// A leaf straddling the target's box, split down to the finest cells: those wholly inside the
-// box are left out, the rest drawn whole (clipped to the sphere's cube).
-void append_split(std::vector<Rect>& rects, const CellFilter& f, const Eigen::AlignedBox3d& b, const core::Bounds3& box,
-                  double finest, const Eigen::AlignedBox3d& cube, double unit) {
-  const int in = f.inside(b, box);
-  if (in == 2) return;
-  const double size = b.max().x() - b.min().x();
-  if (in == 0 || size <= finest * 1.5) {
-    const Eigen::AlignedBox3d clipped = b.intersection(cube);
-    if (!clipped.isEmpty()) append_box(rects, clipped, unit);
-    return;
-  }
-  const Eigen::Vector3d c = b.center();
-  for (int i = 0; i < 8; ++i) {
-    const Eigen::Vector3d corner = b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(i));
-    append_split(rects, f, Eigen::AlignedBox3d(c.cwiseMin(corner), c.cwiseMax(corner)), box, finest, cube, unit);
-  }
-}
-
 }  // namespace
 
-std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, octree::StateMask states,
-                                        const octree::LocalitySphere& sphere, const core::Pose& T_world_exclude,
-                                        const core::Bounds3& exclude_occupied, const core::Bounds3& exclude_unknown,
+std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, const scene::ObstacleCellFilter& filter,
                                         double grow_m, std::size_t& cells) {
+  const octree::LocalitySphere& sphere = filter.sphere;
   const Eigen::Vector3d r = Eigen::Vector3d::Constant(sphere.radius_m);
   const Eigen::AlignedBox3d cube(sphere.centre - r, sphere.centre + r);
-  const CellFilter filter{states, sphere, T_world_exclude.inverse(), exclude_occupied, exclude_unknown};
   std::vector<Quad> m;
   std::vector<Rect> rects;
   const double unit = tree.resolution() / 1024;  // exact for the grid, fine for clipped edges
   cells = 0;
-  for (const octree::Cell& c : tree.cells_in_box(cube, states)) {
-    const Drawn d = filter.drawn(c);
-    if (d == Drawn::none) continue;
+  std::vector<Eigen::AlignedBox3d> pieces;
+  for (const octree::Cell& c : tree.cells_in_box(cube, filter.states)) {
+    const scene::CellUse d = filter.use(c);
+    if (d == scene::CellUse::none) continue;
     ++cells;
     const Eigen::AlignedBox3d b = c.box();
-    if (d == Drawn::part) {
-      append_split(rects, filter, b, filter.exclude(c.state), tree.resolution(), cube, unit);
+    if (d == scene::CellUse::part) {
+      // Split pieces draw all six faces: their neighbours are not looked up.
+      pieces.clear();
+      filter.split(b, c.state, tree.resolution(), cube, pieces);
+      for (const Eigen::AlignedBox3d& piece : pieces) append_box(rects, piece, unit);
       continue;
     }
     const Eigen::AlignedBox3d clipped = b.intersection(cube);
@@ -209,7 +115,7 @@ std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, octree::Stat
           Eigen::Vector3d across = c.centre;
           across[a] += (s ? 1 : -1) * 0.5 * (c.size_m + tree.resolution());
           const std::optional<octree::Cell> n = tree.cell_at(across);
-          if (n && n->size_m >= c.size_m - 1e-12 && filter.drawn(*n) == Drawn::whole) continue;
+          if (n && n->size_m >= c.size_m - 1e-12 && filter.use(*n) == scene::CellUse::whole) continue;
         }
         rects.push_back(rect_of(clipped, a, s, unit));
       }

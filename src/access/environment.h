@@ -14,34 +14,23 @@
 #include "wsm/core/plane.h"
 #include "wsm/octree/build.h"
 #include "wsm/render/renderer.h"
+#include "wsm/scene/obstacle_geometry.h"
 #include "wsm/scene/workspace_model.h"
 
 namespace wsm::access::detail {
 
-/// A solid slab for a plane: the bounded hull (or, for an unbounded plane, a square of side
-/// `2·half_size_m` around the projection of `near_point`) extruded `thickness_m` against the
-/// normal, so that a gripper pushed into a table is hidden by the table's front face.
-[[nodiscard]] core::Mesh plane_slab(const core::Plane& plane, double thickness_m, const Eigen::Vector3d& near_point,
-                                    double half_size_m);
-
 /// One square face of an obstacle cell, world frame.
 using Quad = std::array<Eigen::Vector3f, 4>;
 
-/// The octree's leaves in `states` that overlap `sphere`, as the faces on the obstacle
-/// volume's boundary (a face between two drawn leaves hides nothing), each leaf clipped to the
-/// sphere's bounding cube (a coarse unknown leaf does not reach far out) and grown by `grow_m`
-/// on every side: grown by half a pixel's diagonal, a box covers the centre of every pixel it
-/// touches, which is the line pass's boundary offset (seed 000 §4.2) for free. Leaves wholly
-/// inside the target's grown box (`exclude_occupied` for occupied leaves, `exclude_unknown`
-/// for unknown ones; object frame, placed by `T_world_exclude`) are the target's own and left
-/// out; leaves straddling it are split down to the finest cells and only the cells not wholly
-/// inside are drawn. `cells` receives how many leaves went in.
-[[nodiscard]] std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, octree::StateMask states,
-                                                      const octree::LocalitySphere& sphere,
-                                                      const core::Pose& T_world_exclude,
-                                                      const core::Bounds3& exclude_occupied,
-                                                      const core::Bounds3& exclude_unknown, double grow_m,
-                                                      std::size_t& cells);
+/// The octree's obstacle leaves (`filter`, see scene::ObstacleCellFilter) as the faces on the
+/// obstacle volume's boundary (a face between two drawn leaves hides nothing), each leaf clipped
+/// to the sphere's bounding cube (a coarse unknown leaf does not reach far out) and grown by
+/// `grow_m` on every side: grown by half a pixel's diagonal, a box covers the centre of every
+/// pixel it touches, which is the line pass's boundary offset (seed 000 §4.2) for free. Leaves
+/// straddling the target's box are split down to the finest cells and only the pieces outside
+/// are drawn. `cells` receives how many leaves went in.
+[[nodiscard]] std::vector<Quad> octree_obstacle_faces(const octree::Octree& tree, const scene::ObstacleCellFilter& filter,
+                                                      double grow_m, std::size_t& cells);
 
 /// The faces whose bounds in the camera frame (`T_camera_world`) reach into the view's column
 /// |x|, |y| ≤ half_extent_m, 0 ≤ z ≤ far_m, as one mesh (world frame): what one direction's

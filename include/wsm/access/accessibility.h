@@ -61,6 +61,12 @@ struct AccessParams {
   /// the direction and the way from the target to the base (front faces as seen from the
   /// robot are easier, seed 000 §4.3); otherwise ad is the database quality alone.
   std::optional<Eigen::Vector3d> robot_base{};
+  /// The baseline of seed 000 Table 2 ("without accessibility analysis"): every direction's
+  /// grasps as the database gives them, whether the direction is accessible or not, with the
+  /// fingertips' depth found against the target alone (the environment is not looked at) and
+  /// the grasps left in direction, then sample order (no ranking). The planner then finds out
+  /// by itself which of them the arm can reach.
+  bool database_grasps = false;
   /// The locality sphere when the model has none: octree::estimate_locality_sphere over the
   /// obstacles (occupied cells and points on the other objects' surfaces).
   octree::LocalityParams locality{};
@@ -113,7 +119,7 @@ struct AccessResult {
   /// Centred on the target's bounds centre; the radius is the model's, or estimated.
   octree::LocalitySphere locality;
   std::vector<DirectionResult> directions;
-  std::vector<GraspCandidate> grasps;   ///< best first (score, then direction, then sample order)
+  std::vector<GraspCandidate> grasps;   ///< best first (score, then direction, then sample order); unranked with database_grasps
   std::size_t obstacle_cells = 0;       ///< octree cells drawn as obstacles
   AccessTiming timing;
 };
