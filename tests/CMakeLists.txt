@@ -189,6 +189,13 @@ wsm_add_test(test_access
   SOURCES access/test_accessibility.cpp access/test_gripper.cpp access/test_access_sim.cpp
   LIBS wsm::access wsm::sim)
 
+# Robot model (issue 9): the built-in arm, the Panda and the iiwa 14 against their URDFs (FK at
+# known configurations, limits, TCP), IK round trips and success rates, FCL geometry and
+# self-collision on folded configurations, and bad files and parameters.
+wsm_add_test(test_robot
+  SOURCES robot/test_robot_model.cpp robot/test_kinematics.cpp robot/test_collision.cpp
+  LIBS wsm::robot)
+
 if(WSM_BUILD_CLI)
   # wsm octree: a simulated scene fused from two views with the known objects masked by truth,
   # written as .bt; real PCL mug scene; bad target and radius.

@@ -29,8 +29,9 @@ constexpr std::string_view kUrdf = R"urdf(<?xml version="1.0"?>
     <collision><geometry><sphere radius="0.07"/></geometry></collision>
     <collision><origin xyz="0 0 0.09"/><geometry><cylinder radius="0.065" length="0.14"/></geometry></collision>
   </link>
+  <!-- Short of the wrist, so that the flange clears it with joint 6 at its limits. -->
   <link name="wsm_link_5">
-    <collision><origin xyz="0 0 0.1"/><geometry><cylinder radius="0.065" length="0.17"/></geometry></collision>
+    <collision><origin xyz="0 0 0.065"/><geometry><cylinder radius="0.06" length="0.1"/></geometry></collision>
   </link>
   <link name="wsm_link_6">
     <collision><geometry><sphere radius="0.065"/></geometry></collision>

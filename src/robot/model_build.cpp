@@ -51,7 +51,7 @@ class Cutter {
     assign_joints(*d);
     d->tip = index_of_.at(tip_);
     mark_gripper(*d, opening);
-    d->reference = d->lower.cwiseMax(0.0).cwiseMin(d->upper);
+    d->reference = 0.5 * (d->lower + d->upper);
     tcp(*d);
     self_pairs(*d);
     return d;

@@ -122,8 +122,9 @@ class WSM_ROBOT_EXPORT RobotModel {
   [[nodiscard]] const Eigen::VectorXd& upper() const;
   /// Which joints are continuous (may be wrapped by 2π) or revolute, per joint of q.
   [[nodiscard]] const std::vector<JointType>& joint_types() const;
-  /// q = 0 clamped into the limits: the configuration at which touching link pairs are taken
-  /// out of the self-collision pairs.
+  /// The centre of the joint limits: the configuration at which touching link pairs are taken
+  /// out of the self-collision pairs (q = 0 is outside some arms' limits, e.g. the Panda's
+  /// joint 4, and folds others onto themselves).
   [[nodiscard]] const Eigen::VectorXd& reference_configuration() const;
   /// True when q has dof() finite entries within [lower − tolerance, upper + tolerance].
   [[nodiscard]] bool within_limits(const Eigen::VectorXd& q, double tolerance = 1e-9) const;
