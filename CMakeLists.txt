@@ -40,6 +40,8 @@ add_subdirectory(src/octree)
 add_subdirectory(src/registration)
 add_subdirectory(src/scene)
 add_subdirectory(src/access)
+add_subdirectory(src/robot)
+add_subdirectory(src/plan)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

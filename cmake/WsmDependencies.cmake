@@ -37,6 +37,18 @@ macro(wsm_find_dependencies)
   find_package(nlohmann_json 3 QUIET)
   wsm_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann-json")
 
+  # robot: URDF parsing, kinematic chains, collision geometry; plan: sampling-based planners.
+  find_package(urdfdom QUIET)
+  wsm_require(urdfdom_FOUND liburdfdom-dev "urdfdom")
+  # orocos-kdl has no imported target: ${orocos_kdl_LIBRARIES}, ${orocos_kdl_INCLUDE_DIRS}.
+  find_package(orocos_kdl QUIET)
+  wsm_require(orocos_kdl_FOUND liborocos-kdl-dev "orocos-kdl")
+  find_package(fcl 0.7 QUIET)
+  wsm_require(fcl_FOUND "libfcl-dev libccd-dev" "FCL 0.7")
+  # OMPL has no imported target either (${OMPL_INCLUDE_DIRS}, ${OMPL_LIBRARIES}).
+  find_package(ompl QUIET)
+  wsm_require(OMPL_FOUND libompl-dev "OMPL")
+
   if(WSM_BUILD_CLI)
     find_package(CLI11 QUIET)
     wsm_require(CLI11_FOUND libcli11-dev "CLI11")

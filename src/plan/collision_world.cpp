@@ -1,0 +1,261 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "wsm/plan/collision_world.h"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "plan/fcl_mesh.h"
+#include "wsm/core/checks.h"
+#include "wsm/core/format.h"
+#include "wsm/scene/obstacle_geometry.h"
+
+namespace wsm::plan {
+
+void WorldParams::validate(const char* where) const {
+  core::require_finite_nonnegative(where, "plane_thickness_m", plane_thickness_m);
+  core::require_finite_positive(where, "unbounded_plane_half_size_m", unbounded_plane_half_size_m);
+  core::require_finite_nonnegative(where, "target_margin_m", target_margin_m);
+  core::require_finite_nonnegative(where, "target_unknown_margin_m", target_unknown_margin_m);
+}
+
+namespace {
+
+// What an FCL object of the world stands for, kept in its user data.
+struct Tag {
+  WorldContact::Kind kind;
+  int index;
+};
+
+struct CollideData {
+  fcl::CollisionRequestd request;
+  fcl::CollisionResultd result;
+  const fcl::CollisionObjectd* hit = nullptr;
+};
+
+bool collide_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* raw) {
+  auto* data = static_cast<CollideData*>(raw);
+  if (data->hit) return true;
+  data->result.clear();
+  fcl::collide(a, b, data->request, data->result);
+  if (data->result.isCollision()) {
+    data->hit = a->getUserData() ? a : b;
+    return true;
+  }
+  return false;
+}
+
+struct DistanceData {
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  double stop_below = 0;
+  double best = std::numeric_limits<double>::infinity();
+};
+
+// FCL's distance between convex shapes (GJK/EPA through libccd) can throw on near-touching
+// pairs (fcl issues 319, 390): such a pair counts as touching, which only makes checks stricter.
+double pair_distance(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, const fcl::DistanceRequestd& request,
+                     fcl::DistanceResultd& result) {
+  result.clear();
+  try {
+    fcl::distance(a, b, request, result);
+  } catch (const std::exception&) {
+    return 0;
+  }
+  return result.min_distance;
+}
+
+bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* raw, double& dist) {
+  auto* data = static_cast<DistanceData*>(raw);
+  data->best = std::min(data->best, pair_distance(a, b, data->request, data->result));
+  dist = data->best;
+  return data->best <= data->stop_below;
+}
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  std::vector<Tag> tags;  // stable storage: objects point into it
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
+  std::unique_ptr<fcl::CollisionObjectd> target;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> planes;
+  fcl::DynamicAABBTreeCollisionManagerd manager;
+  std::vector<std::string> plane_names, object_names;
+  std::vector<Eigen::Vector3d> cell_centres;
+  WorldSize size;
+  int target_index = -1;
+
+  void add(std::shared_ptr<fcl::CollisionGeometryd> geometry, const core::Pose& T_world, std::size_t tag) {
+    auto object = std::make_unique<fcl::CollisionObjectd>(std::move(geometry), T_world.linear(), T_world.translation());
+    object->setUserData(&tags[tag]);
+    object->computeAABB();
+    objects.push_back(std::move(object));
+  }
+
+  [[nodiscard]] WorldContact describe(const fcl::CollisionObjectd* hit) const {
+    WorldContact c;
+    const Tag* tag = hit ? static_cast<const Tag*>(hit->getUserData()) : nullptr;
+    if (!tag) return c;
+    c.kind = tag->kind;
+    c.index = tag->index;
+    const auto i = static_cast<std::size_t>(tag->index);
+    switch (tag->kind) {
+      case WorldContact::Kind::plane: c.name = plane_names[i]; break;
+      case WorldContact::Kind::object: c.name = object_names[i]; break;
+      case WorldContact::Kind::cell: {
+        const Eigen::Vector3d& p = cell_centres[i];
+        c.name = core::format_message("octree cell at (", p.x(), ", ", p.y(), ", ", p.z(), ")");
+        break;
+      }
+      case WorldContact::Kind::none: break;
+    }
+    return c;
+  }
+};
+
+CollisionWorld::CollisionWorld(const scene::WorkspaceModel& model, int target_index,
+                               const octree::LocalitySphere& sphere, const WorldParams& params)
+    : impl_(std::make_unique<Impl>()) {
+  constexpr const char* kWhere = "wsm::plan::CollisionWorld";
+  params.validate(kWhere);
+  sphere.validate(kWhere);
+  if (target_index < -1 || target_index >= static_cast<int>(model.objects.size())) {
+    throw std::invalid_argument(core::format_message(kWhere, "target_index=", target_index, " is not an object of the model (",
+                                                     model.objects.size(), " objects)"));
+  }
+  Impl& w = *impl_;
+  w.target_index = target_index;
+
+  // Every tag first: the objects keep pointers into the vector.
+  std::vector<Eigen::AlignedBox3d> cells;
+  std::vector<scene::ObstacleCellFilter> filters;
+  if (model.obstacles) {
+    core::Bounds3 target_bounds;  // invalid: nothing excluded
+    core::Pose T_world_target = core::Pose::Identity();
+    if (target_index >= 0) {
+      const scene::ModelObject& t = model.objects[static_cast<std::size_t>(target_index)];
+      target_bounds = t.mesh.bounds();
+      T_world_target = t.T_world_object;
+    }
+    // Occupied leaves anywhere; unknown ones (by the policy) inside the sphere only.
+    octree::LocalitySphere everywhere{sphere.centre, std::numeric_limits<double>::max()};
+    filters.push_back(scene::ObstacleCellFilter::around_target(target_bounds, T_world_target, everywhere, false,
+                                                               params.target_margin_m, params.target_unknown_margin_m));
+    if (params.unknown_is_obstacle) {
+      scene::ObstacleCellFilter f = scene::ObstacleCellFilter::around_target(
+          target_bounds, T_world_target, sphere, true, params.target_margin_m, params.target_unknown_margin_m);
+      f.states = octree::StateMask(octree::CellState::unknown);
+      filters.push_back(f);
+    }
+    const Eigen::AlignedBox3d all(Eigen::Vector3d::Constant(-1e9), Eigen::Vector3d::Constant(1e9));
+    for (const scene::ObstacleCellFilter& f : filters) {
+      model.obstacles->for_each_leaf(f.states, [&](const octree::Cell& c) {
+        const scene::CellUse use = f.use(c);
+        if (use == scene::CellUse::none) return;
+        ++w.size.cells;
+        if (use == scene::CellUse::whole) {
+          cells.push_back(c.box());
+        } else {
+          f.split(c.box(), c.state, model.obstacles->resolution(), all, cells);
+        }
+      });
+    }
+  }
+  w.tags.reserve(model.planes.size() + model.objects.size() + cells.size());
+  for (std::size_t i = 0; i < model.planes.size(); ++i) w.tags.push_back({WorldContact::Kind::plane, static_cast<int>(i)});
+  for (std::size_t i = 0; i < model.objects.size(); ++i) w.tags.push_back({WorldContact::Kind::object, static_cast<int>(i)});
+  for (std::size_t i = 0; i < cells.size(); ++i) w.tags.push_back({WorldContact::Kind::cell, static_cast<int>(i)});
+
+  for (std::size_t i = 0; i < model.planes.size(); ++i) {
+    const scene::ModelPlane& p = model.planes[i];
+    const core::Mesh slab = scene::plane_slab(p.plane, std::max(params.plane_thickness_m, 1e-4), sphere.centre,
+                                              params.unbounded_plane_half_size_m);
+    auto plane = std::make_unique<fcl::CollisionObjectd>(detail::convex_of(slab));
+    plane->setUserData(&w.tags[i]);
+    plane->computeAABB();
+    w.planes.push_back(std::move(plane));
+    w.plane_names.push_back(p.name.empty() ? core::format_message("plane ", i) : p.name);
+    ++w.size.planes;
+  }
+  const std::size_t object_tag0 = model.planes.size();
+  for (std::size_t i = 0; i < model.objects.size(); ++i) {
+    const scene::ModelObject& o = model.objects[i];
+    w.object_names.push_back(core::format_message("object ", o.id, " (", o.name, ")"));
+    if (o.mesh.triangles.empty()) continue;
+    o.mesh.check_consistent(kWhere);
+    if (!o.T_world_object.matrix().allFinite() || !core::is_rigid(o.T_world_object, 1e-5)) {
+      throw std::invalid_argument(core::format_message(kWhere, "object ", o.id, " (", o.name, ") has a pose that is not rigid"));
+    }
+    auto geometry = detail::bvh_of(o.mesh);
+    if (static_cast<int>(i) == target_index) {
+      w.target = std::make_unique<fcl::CollisionObjectd>(geometry, o.T_world_object.linear(), o.T_world_object.translation());
+      w.target->setUserData(&w.tags[object_tag0 + i]);
+      w.target->computeAABB();
+      continue;
+    }
+    w.add(geometry, o.T_world_object, object_tag0 + i);
+    ++w.size.objects;
+  }
+  const std::size_t cell_tag0 = object_tag0 + model.objects.size();
+  w.cell_centres.reserve(cells.size());
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    const Eigen::AlignedBox3d& b = cells[i];
+    const Eigen::Vector3d s = b.sizes();
+    core::Pose T = core::Pose::Identity();
+    T.translation() = b.center();
+    w.add(std::make_shared<fcl::Boxd>(s.x(), s.y(), s.z()), T, cell_tag0 + i);
+    w.cell_centres.push_back(b.center());
+  }
+  w.size.cell_boxes = cells.size();
+  std::vector<fcl::CollisionObjectd*> raw;
+  raw.reserve(w.objects.size());
+  for (auto& o : w.objects) raw.push_back(o.get());
+  w.manager.registerObjects(raw);
+  w.manager.setup();
+}
+
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+bool CollisionWorld::collides(const fcl::CollisionObjectd& query, const WorldFilter& filter,
+                              WorldContact* contact) const {
+  // FCL's queries take non-const objects but do not change them.
+  auto* q = const_cast<fcl::CollisionObjectd*>(&query);
+  CollideData data;
+  auto pair = [&](fcl::CollisionObjectd* o) {
+    if (data.hit || !o->getAABB().overlap(q->getAABB())) return;
+    data.result.clear();
+    fcl::collide(q, o, data.request, data.result);
+    if (data.result.isCollision()) data.hit = o;
+  };
+  if (filter.planes) {
+    for (const auto& p : impl_->planes) pair(p.get());
+  }
+  if (filter.target && impl_->target) pair(impl_->target.get());
+  if (!data.hit) impl_->manager.collide(q, &data, collide_callback);
+  if (contact) *contact = impl_->describe(data.hit);
+  return data.hit != nullptr;
+}
+
+double CollisionWorld::distance(const fcl::CollisionObjectd& query, const WorldFilter& filter,
+                                double stop_below_m) const {
+  auto* q = const_cast<fcl::CollisionObjectd*>(&query);
+  DistanceData data;
+  data.stop_below = stop_below_m;
+  auto pair = [&](fcl::CollisionObjectd* o) {
+    if (data.best <= stop_below_m) return;
+    data.best = std::min(data.best, pair_distance(q, o, data.request, data.result));
+  };
+  if (filter.planes) {
+    for (const auto& p : impl_->planes) pair(p.get());
+  }
+  if (filter.target && impl_->target) pair(impl_->target.get());
+  if (data.best > stop_below_m && !impl_->objects.empty()) impl_->manager.distance(q, &data, distance_callback);
+  return data.best;
+}
+
+const WorldSize& CollisionWorld::size() const { return impl_->size; }
+int CollisionWorld::target_index() const { return impl_->target_index; }
+
+}  // namespace wsm::plan
