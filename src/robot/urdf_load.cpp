@@ -7,9 +7,11 @@
 #include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
+#include <locale>
 #include <map>
 #include <numbers>
 #include <set>
+#include <sstream>
 
 #include "urdf_tree.h"
 #include "wsm/core/format.h"
@@ -27,14 +29,74 @@ const char* attribute_or_empty(const TiXmlElement* e, const char* name) {
   return v ? v : "";
 }
 
+// Numbers in the attributes urdfdom reads as numbers, and the geometry it requires: urdfdom
+// logs these errors to the console, so they are found here first.
+bool is_number_list(const char* text, int count) {
+  std::istringstream in{std::string(text)};
+  in.imbue(std::locale::classic());
+  int n = 0;
+  for (double v; in >> v;) ++n;
+  return in.eof() && (count < 0 ? n > 0 : n == count);
+}
+
+void check_values(const TiXmlElement* e, const std::string& owner, const std::string& source) {
+  static const std::map<std::string, std::vector<std::pair<std::string, int>>> kNumeric = {
+      {"origin", {{"xyz", 3}, {"rpy", 3}}},
+      {"axis", {{"xyz", 3}}},
+      {"limit", {{"lower", 1}, {"upper", 1}, {"effort", 1}, {"velocity", 1}}},
+      {"box", {{"size", 3}}},
+      {"sphere", {{"radius", 1}}},
+      {"cylinder", {{"radius", 1}, {"length", 1}}},
+      {"mesh", {{"scale", 3}}},
+      {"mass", {{"value", 1}}},
+      {"inertia", {{"ixx", 1}, {"ixy", 1}, {"ixz", 1}, {"iyy", 1}, {"iyz", 1}, {"izz", 1}}},
+      {"dynamics", {{"damping", 1}, {"friction", 1}}},
+      {"mimic", {{"multiplier", 1}, {"offset", 1}}},
+      {"color", {{"rgba", 4}}},
+  };
+  static const std::map<std::string, std::vector<std::string>> kRequired = {
+      {"box", {"size"}}, {"sphere", {"radius"}}, {"cylinder", {"radius", "length"}}, {"mesh", {"filename"}}};
+  for (const TiXmlElement* c = e->FirstChildElement(); c; c = c->NextSiblingElement()) {
+    if (auto it = kNumeric.find(c->ValueStr()); it != kNumeric.end()) {
+      for (const auto& [attribute, count] : it->second) {
+        const char* v = c->Attribute(attribute.c_str());
+        if (v && !is_number_list(v, count)) {
+          throw io::FileError(source, core::format_message("", owner, ": <", c->ValueStr(), " ", attribute, "=\"", v,
+                                                           "\"> at line ", c->Row(), " needs ", count,
+                                                           count == 1 ? " number" : " numbers"));
+        }
+      }
+    }
+    if (auto it = kRequired.find(c->ValueStr()); it != kRequired.end()) {
+      for (const std::string& attribute : it->second) {
+        if (!c->Attribute(attribute.c_str())) {
+          throw io::FileError(source, core::format_message("", owner, ": <", c->ValueStr(), "> at line ", c->Row(),
+                                                           " has no ", attribute));
+        }
+      }
+    }
+    if (c->ValueStr() == "geometry" && (e->ValueStr() == "collision" || e->ValueStr() == "visual")) {
+      const TiXmlElement* shape = c->FirstChildElement();
+      if (!shape || !kRequired.count(shape->ValueStr())) {
+        throw io::FileError(source, core::format_message("", owner, ": <geometry> at line ", c->Row(),
+                                                         " holds no box, sphere, cylinder or mesh"));
+      }
+    }
+    // Down the elements urdfdom reads (not vendor extensions such as Drake's capsules).
+    static const std::set<std::string> kContainers = {"inertial", "visual", "collision", "geometry", "material"};
+    if (kContainers.count(c->ValueStr())) check_values(c, owner, source);
+  }
+}
+
 // The structure urdfdom only logs about when it rejects a model: names, joint types, the links
-// a joint names, single parents, limits of revolute and prismatic joints.
+// a joint names, single parents, limits of revolute and prismatic joints, numbers, geometry.
 void check_structure(const TiXmlElement* robot, const std::string& source) {
   std::set<std::string> links;
   for (const TiXmlElement* l = robot->FirstChildElement("link"); l; l = l->NextSiblingElement("link")) {
     const std::string name = attribute_or_empty(l, "name");
     if (name.empty()) throw io::FileError(source, core::format_message("", "a <link> at line ", l->Row(), " has no name"));
     if (!links.insert(name).second) throw io::FileError(source, "link '" + name + "' is defined twice");
+    check_values(l, "link '" + name + "'", source);
   }
   if (links.empty()) throw io::FileError(source, "the URDF has no <link>");
   static const std::set<std::string> kTypes = {"fixed", "revolute", "continuous", "prismatic", "floating", "planar"};
@@ -43,6 +105,7 @@ void check_structure(const TiXmlElement* robot, const std::string& source) {
     const std::string name = attribute_or_empty(j, "name");
     if (name.empty()) throw io::FileError(source, core::format_message("", "a <joint> at line ", j->Row(), " has no name"));
     if (!joints.insert(name).second) throw io::FileError(source, "joint '" + name + "' is defined twice");
+    check_values(j, "joint '" + name + "'", source);
     const std::string type = attribute_or_empty(j, "type");
     if (!kTypes.count(type)) throw io::FileError(source, "joint '" + name + "' has unknown type '" + type + "'");
     for (const char* tag : {"parent", "child"}) {

@@ -292,6 +292,22 @@ TEST(RobotModel, BrokenTrees) {
   EXPECT_THROW_WITH(RobotModel::parse_urdf(no_limit, {}), io::FileError, "needs <limit> with effort and velocity");
 }
 
+// Caught before urdfdom, which would log them to the console.
+TEST(RobotModel, BadValues) {
+  const std::string bad_origin = R"(<robot name="r"><link name="a"/><link name="b"/>
+      <joint name="j" type="continuous"><parent link="a"/><child link="b"/><origin xyz="0 zero 1"/></joint></robot>)";
+  EXPECT_THROW_WITH(RobotModel::parse_urdf(bad_origin, {}), io::FileError,
+                    "<urdf text>: joint 'j': <origin xyz=\"0 zero 1\"> at line 2 needs 3 numbers");
+  const std::string no_radius = R"(<robot name="r"><link name="a"/><link name="b">
+      <collision><geometry><cylinder length="0.1"/></geometry></collision></link>
+      <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>)";
+  EXPECT_THROW_WITH(RobotModel::parse_urdf(no_radius, {}), io::FileError, "link 'b': <cylinder> at line 2 has no radius");
+  const std::string empty_geometry = R"(<robot name="r"><link name="a"><visual><geometry/></visual></link>
+      <link name="b"/><joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>)";
+  EXPECT_THROW_WITH(RobotModel::parse_urdf(empty_geometry, {}), io::FileError,
+                    "link 'a': <geometry> at line 1 holds no box, sphere, cylinder or mesh");
+}
+
 TEST(RobotModel, NoMovableJoint) {
   EXPECT_THROW_WITH(RobotModel::parse_urdf(one_joint_urdf("fixed"), {}), io::FileError,
                     "<urdf text>: no movable joint below the base link 'a'");
