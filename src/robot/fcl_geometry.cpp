@@ -22,17 +22,22 @@ constexpr const char* kMake = "wsm::robot::make_fcl_geometry";
 
 void require_size(double value, const char* name) {
   if (!(std::isfinite(value) && value > 0)) {
-    throw std::invalid_argument(core::format_message(kMake, name, "=", value, " must be finite and > 0"));
+    throw std::invalid_argument(
+        core::format_message(kMake, name, "=", value, " must be finite and > 0"));
   }
 }
 
 // Bounding sphere of a shape in its own frame: centre and radius.
 std::pair<Eigen::Vector3d, double> bounding_sphere(const CollisionShape& s) {
   switch (s.kind) {
-    case ShapeKind::sphere: return {Eigen::Vector3d::Zero(), s.size.x()};
-    case ShapeKind::box: return {Eigen::Vector3d::Zero(), 0.5 * s.size.norm()};
-    case ShapeKind::cylinder: return {Eigen::Vector3d::Zero(), std::hypot(s.size.x(), 0.5 * s.size.y())};
-    case ShapeKind::mesh: break;
+    case ShapeKind::sphere:
+      return {Eigen::Vector3d::Zero(), s.size.x()};
+    case ShapeKind::box:
+      return {Eigen::Vector3d::Zero(), 0.5 * s.size.norm()};
+    case ShapeKind::cylinder:
+      return {Eigen::Vector3d::Zero(), std::hypot(s.size.x(), 0.5 * s.size.y())};
+    case ShapeKind::mesh:
+      break;
   }
   Eigen::Vector3f lo = s.mesh->vertices.front(), hi = lo;
   for (const Eigen::Vector3f& v : s.mesh->vertices) {
@@ -65,19 +70,22 @@ std::shared_ptr<fcl::CollisionGeometryd> make_fcl_geometry(const CollisionShape&
       break;
     case ShapeKind::mesh: {
       if (!s.mesh || s.mesh->vertices.empty() || s.mesh->triangles.empty()) {
-        throw std::invalid_argument(core::format_message(kMake, "a mesh shape needs a mesh with triangles"));
+        throw std::invalid_argument(
+            core::format_message(kMake, "a mesh shape needs a mesh with triangles"));
       }
       std::vector<fcl::Vector3d> points;
       points.reserve(s.mesh->vertices.size());
       for (const Eigen::Vector3f& v : s.mesh->vertices) {
-        if (!v.allFinite()) throw std::invalid_argument(core::format_message(kMake, "a mesh vertex is not finite"));
+        if (!v.allFinite())
+          throw std::invalid_argument(core::format_message(kMake, "a mesh vertex is not finite"));
         points.push_back(v.cast<double>());
       }
       std::vector<fcl::Triangle> triangles;
       triangles.reserve(s.mesh->triangles.size());
       for (const auto& t : s.mesh->triangles) {
         if (std::max({t[0], t[1], t[2]}) >= points.size()) {
-          throw std::invalid_argument(core::format_message(kMake, "a mesh triangle indexes past the vertices"));
+          throw std::invalid_argument(
+              core::format_message(kMake, "a mesh triangle indexes past the vertices"));
         }
         triangles.emplace_back(t[0], t[1], t[2]);
       }
@@ -129,12 +137,14 @@ std::vector<LinkGeometry> make_link_geometries(const std::vector<RobotLink>& lin
 bool shapes_collide(const ShapeGeometry& a, const core::Pose& T_base_a, const ShapeGeometry& b,
                     const core::Pose& T_base_b) {
   const double reach = a.radius_m + b.radius_m;
-  if ((T_base_a * a.centre_link - T_base_b * b.centre_link).squaredNorm() > reach * reach) return false;
-  if (a.kind == ShapeKind::sphere && b.kind == ShapeKind::sphere) return true;  // the spheres are exact
+  if ((T_base_a * a.centre_link - T_base_b * b.centre_link).squaredNorm() > reach * reach)
+    return false;
+  if (a.kind == ShapeKind::sphere && b.kind == ShapeKind::sphere)
+    return true;                         // the spheres are exact
   const fcl::CollisionRequestd request;  // one contact, no penetration depth
   fcl::CollisionResultd result;
-  fcl::collide(a.geometry.get(), T_base_a * a.T_link_shape, b.geometry.get(), T_base_b * b.T_link_shape,
-               request, result);
+  fcl::collide(a.geometry.get(), T_base_a * a.T_link_shape, b.geometry.get(),
+               T_base_b * b.T_link_shape, request, result);
   return result.isCollision();
 }
 
@@ -142,7 +152,8 @@ bool links_collide(const LinkGeometry& a, const core::Pose& T_base_a, const Link
                    const core::Pose& T_base_b) {
   if (a.empty() || b.empty()) return false;
   const double reach = a.radius_m + b.radius_m;
-  if ((T_base_a * a.centre_link - T_base_b * b.centre_link).squaredNorm() > reach * reach) return false;
+  if ((T_base_a * a.centre_link - T_base_b * b.centre_link).squaredNorm() > reach * reach)
+    return false;
   for (const ShapeGeometry& sa : a.shapes) {
     for (const ShapeGeometry& sb : b.shapes) {
       if (shapes_collide(sa, T_base_a, sb, T_base_b)) return true;

@@ -23,7 +23,8 @@ constexpr const char* kSolve = "wsm::robot::Kinematics::solve";
 
 KDL::Frame to_kdl(const core::Pose& T) {
   const Eigen::Matrix3d& R = T.linear();
-  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0),
+                                  R(2, 1), R(2, 2)),
                     KDL::Vector(T.translation().x(), T.translation().y(), T.translation().z()));
 }
 
@@ -44,8 +45,9 @@ KDL::Chain make_chain(const RobotModel& model) {
     if (link.joint < 0) continue;
     chain.addSegment(KDL::Segment(*pending, to_kdl(accumulated)));
     const KDL::Vector axis(link.axis.x(), link.axis.y(), link.axis.z());
-    pending = KDL::Joint(link.name, KDL::Vector::Zero(), axis,
-                         link.joint_type == JointType::prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
+    pending = KDL::Joint(
+        link.name, KDL::Vector::Zero(), axis,
+        link.joint_type == JointType::prismatic ? KDL::Joint::TransAxis : KDL::Joint::RotAxis);
     accumulated = core::Pose::Identity();
   }
   chain.addSegment(KDL::Segment(*pending, to_kdl(accumulated * model.T_tip_tcp())));
@@ -56,15 +58,19 @@ KDL::Chain make_chain(const RobotModel& model) {
 
 std::string_view to_string(IkStatus status) {
   switch (status) {
-    case IkStatus::ok: return "ok";
-    case IkStatus::unreachable: return "unreachable";
-    case IkStatus::invalid: return "invalid";
+    case IkStatus::ok:
+      return "ok";
+    case IkStatus::unreachable:
+      return "unreachable";
+    case IkStatus::invalid:
+      return "invalid";
   }
   return "unknown";
 }
 
 struct Kinematics::Impl {
-  explicit Impl(const RobotModel& m) : model(m), chain(make_chain(m)), q_in(m.dof()), q_out(m.dof()) {}
+  explicit Impl(const RobotModel& m)
+      : model(m), chain(make_chain(m)), q_in(m.dof()), q_out(m.dof()) {}
 
   KDL::ChainIkSolverPos_LMA& solver(int max_iterations, double eps) {
     if (!lma || max_iterations != lma_iterations || eps != lma_eps) {
@@ -105,26 +111,28 @@ const RobotModel& Kinematics::model() const { return impl_->model; }
 
 core::Pose Kinematics::tcp_pose(const Eigen::VectorXd& q) const { return impl_->model.tcp_pose(q); }
 
-IkResult Kinematics::solve(const core::Pose& T_base_tcp, const Eigen::VectorXd& q_seed, const IkParams& p) {
+IkResult Kinematics::solve(const core::Pose& T_base_tcp, const Eigen::VectorXd& q_seed,
+                           const IkParams& p) {
   const RobotModel& model = impl_->model;
   const int n = model.dof();
   if (!core::is_rigid(T_base_tcp, 1e-6)) {
-    throw std::invalid_argument(core::format_message(kSolve, "T_base_tcp is not a finite rigid transform"));
+    throw std::invalid_argument(
+        core::format_message(kSolve, "T_base_tcp is not a finite rigid transform"));
   }
   if (q_seed.size() != n || !q_seed.allFinite()) {
-    throw std::invalid_argument(core::format_message(kSolve, "q_seed must have ", n, " finite entries (has ",
-                                                     q_seed.size(), ")"));
+    throw std::invalid_argument(core::format_message(kSolve, "q_seed must have ", n,
+                                                     " finite entries (has ", q_seed.size(), ")"));
   }
   if (p.restarts < 0 || p.max_iterations < 1 || p.max_solutions < 1) {
-    throw std::invalid_argument(core::format_message(kSolve, "restarts=", p.restarts, " max_iterations=",
-                                                     p.max_iterations, " max_solutions=", p.max_solutions,
-                                                     " (need >= 0, >= 1, >= 1)"));
+    throw std::invalid_argument(
+        core::format_message(kSolve, "restarts=", p.restarts, " max_iterations=", p.max_iterations,
+                             " max_solutions=", p.max_solutions, " (need >= 0, >= 1, >= 1)"));
   }
   if (!(std::isfinite(p.position_tolerance_m) && p.position_tolerance_m > 0 &&
         std::isfinite(p.rotation_tolerance_rad) && p.rotation_tolerance_rad > 0)) {
-    throw std::invalid_argument(core::format_message(kSolve, "position_tolerance_m=", p.position_tolerance_m,
-                                                     " rotation_tolerance_rad=", p.rotation_tolerance_rad,
-                                                     " must be finite and > 0"));
+    throw std::invalid_argument(core::format_message(
+        kSolve, "position_tolerance_m=", p.position_tolerance_m,
+        " rotation_tolerance_rad=", p.rotation_tolerance_rad, " must be finite and > 0"));
   }
   // Converge well inside the tolerances (the weighted error: 0.1 m per rad).
   const double eps = 0.01 * std::min(p.position_tolerance_m, 0.1 * p.rotation_tolerance_rad);
@@ -140,7 +148,8 @@ IkResult Kinematics::solve(const core::Pose& T_base_tcp, const Eigen::VectorXd& 
   Eigen::VectorXd start = out.q, q(n);
   for (int attempt = 0; attempt <= p.restarts; ++attempt) {
     if (attempt > 0) {
-      for (int i = 0; i < n; ++i) start[i] = model.lower()[i] + unit(rng) * (model.upper()[i] - model.lower()[i]);
+      for (int i = 0; i < n; ++i)
+        start[i] = model.lower()[i] + unit(rng) * (model.upper()[i] - model.lower()[i]);
     }
     impl_->q_in.data = start;
     lma.CartToJnt(impl_->q_in, goal, impl_->q_out);
@@ -151,7 +160,8 @@ IkResult Kinematics::solve(const core::Pose& T_base_tcp, const Eigen::VectorXd& 
     const bool inside = model.within_limits(q, 1e-9);
     if (inside) q = q.cwiseMax(model.lower()).cwiseMin(model.upper());
     const core::Pose T = model.tcp_pose(q);
-    const double dp = core::translation_error_m(T, T_base_tcp), dr = core::rotation_error_rad(T, T_base_tcp);
+    const double dp = core::translation_error_m(T, T_base_tcp),
+                 dr = core::rotation_error_rad(T, T_base_tcp);
     const bool close = dp <= p.position_tolerance_m && dr <= p.rotation_tolerance_rad;
     if (close && inside) {
       const double distance = (q - q_seed).norm();

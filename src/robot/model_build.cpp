@@ -7,8 +7,8 @@
 #include <stdexcept>
 
 #include "wsm/core/format.h"
-#include "wsm/robot/fcl_geometry.h"
 #include "wsm/io/file_error.h"
+#include "wsm/robot/fcl_geometry.h"
 
 namespace wsm::robot::detail {
 
@@ -17,15 +17,20 @@ namespace {
 constexpr const char* kWhere = "wsm::robot::RobotModel";
 
 bool movable(UrdfJointType t) {
-  return t == UrdfJointType::revolute || t == UrdfJointType::continuous || t == UrdfJointType::prismatic;
+  return t == UrdfJointType::revolute || t == UrdfJointType::continuous ||
+         t == UrdfJointType::prismatic;
 }
 
 JointType to_joint_type(UrdfJointType t) {
   switch (t) {
-    case UrdfJointType::revolute: return JointType::revolute;
-    case UrdfJointType::continuous: return JointType::continuous;
-    case UrdfJointType::prismatic: return JointType::prismatic;
-    default: return JointType::fixed;
+    case UrdfJointType::revolute:
+      return JointType::revolute;
+    case UrdfJointType::continuous:
+      return JointType::continuous;
+    case UrdfJointType::prismatic:
+      return JointType::prismatic;
+    default:
+      return JointType::fixed;
   }
 }
 
@@ -59,25 +64,28 @@ class Cutter {
 
  private:
   struct Kept {
-    int link;           // URDF link
-    int parent;         // kept index, -1 for the base
-    int joint;          // URDF joint from the parent, -1 for the base
-    bool finger_root;   // the child of a finger joint
+    int link;          // URDF link
+    int parent;        // kept index, -1 for the base
+    int joint;         // URDF joint from the parent, -1 for the base
+    bool finger_root;  // the child of a finger joint
   };
 
-  [[noreturn]] void file_error(const std::string& problem) const { throw io::FileError(t_.source, problem); }
+  [[noreturn]] void file_error(const std::string& problem) const {
+    throw io::FileError(t_.source, problem);
+  }
 
   int find_link(const std::string& name, const char* param) const {
     for (int i = 0; i < static_cast<int>(t_.links.size()); ++i) {
       if (t_.links[i].name == name) return i;
     }
-    throw std::invalid_argument(core::format_message(kWhere, param, "='", name, "' is not a link of robot '", t_.name,
-                                                     "' (", t_.source, ")"));
+    throw std::invalid_argument(core::format_message(
+        kWhere, param, "='", name, "' is not a link of robot '", t_.name, "' (", t_.source, ")"));
   }
 
   bool fixed_subtree(int link) const {
     for (int j : t_.links[link].child_joints) {
-      if (t_.joints[j].type != UrdfJointType::fixed || !fixed_subtree(t_.joints[j].child)) return false;
+      if (t_.joints[j].type != UrdfJointType::fixed || !fixed_subtree(t_.joints[j].child))
+        return false;
     }
     return true;
   }
@@ -86,7 +94,8 @@ class Cutter {
   std::vector<int> finger_joints(int link) const {
     std::vector<int> out;
     for (int j : t_.links[link].child_joints) {
-      if (t_.joints[j].type == UrdfJointType::prismatic && fixed_subtree(t_.joints[j].child)) out.push_back(j);
+      if (t_.joints[j].type == UrdfJointType::prismatic && fixed_subtree(t_.joints[j].child))
+        out.push_back(j);
     }
     if (out.size() < 2) out.clear();
     return out;
@@ -111,10 +120,12 @@ class Cutter {
     }
     if (hands.size() == 1) return hands.front();
     if (hands.size() > 1) {
-      throw std::invalid_argument(core::format_message(kWhere, "robot '", t_.name, "' has fingers on several links (",
-                                                       names(hands), "): set RobotLoadParams::tip_link"));
+      throw std::invalid_argument(
+          core::format_message(kWhere, "robot '", t_.name, "' has fingers on several links (",
+                               names(hands), "): set RobotLoadParams::tip_link"));
     }
-    // No fingers: the child of the last movable joint, when the tree below the base has one such end.
+    // No fingers: the child of the last movable joint, when the tree below the base has one such
+    // end.
     for (int l : below) {
       const int j = t_.links[l].parent_joint;
       if (l == base_ || j < 0 || t_.joints[j].type == UrdfJointType::fixed) continue;
@@ -125,10 +136,12 @@ class Cutter {
       });
       if (last) ends.push_back(l);
     }
-    if (ends.empty()) file_error("no movable joint below the base link '" + t_.links[base_].name + "'");
+    if (ends.empty())
+      file_error("no movable joint below the base link '" + t_.links[base_].name + "'");
     if (ends.size() > 1) {
-      throw std::invalid_argument(core::format_message(kWhere, "robot '", t_.name, "' has several chain ends (",
-                                                       names(ends), "): set RobotLoadParams::tip_link"));
+      throw std::invalid_argument(core::format_message(kWhere, "robot '", t_.name,
+                                                       "' has several chain ends (", names(ends),
+                                                       "): set RobotLoadParams::tip_link"));
     }
     return ends.front();
   }
@@ -139,9 +152,9 @@ class Cutter {
     while (path.back() != base_) {
       const int j = t_.links[path.back()].parent_joint;
       if (j < 0) {
-        throw std::invalid_argument(core::format_message(kWhere, "tip_link '", t_.links[tip].name,
-                                                         "' is not below base_link '", t_.links[base_].name,
-                                                         "' in robot '", t_.name, "'"));
+        throw std::invalid_argument(core::format_message(
+            kWhere, "tip_link '", t_.links[tip].name, "' is not below base_link '",
+            t_.links[base_].name, "' in robot '", t_.name, "'"));
       }
       path.push_back(t_.joints[j].parent);
     }
@@ -155,8 +168,8 @@ class Cutter {
       dof += movable(j.type) ? 1 : 0;
     }
     if (dof == 0) {
-      file_error("no movable joint between the base link '" + t_.links[base_].name + "' and the tip link '" +
-                 t_.links[tip].name + "'");
+      file_error("no movable joint between the base link '" + t_.links[base_].name +
+                 "' and the tip link '" + t_.links[tip].name + "'");
     }
     return path;
   }
@@ -168,15 +181,16 @@ class Cutter {
     max_opening_ = 2 * min_upper;
     if (p_.finger_opening_m < 0) return max_opening_;
     if (!std::isfinite(p_.finger_opening_m) || p_.finger_opening_m > max_opening_ + 1e-12) {
-      throw std::invalid_argument(core::format_message(kWhere, "finger_opening_m=", p_.finger_opening_m,
-                                                       " must be <= the fingers' stroke ", max_opening_, " of '",
-                                                       t_.name, "'"));
+      throw std::invalid_argument(core::format_message(
+          kWhere, "finger_opening_m=", p_.finger_opening_m, " must be <= the fingers' stroke ",
+          max_opening_, " of '", t_.name, "'"));
     }
     return p_.finger_opening_m;
   }
 
   void visit(int link, int parent, int joint) {
-    const bool finger = joint >= 0 && std::find(fingers_.begin(), fingers_.end(), joint) != fingers_.end();
+    const bool finger =
+        joint >= 0 && std::find(fingers_.begin(), fingers_.end(), joint) != fingers_.end();
     index_of_[link] = static_cast<int>(kept_.size());
     kept_.push_back({link, parent, joint, finger});
     const int self = index_of_[link];
@@ -199,7 +213,8 @@ class Cutter {
     out.axis = j.axis;
     if (k.finger_root) {  // baked in at the opening: each finger travels half of it
       const double travel = std::clamp(0.5 * opening, j.lower, j.upper);
-      out.T_parent_link_fixed = j.T_parent_joint * joint_motion(JointType::prismatic, j.axis, travel);
+      out.T_parent_link_fixed =
+          j.T_parent_joint * joint_motion(JointType::prismatic, j.axis, travel);
     } else if (on_path_.count(k.link)) {
       out.joint_type = to_joint_type(j.type);
     }
@@ -223,8 +238,10 @@ class Cutter {
       accumulated = core::Pose::Identity();
     }
     d.T_last_tip = accumulated;
-    d.lower = Eigen::Map<const Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size()));
-    d.upper = Eigen::Map<const Eigen::VectorXd>(upper.data(), static_cast<Eigen::Index>(upper.size()));
+    d.lower =
+        Eigen::Map<const Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size()));
+    d.upper =
+        Eigen::Map<const Eigen::VectorXd>(upper.data(), static_cast<Eigen::Index>(upper.size()));
   }
 
   // With fingers, the hand is the tip and everything kept below it.
@@ -238,7 +255,8 @@ class Cutter {
       for (int l = static_cast<int>(i); l >= 0 && !below_tip; l = d.links[l].parent) {
         below_tip = d.links[l].parent == d.tip;
       }
-      for (int l = static_cast<int>(i); l >= 0; l = d.links[l].parent) in_finger = in_finger || kept_[l].finger_root;
+      for (int l = static_cast<int>(i); l >= 0; l = d.links[l].parent)
+        in_finger = in_finger || kept_[l].finger_root;
       d.links[i].gripper = below_tip;
       if (in_finger) d.gripper.finger_links.push_back(static_cast<int>(i));
     }
@@ -256,30 +274,37 @@ class Cutter {
     const Eigen::Matrix3d& R = T.linear();
     const double c = n.dot(T.translation());
     switch (s.kind) {
-      case ShapeKind::sphere: return c + s.size.x();
-      case ShapeKind::box: return c + 0.5 * (R.transpose() * n).cwiseAbs().dot(s.size);
+      case ShapeKind::sphere:
+        return c + s.size.x();
+      case ShapeKind::box:
+        return c + 0.5 * (R.transpose() * n).cwiseAbs().dot(s.size);
       case ShapeKind::cylinder: {
         const double along = std::abs(n.dot(R.col(2)));
-        return c + 0.5 * s.size.y() * along + s.size.x() * std::sqrt(std::max(0.0, 1 - along * along));
+        return c + 0.5 * s.size.y() * along +
+               s.size.x() * std::sqrt(std::max(0.0, 1 - along * along));
       }
-      case ShapeKind::mesh: break;
+      case ShapeKind::mesh:
+        break;
     }
     double best = -std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector3f& v : s.mesh->vertices) best = std::max(best, n.dot(T * v.cast<double>()));
+    for (const Eigen::Vector3f& v : s.mesh->vertices)
+      best = std::max(best, n.dot(T * v.cast<double>()));
     return best;
   }
 
   void tcp(RobotModel::Data& d) const {
     if (p_.T_tip_tcp) {
       if (!core::is_rigid(*p_.T_tip_tcp)) {
-        throw std::invalid_argument(core::format_message(kWhere, "T_tip_tcp is not a finite rigid transform"));
+        throw std::invalid_argument(
+            core::format_message(kWhere, "T_tip_tcp is not a finite rigid transform"));
       }
       d.T_tip_tcp = *p_.T_tip_tcp;
     }
     if (fingers_.empty()) return;
     // Fingertips: the farthest finger shape along the tip's +z; the fingers' root: the nearest.
     const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
-    double z_max = -std::numeric_limits<double>::infinity(), z_min = std::numeric_limits<double>::infinity();
+    double z_max = -std::numeric_limits<double>::infinity(),
+           z_min = std::numeric_limits<double>::infinity();
     for (int l : d.gripper.finger_links) {
       const core::Pose T = T_tip_link(d, l);
       for (const CollisionShape& s : d.links[l].shapes) {
@@ -296,7 +321,8 @@ class Cutter {
     const UrdfJoint& first = t_.joints[fingers_.front()];
     Eigen::Vector3d y = first.T_parent_joint.linear() * first.axis;
     y -= y.dot(z) * z;
-    if (y.norm() < 1e-6) file_error("finger joint '" + first.name + "' moves along the tip's z: set T_tip_tcp");
+    if (y.norm() < 1e-6)
+      file_error("finger joint '" + first.name + "' moves along the tip's z: set T_tip_tcp");
     y.normalize();
     d.T_tip_tcp.linear().col(0) = y.cross(z);
     d.T_tip_tcp.linear().col(1) = y;
@@ -323,8 +349,10 @@ class Cutter {
     std::vector<core::Pose> poses(n);
     for (int i = 0; i < n; ++i) {
       const RobotLink& l = d.links[i];
-      poses[i] = (l.parent >= 0 ? poses[l.parent] : core::Pose::Identity()) * l.T_parent_link_fixed *
-                 (l.joint >= 0 ? joint_motion(l.joint_type, l.axis, d.reference[l.joint]) : core::Pose::Identity());
+      poses[i] = (l.parent >= 0 ? poses[l.parent] : core::Pose::Identity()) *
+                 l.T_parent_link_fixed *
+                 (l.joint >= 0 ? joint_motion(l.joint_type, l.axis, d.reference[l.joint])
+                               : core::Pose::Identity());
     }
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) {
@@ -351,7 +379,8 @@ class Cutter {
 
 }  // namespace
 
-std::shared_ptr<const RobotModel::Data> build_model(const UrdfTree& tree, const RobotLoadParams& params) {
+std::shared_ptr<const RobotModel::Data> build_model(const UrdfTree& tree,
+                                                    const RobotLoadParams& params) {
   return Cutter(tree, params).run();
 }
 

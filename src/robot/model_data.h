@@ -25,7 +25,7 @@ struct RobotModel::Data {
   std::vector<std::string> joint_names;
   std::vector<JointType> joint_types;
   Eigen::VectorXd lower, upper, reference;
-  std::vector<ChainStep> chain;  ///< one per joint of q
+  std::vector<ChainStep> chain;                    ///< one per joint of q
   core::Pose T_last_tip = core::Pose::Identity();  ///< last movable joint's child → tip
   int tip = 0;
   core::Pose T_tip_tcp = core::Pose::Identity();

@@ -20,13 +20,14 @@ namespace {
 
 void check_q(const RobotModel::Data& d, const Eigen::VectorXd& q, const char* where) {
   if (q.size() != static_cast<Eigen::Index>(d.joint_names.size())) {
-    throw std::invalid_argument(core::format_message(where, "q has ", q.size(), " entries, robot '", d.name, "' has ",
-                                                     d.joint_names.size(), " joints"));
+    throw std::invalid_argument(core::format_message(where, "q has ", q.size(), " entries, robot '",
+                                                     d.name, "' has ", d.joint_names.size(),
+                                                     " joints"));
   }
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     if (!std::isfinite(q[i])) {
-      throw std::invalid_argument(core::format_message(where, "q[", i, "]=", q[i], " (", d.joint_names[i],
-                                                       ") is not finite"));
+      throw std::invalid_argument(core::format_message(where, "q[", i, "]=", q[i], " (",
+                                                       d.joint_names[i], ") is not finite"));
     }
   }
 }
@@ -44,11 +45,16 @@ void apply_joint(core::Pose& T, JointType type, const Eigen::Vector3d& axis, dou
 core::Mesh shape_mesh(const CollisionShape& s) {
   core::Mesh m;
   switch (s.kind) {
-    case ShapeKind::sphere: m = core::make_sphere(s.size.x(), 12, 6); break;
-    case ShapeKind::box: m = core::make_box(s.size); break;
+    case ShapeKind::sphere:
+      m = core::make_sphere(s.size.x(), 12, 6);
+      break;
+    case ShapeKind::box:
+      m = core::make_box(s.size);
+      break;
     case ShapeKind::cylinder:
       m = core::make_cylinder(s.size.x(), s.size.y(), 16);
-      for (Eigen::Vector3f& v : m.vertices) v.z() -= static_cast<float>(0.5 * s.size.y());  // centred, as URDF
+      for (Eigen::Vector3f& v : m.vertices)
+        v.z() -= static_cast<float>(0.5 * s.size.y());  // centred, as URDF
       break;
     case ShapeKind::mesh:
       m.vertices = s.mesh->vertices;
@@ -71,7 +77,8 @@ RobotModel RobotModel::load_urdf(const std::filesystem::path& urdf, const RobotL
   text << in.rdbuf();
   if (in.bad()) throw io::FileError(urdf.string(), "cannot read");
   const std::filesystem::path folder = std::filesystem::absolute(urdf).parent_path();
-  return RobotModel(detail::build_model(detail::read_urdf(text.str(), folder, urdf.string()), params));
+  return RobotModel(
+      detail::build_model(detail::read_urdf(text.str(), folder, urdf.string()), params));
 }
 
 RobotModel RobotModel::parse_urdf(std::string_view xml, const std::filesystem::path& mesh_root,
@@ -80,7 +87,8 @@ RobotModel RobotModel::parse_urdf(std::string_view xml, const std::filesystem::p
 }
 
 RobotModel RobotModel::builtin(const RobotLoadParams& params) {
-  return RobotModel(detail::build_model(detail::read_urdf(builtin_urdf(), {}, "<builtin wsm_arm>"), params));
+  return RobotModel(
+      detail::build_model(detail::read_urdf(builtin_urdf(), {}, "<builtin wsm_arm>"), params));
 }
 
 const std::string& RobotModel::name() const { return data_->name; }
@@ -94,7 +102,9 @@ const std::vector<RobotLink>& RobotModel::links() const { return data_->links; }
 const core::Pose& RobotModel::T_tip_tcp() const { return data_->T_tip_tcp; }
 int RobotModel::tip_link() const { return data_->tip; }
 const GripperInfo& RobotModel::gripper() const { return data_->gripper; }
-const std::vector<std::pair<int, int>>& RobotModel::self_collision_pairs() const { return data_->self_pairs; }
+const std::vector<std::pair<int, int>>& RobotModel::self_collision_pairs() const {
+  return data_->self_pairs;
+}
 
 int RobotModel::link_index(std::string_view name) const {
   for (std::size_t i = 0; i < data_->links.size(); ++i) {
@@ -105,7 +115,8 @@ int RobotModel::link_index(std::string_view name) const {
 
 bool RobotModel::within_limits(const Eigen::VectorXd& q, double tolerance) const {
   if (q.size() != dof() || !q.allFinite()) return false;
-  return ((q - data_->lower).array() >= -tolerance).all() && ((data_->upper - q).array() >= -tolerance).all();
+  return ((q - data_->lower).array() >= -tolerance).all() &&
+         ((data_->upper - q).array() >= -tolerance).all();
 }
 
 void RobotModel::link_poses(const Eigen::VectorXd& q, std::vector<core::Pose>& out) const {

@@ -12,10 +12,12 @@ SelfCollisionChecker::SelfCollisionChecker(const RobotModel& model)
   for (const RobotLink& l : model.links()) names_.push_back(l.name);
 }
 
-int SelfCollisionChecker::first_pair(const std::vector<core::Pose>& poses, const char* where) const {
+int SelfCollisionChecker::first_pair(const std::vector<core::Pose>& poses,
+                                     const char* where) const {
   if (poses.size() != geometry_.size()) {
     throw std::invalid_argument(core::format_message(where, "link_poses has ", poses.size(),
-                                                     " poses, the model has ", geometry_.size(), " links"));
+                                                     " poses, the model has ", geometry_.size(),
+                                                     " links"));
   }
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     const auto [i, j] = pairs_[k];
@@ -28,7 +30,8 @@ bool SelfCollisionChecker::collides(const std::vector<core::Pose>& link_poses) c
   return first_pair(link_poses, "wsm::robot::SelfCollisionChecker::collides") >= 0;
 }
 
-SelfCollision SelfCollisionChecker::first_collision(const std::vector<core::Pose>& link_poses) const {
+SelfCollision SelfCollisionChecker::first_collision(
+    const std::vector<core::Pose>& link_poses) const {
   SelfCollision out;
   const int k = first_pair(link_poses, "wsm::robot::SelfCollisionChecker::first_collision");
   if (k < 0) return out;

@@ -46,8 +46,8 @@ TEST(FclGeometry, BoxAgainstSpheresInsideAndOutside) {
   const fcl::Sphered ball(0.01);
   auto collide_at = [&](const Eigen::Vector3d& p) {
     fcl::CollisionResultd result;
-    fcl::collide(g.get(), fcl::Transform3d::Identity(), &ball, fcl::Transform3d(Eigen::Translation3d(p)),
-                 fcl::CollisionRequestd(), result);
+    fcl::collide(g.get(), fcl::Transform3d::Identity(), &ball,
+                 fcl::Transform3d(Eigen::Translation3d(p)), fcl::CollisionRequestd(), result);
     return result.isCollision();
   };
   EXPECT_TRUE(collide_at({0, 0, 0}));            // at the centre
@@ -60,7 +60,8 @@ TEST(FclGeometry, BoxAgainstSpheresInsideAndOutside) {
   const ShapeGeometry b = geometry(box), s = geometry(sphere(0.01, Eigen::Vector3d::Zero()));
   core::Pose T_link = core::Pose::Identity();
   T_link.translation().x() = 1;
-  T_link.linear() = Eigen::AngleAxisd(0.5 * std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T_link.linear() =
+      Eigen::AngleAxisd(0.5 * std::numbers::pi, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   auto at = [](double x, double y) { return core::Pose(Eigen::Translation3d(x, y, 0)); };
   EXPECT_TRUE(shapes_collide(b, T_link, s, at(1, 0.09)));
   EXPECT_FALSE(shapes_collide(b, T_link, s, at(1.09, 0)));
@@ -78,8 +79,10 @@ TEST(FclGeometry, EveryKind) {
   EXPECT_EQ(static_cast<const fcl::Cylinderd&>(*c).lz, 0.4);
   // A cylinder is centred along z: a ball at z = 0.19 touches it, one at x = 0.07 does not.
   const ShapeGeometry cg = geometry(cyl), ball = geometry(sphere(0.015, Eigen::Vector3d::Zero()));
-  EXPECT_TRUE(shapes_collide(cg, core::Pose::Identity(), ball, core::Pose(Eigen::Translation3d(0, 0, 0.21))));
-  EXPECT_FALSE(shapes_collide(cg, core::Pose::Identity(), ball, core::Pose(Eigen::Translation3d(0.07, 0, 0))));
+  EXPECT_TRUE(shapes_collide(cg, core::Pose::Identity(), ball,
+                             core::Pose(Eigen::Translation3d(0, 0, 0.21))));
+  EXPECT_FALSE(shapes_collide(cg, core::Pose::Identity(), ball,
+                              core::Pose(Eigen::Translation3d(0.07, 0, 0))));
   // A mesh: a 0.1 m cube as triangles. Its surface collides; a ball well outside does not.
   CollisionShape mesh;
   mesh.kind = ShapeKind::mesh;
@@ -89,8 +92,10 @@ TEST(FclGeometry, EveryKind) {
   EXPECT_EQ(static_cast<const fcl::BVHModel<fcl::OBBRSSd>&>(*m).num_tris, 12);
   const ShapeGeometry mg = geometry(mesh);
   EXPECT_NEAR(mg.radius_m, 0.05 * std::sqrt(3.0), 1e-6);
-  EXPECT_TRUE(shapes_collide(mg, core::Pose::Identity(), ball, core::Pose(Eigen::Translation3d(0.06, 0, 0))));
-  EXPECT_FALSE(shapes_collide(mg, core::Pose::Identity(), ball, core::Pose(Eigen::Translation3d(0.08, 0, 0))));
+  EXPECT_TRUE(shapes_collide(mg, core::Pose::Identity(), ball,
+                             core::Pose(Eigen::Translation3d(0.06, 0, 0))));
+  EXPECT_FALSE(shapes_collide(mg, core::Pose::Identity(), ball,
+                              core::Pose(Eigen::Translation3d(0.08, 0, 0))));
 }
 
 TEST(FclGeometry, BadShapes) {
@@ -102,7 +107,8 @@ TEST(FclGeometry, BadShapes) {
   EXPECT_THROW_WITH(make_fcl_geometry(box), std::invalid_argument, "box side=nan");
   CollisionShape mesh;
   mesh.kind = ShapeKind::mesh;
-  EXPECT_THROW_WITH(make_fcl_geometry(mesh), std::invalid_argument, "a mesh shape needs a mesh with triangles");
+  EXPECT_THROW_WITH(make_fcl_geometry(mesh), std::invalid_argument,
+                    "a mesh shape needs a mesh with triangles");
 }
 
 TEST(FclGeometry, LinkSphereBoundsItsShapes) {
@@ -110,7 +116,8 @@ TEST(FclGeometry, LinkSphereBoundsItsShapes) {
   for (const RobotLink& link : m.links()) {
     const LinkGeometry g = make_link_geometry(link);
     for (const ShapeGeometry& s : g.shapes) {
-      EXPECT_LE((s.centre_link - g.centre_link).norm() + s.radius_m, g.radius_m + 1e-12) << link.name;
+      EXPECT_LE((s.centre_link - g.centre_link).norm() + s.radius_m, g.radius_m + 1e-12)
+          << link.name;
     }
   }
 }
@@ -143,8 +150,8 @@ TEST(SelfCollision, BuiltinFreeConfigurations) {
   for (const double q6 : {-120.0, 120.0}) {
     q[5] = q6 * kDeg;
     m.link_poses(q, poses);
-    EXPECT_FALSE(checker.collides(poses)) << checker.first_collision(poses).name_a << " "
-                                          << checker.first_collision(poses).name_b;
+    EXPECT_FALSE(checker.collides(poses))
+        << checker.first_collision(poses).name_a << " " << checker.first_collision(poses).name_b;
   }
   q.setZero();
   q[3] = 120 * kDeg;
@@ -185,7 +192,8 @@ TEST(SelfCollision, BadPoses) {
   const RobotModel m = RobotModel::builtin();
   const SelfCollisionChecker checker(m);
   EXPECT_THROW_WITH(checker.collides(std::vector<core::Pose>(3)), std::invalid_argument,
-                    "[wsm::robot::SelfCollisionChecker::collides] link_poses has 3 poses, the model has 11 links");
+                    "[wsm::robot::SelfCollisionChecker::collides] link_poses has 3 poses, the "
+                    "model has 11 links");
 }
 
 TEST(SelfCollision, PandaAdjacentAndFilteredPairsDoNotCount) {
@@ -212,8 +220,8 @@ TEST(SelfCollision, PandaAdjacentAndFilteredPairsDoNotCount) {
   Eigen::VectorXd ready(7);
   ready << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
   m.link_poses(ready, poses);
-  EXPECT_FALSE(checker.collides(poses)) << checker.first_collision(poses).name_a << " "
-                                        << checker.first_collision(poses).name_b;
+  EXPECT_FALSE(checker.collides(poses))
+      << checker.first_collision(poses).name_a << " " << checker.first_collision(poses).name_b;
   // At q = 0 (clamped: joint 4 at -0.0698) the hand hangs down beside link 5 and touches it.
   Eigen::VectorXd zero = Eigen::VectorXd::Zero(7);
   zero[3] = -0.0698;

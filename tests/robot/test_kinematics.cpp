@@ -28,7 +28,8 @@ double success_rate(const RobotModel& model, int count) {
     if (r.status != IkStatus::ok) continue;
     ++ok;
     EXPECT_TRUE(model.within_limits(r.q)) << r.q.transpose();
-    EXPECT_TRUE(pose_near(model.tcp_pose(r.q), target, params.position_tolerance_m, params.rotation_tolerance_rad));
+    EXPECT_TRUE(pose_near(model.tcp_pose(r.q), target, params.position_tolerance_m,
+                          params.rotation_tolerance_rad));
     EXPECT_NEAR(r.position_error_m, core::translation_error_m(model.tcp_pose(r.q), target), 1e-12);
   }
   return static_cast<double>(ok) / count;
@@ -59,9 +60,7 @@ TEST(Kinematics, RoundTripFromANearbySeed) {
   EXPECT_LT(r.rotation_error_rad, 1e-3);
 }
 
-TEST(Kinematics, BuiltinSuccessRate) {
-  EXPECT_GE(success_rate(RobotModel::builtin(), 200), 0.99);
-}
+TEST(Kinematics, BuiltinSuccessRate) { EXPECT_GE(success_rate(RobotModel::builtin(), 200), 0.99); }
 
 TEST(Kinematics, PandaSuccessRate) {
   WSM_REQUIRE_DATA(urdf, robot_test::kPandaUrdf);
@@ -149,17 +148,20 @@ TEST(Kinematics, BadInputs) {
                     "[wsm::robot::Kinematics::solve] q_seed must have 7 finite entries (has 6)");
   Eigen::VectorXd nan_seed = Eigen::VectorXd::Zero(7);
   nan_seed[0] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_THROW_WITH(kin.solve(target, nan_seed), std::invalid_argument, "q_seed must have 7 finite entries");
+  EXPECT_THROW_WITH(kin.solve(target, nan_seed), std::invalid_argument,
+                    "q_seed must have 7 finite entries");
   core::Pose bad = target;
   bad.translation().x() = std::numeric_limits<double>::infinity();
-  EXPECT_THROW_WITH(kin.solve(bad, Eigen::VectorXd::Zero(7)), std::invalid_argument, "not a finite rigid transform");
+  EXPECT_THROW_WITH(kin.solve(bad, Eigen::VectorXd::Zero(7)), std::invalid_argument,
+                    "not a finite rigid transform");
   IkParams p;
   p.position_tolerance_m = 0;
   EXPECT_THROW_WITH(kin.solve(target, Eigen::VectorXd::Zero(7), p), std::invalid_argument,
                     "position_tolerance_m=0");
   p = {};
   p.restarts = -1;
-  EXPECT_THROW_WITH(kin.solve(target, Eigen::VectorXd::Zero(7), p), std::invalid_argument, "restarts=-1");
+  EXPECT_THROW_WITH(kin.solve(target, Eigen::VectorXd::Zero(7), p), std::invalid_argument,
+                    "restarts=-1");
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   q[6] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW_WITH(kin.tcp_pose(q), std::invalid_argument, "q[6]=nan");

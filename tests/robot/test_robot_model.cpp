@@ -35,7 +35,8 @@ TEST(RobotModel, BuiltinArmChainAndLimits) {
   EXPECT_EQ(m.links()[m.tip_link()].name, "wsm_hand");
   EXPECT_TRUE(m.links()[m.tip_link()].gripper);
   EXPECT_FALSE(m.links()[7].gripper);
-  for (std::size_t i = 1; i < m.links().size(); ++i) EXPECT_LT(m.links()[i].parent, static_cast<int>(i));
+  for (std::size_t i = 1; i < m.links().size(); ++i)
+    EXPECT_LT(m.links()[i].parent, static_cast<int>(i));
   EXPECT_EQ(m.reference_configuration(), Eigen::VectorXd::Zero(7));
 }
 
@@ -116,8 +117,9 @@ TEST(RobotModel, WithinLimits) {
 TEST(RobotModel, BadConfigurations) {
   const RobotModel m = RobotModel::builtin();
   std::vector<core::Pose> poses;
-  EXPECT_THROW_WITH(m.link_poses(Eigen::VectorXd::Zero(6), poses), std::invalid_argument,
-                    "[wsm::robot::RobotModel::link_poses] q has 6 entries, robot 'wsm_arm' has 7 joints");
+  EXPECT_THROW_WITH(
+      m.link_poses(Eigen::VectorXd::Zero(6), poses), std::invalid_argument,
+      "[wsm::robot::RobotModel::link_poses] q has 6 entries, robot 'wsm_arm' has 7 joints");
   Eigen::VectorXd q = Eigen::VectorXd::Zero(7);
   q[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW_WITH(m.tcp_pose(q), std::invalid_argument, "q[2]=nan (wsm_joint_3) is not finite");
@@ -126,7 +128,8 @@ TEST(RobotModel, BadConfigurations) {
 
 TEST(RobotModel, CopiesShareTheirData) {
   const RobotModel a = RobotModel::builtin();
-  const RobotModel b = a;  // NOLINT(performance-unnecessary-copy-initialization): the copy is the test
+  const RobotModel b =
+      a;  // NOLINT(performance-unnecessary-copy-initialization): the copy is the test
   EXPECT_EQ(&a.links(), &b.links());
 }
 
@@ -147,7 +150,8 @@ TEST(RobotModel, PandaFromItsUrdf) {
   EXPECT_NEAR(m.gripper().max_opening_m, 0.08, 1e-12);
   // TCP: finger joint origin z 0.0584 + finger sphere centre z 0.045 + radius 0.012 = 0.1154 m;
   // the closing axis is panda_finger_joint1's +y of panda_hand, so no rotation.
-  EXPECT_TRUE(pose_near(m.T_tip_tcp(), core::Pose(Eigen::Translation3d(0, 0, 0.1154)), 1e-12, 1e-12));
+  EXPECT_TRUE(
+      pose_near(m.T_tip_tcp(), core::Pose(Eigen::Translation3d(0, 0, 0.1154)), 1e-12, 1e-12));
   // Finger spheres span z 0.03 - 0.012 to 0.045 + 0.012 of the finger frame.
   EXPECT_NEAR(m.gripper().finger_length_m, 0.039, 1e-12);
   // The reference configuration is the centre of the limits (q = 0 is outside joint 4's, and
@@ -162,16 +166,19 @@ TEST(RobotModel, PandaFlangeAtZero) {
   const RobotModel m = RobotModel::load_urdf(urdf);
   std::vector<core::Pose> poses;
   m.link_poses(Eigen::VectorXd::Zero(7), poses);
-  // From the URDF's joint origins at q = 0 (its 1.57079632679 is π/2 to 1e-11): joint1 lifts 0.333; joint2 turns by Rx(-90°), so
-  // joint3's (0, -0.316, 0) is +0.316 up (0.649); joint4 shifts x by 0.0825; link4's frame is
-  // Rx(90°), so joint5's (-0.0825, 0.384, 0) is x -0.0825 and up 0.384 (1.033); joint7 shifts
-  // x by 0.088; link7's frame is Rx(180°) (z down), so joint8's 0.107 along z is down: the
-  // flange (panda_link8) is at (0.088, 0, 0.926) and points down.
+  // From the URDF's joint origins at q = 0 (its 1.57079632679 is π/2 to 1e-11): joint1 lifts 0.333;
+  // joint2 turns by Rx(-90°), so joint3's (0, -0.316, 0) is +0.316 up (0.649); joint4 shifts x by
+  // 0.0825; link4's frame is Rx(90°), so joint5's (-0.0825, 0.384, 0) is x -0.0825 and up 0.384
+  // (1.033); joint7 shifts x by 0.088; link7's frame is Rx(180°) (z down), so joint8's 0.107 along
+  // z is down: the flange (panda_link8) is at (0.088, 0, 0.926) and points down.
   const core::Pose& flange = poses[m.link_index("panda_link8")];
-  EXPECT_TRUE(flange.translation().isApprox(Eigen::Vector3d(0.088, 0, 0.926), 1e-9)) << flange.translation().transpose();
+  EXPECT_TRUE(flange.translation().isApprox(Eigen::Vector3d(0.088, 0, 0.926), 1e-9))
+      << flange.translation().transpose();
   EXPECT_TRUE(flange.linear().col(2).isApprox(-Eigen::Vector3d::UnitZ(), 1e-9));
   // The TCP 0.1154 m further down.
-  EXPECT_TRUE(m.tcp_pose(Eigen::VectorXd::Zero(7)).translation().isApprox(Eigen::Vector3d(0.088, 0, 0.926 - 0.1154), 1e-9));
+  EXPECT_TRUE(m.tcp_pose(Eigen::VectorXd::Zero(7))
+                  .translation()
+                  .isApprox(Eigen::Vector3d(0.088, 0, 0.926 - 0.1154), 1e-9));
 }
 
 TEST(RobotModel, PandaFingerOpening) {
@@ -181,8 +188,10 @@ TEST(RobotModel, PandaFingerOpening) {
   const RobotModel m = RobotModel::load_urdf(urdf, p);
   std::vector<core::Pose> poses;
   m.link_poses(m.reference_configuration(), poses);
-  const core::Pose T_hand_left = poses[m.tip_link()].inverse() * poses[m.link_index("panda_leftfinger")];
-  const core::Pose T_hand_right = poses[m.tip_link()].inverse() * poses[m.link_index("panda_rightfinger")];
+  const core::Pose T_hand_left =
+      poses[m.tip_link()].inverse() * poses[m.link_index("panda_leftfinger")];
+  const core::Pose T_hand_right =
+      poses[m.tip_link()].inverse() * poses[m.link_index("panda_rightfinger")];
   EXPECT_TRUE(T_hand_left.translation().isApprox(Eigen::Vector3d(0, 0.01, 0.0584), 1e-12));
   EXPECT_TRUE(T_hand_right.translation().isApprox(Eigen::Vector3d(0, -0.01, 0.0584), 1e-12));
   p.finger_opening_m = 0.081;
@@ -220,28 +229,33 @@ TEST(RobotModel, IiwaFromItsUrdf) {
   EXPECT_NE(m.link_index("iiwa_link_ee"), -1);
   EXPECT_NEAR(m.upper()[6], 175 * kDeg, 1e-9);
   // Straight up at q = 0: 0.1575 + 0.2025 + 0.2045 + 0.2155 + 0.1845 + 0.2155 + 0.081 = 1.261.
-  EXPECT_TRUE(m.tcp_pose(Eigen::VectorXd::Zero(7)).translation().isApprox(Eigen::Vector3d(0, 0, 1.261), 1e-12));
+  EXPECT_TRUE(m.tcp_pose(Eigen::VectorXd::Zero(7))
+                  .translation()
+                  .isApprox(Eigen::Vector3d(0, 0, 1.261), 1e-12));
 }
 
 TEST(RobotModel, IiwaPrimitiveUrdfNeedsItsMissingMeshes) {
   // This flavour's link_6 and link_7 are collision meshes that ../shared/data does not ship.
   WSM_REQUIRE_DATA(urdf, robot_test::kIiwaPrimitiveUrdf);
-  EXPECT_THROW_WITH(RobotModel::load_urdf(urdf), io::FileError,
-                    "link 'iiwa_link_6': collision mesh "
-                    "'package://drake_models/iiwa_description/meshes/iiwa14/collision/link_6.obj' not found");
+  EXPECT_THROW_WITH(
+      RobotModel::load_urdf(urdf), io::FileError,
+      "link 'iiwa_link_6': collision mesh "
+      "'package://drake_models/iiwa_description/meshes/iiwa14/collision/link_6.obj' not found");
 }
 
 // Two Panda links with franka_ros's collision meshes, by absolute path and by package://.
 TEST(RobotModel, MeshCollisionShapes) {
   WSM_REQUIRE_DATA(meshes, "robot_franka_panda/franka_ros/meshes/collision");
   const std::string xml = R"(<robot name="two_links">
-    <link name="link0"><collision><geometry><mesh filename=")" + (meshes / "link0.stl").string() + R"("/></geometry></collision></link>
+    <link name="link0"><collision><geometry><mesh filename=")" +
+                          (meshes / "link0.stl").string() + R"("/></geometry></collision></link>
     <link name="link1"><collision><geometry><mesh filename="package://franka_ros/meshes/collision/link1.stl" scale="1 1 2"/></geometry></collision></link>
     <joint name="joint1" type="revolute"><parent link="link0"/><child link="link1"/><origin xyz="0 0 0.333"/>
       <axis xyz="0 0 1"/><limit lower="-2.9" upper="2.9" effort="87" velocity="2.1"/></joint>
   </robot>)";
   // package:// is looked up beside and above the mesh root: robot_franka_panda/franka_ros.
-  const RobotModel m = RobotModel::parse_urdf(xml, wsm::test::data_dir() / "robot_franka_panda/drake_models/urdf");
+  const RobotModel m =
+      RobotModel::parse_urdf(xml, wsm::test::data_dir() / "robot_franka_panda/drake_models/urdf");
   ASSERT_EQ(m.links().size(), 2u);
   ASSERT_EQ(m.links()[0].shapes.size(), 1u);
   const CollisionShape& base = m.links()[0].shapes[0];
@@ -265,16 +279,19 @@ TEST(RobotModel, MeshCollisionShapes) {
 
 std::string one_joint_urdf(const std::string& joint_type, const std::string& extra_link = "") {
   return R"(<robot name="r"><link name="a"/><link name="b"/>)" + extra_link +
-         R"(<joint name="j" type=")" + joint_type + R"("><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+         R"(<joint name="j" type=")" + joint_type +
+         R"("><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
          <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
 }
 
 TEST(RobotModel, MalformedXml) {
-  EXPECT_THROW_WITH(RobotModel::parse_urdf("<robot name=\"r\"><link name=\"a\"></robot>", {}), io::FileError,
-                    "<urdf text>: malformed XML at line 1");
+  EXPECT_THROW_WITH(RobotModel::parse_urdf("<robot name=\"r\"><link name=\"a\"></robot>", {}),
+                    io::FileError, "<urdf text>: malformed XML at line 1");
   EXPECT_THROW_WITH(RobotModel::parse_urdf("", {}), io::FileError, "malformed XML");
-  EXPECT_THROW_WITH(RobotModel::parse_urdf("<sdf/>", {}), io::FileError, "the root element is not <robot>");
-  EXPECT_THROW_WITH(RobotModel::load_urdf("does-not-exist.urdf"), io::FileError, "does-not-exist.urdf: cannot open");
+  EXPECT_THROW_WITH(RobotModel::parse_urdf("<sdf/>", {}), io::FileError,
+                    "the root element is not <robot>");
+  EXPECT_THROW_WITH(RobotModel::load_urdf("does-not-exist.urdf"), io::FileError,
+                    "does-not-exist.urdf: cannot open");
 }
 
 TEST(RobotModel, BrokenTrees) {
@@ -283,13 +300,14 @@ TEST(RobotModel, BrokenTrees) {
       <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>)";
   EXPECT_THROW_WITH(RobotModel::parse_urdf(dangling, {}), io::FileError,
                     "joint 'j' names child link 'nope', which is not defined");
-  EXPECT_THROW_WITH(RobotModel::parse_urdf(one_joint_urdf("revolute", "<link name=\"c\"/>"), {}), io::FileError,
-                    "the links do not form one tree");
+  EXPECT_THROW_WITH(RobotModel::parse_urdf(one_joint_urdf("revolute", "<link name=\"c\"/>"), {}),
+                    io::FileError, "the links do not form one tree");
   EXPECT_THROW_WITH(RobotModel::parse_urdf(one_joint_urdf("screw"), {}), io::FileError,
                     "joint 'j' has unknown type 'screw'");
   const std::string no_limit = R"(<robot name="r"><link name="a"/><link name="b"/>
       <joint name="j" type="revolute"><parent link="a"/><child link="b"/></joint></robot>)";
-  EXPECT_THROW_WITH(RobotModel::parse_urdf(no_limit, {}), io::FileError, "needs <limit> with effort and velocity");
+  EXPECT_THROW_WITH(RobotModel::parse_urdf(no_limit, {}), io::FileError,
+                    "needs <limit> with effort and velocity");
 }
 
 // Caught before urdfdom, which would log them to the console.
@@ -301,8 +319,10 @@ TEST(RobotModel, BadValues) {
   const std::string no_radius = R"(<robot name="r"><link name="a"/><link name="b">
       <collision><geometry><cylinder length="0.1"/></geometry></collision></link>
       <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>)";
-  EXPECT_THROW_WITH(RobotModel::parse_urdf(no_radius, {}), io::FileError, "link 'b': <cylinder> at line 2 has no radius");
-  const std::string empty_geometry = R"(<robot name="r"><link name="a"><visual><geometry/></visual></link>
+  EXPECT_THROW_WITH(RobotModel::parse_urdf(no_radius, {}), io::FileError,
+                    "link 'b': <cylinder> at line 2 has no radius");
+  const std::string empty_geometry =
+      R"(<robot name="r"><link name="a"><visual><geometry/></visual></link>
       <link name="b"/><joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>)";
   EXPECT_THROW_WITH(RobotModel::parse_urdf(empty_geometry, {}), io::FileError,
                     "link 'a': <geometry> at line 1 holds no box, sphere, cylinder or mesh");
@@ -322,11 +342,13 @@ TEST(RobotModel, NoMovableJoint) {
 TEST(RobotModel, UnknownOrUnreachableLinks) {
   RobotLoadParams p;
   p.tip_link = "panda_hand";
-  EXPECT_THROW_WITH(RobotModel::builtin(p), std::invalid_argument,
-                    "[wsm::robot::RobotModel] tip_link='panda_hand' is not a link of robot 'wsm_arm'");
+  EXPECT_THROW_WITH(
+      RobotModel::builtin(p), std::invalid_argument,
+      "[wsm::robot::RobotModel] tip_link='panda_hand' is not a link of robot 'wsm_arm'");
   p = {};
   p.base_link = "nowhere";
-  EXPECT_THROW_WITH(RobotModel::builtin(p), std::invalid_argument, "base_link='nowhere' is not a link");
+  EXPECT_THROW_WITH(RobotModel::builtin(p), std::invalid_argument,
+                    "base_link='nowhere' is not a link");
   p.base_link = "wsm_link_4";
   p.tip_link = "wsm_link_2";
   EXPECT_THROW_WITH(RobotModel::builtin(p), std::invalid_argument,
@@ -338,9 +360,10 @@ TEST(RobotModel, MissingMesh) {
       <link name="b"><collision><geometry><mesh filename="package://pkg/meshes/does_not_exist.stl"/></geometry></collision></link>
       <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>)";
   const wsm::test::ScratchDir dir;
-  EXPECT_THROW_WITH(RobotModel::parse_urdf(xml, dir.path()), io::FileError,
-                    "link 'b': collision mesh 'package://pkg/meshes/does_not_exist.stl' not found (looked for " +
-                        (dir.path() / "pkg/meshes/does_not_exist.stl").string());
+  EXPECT_THROW_WITH(
+      RobotModel::parse_urdf(xml, dir.path()), io::FileError,
+      "link 'b': collision mesh 'package://pkg/meshes/does_not_exist.stl' not found (looked for " +
+          (dir.path() / "pkg/meshes/does_not_exist.stl").string());
 }
 
 TEST(RobotModel, ContinuousJointLimits) {
@@ -355,7 +378,8 @@ TEST(RobotModel, BadShapeSize) {
   const std::string xml = R"(<robot name="r"><link name="a"/>
       <link name="b"><collision><geometry><box size="0.1 0 0.1"/></geometry></collision></link>
       <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>)";
-  EXPECT_THROW_WITH(RobotModel::parse_urdf(xml, {}), io::FileError, "link 'b': collision shape size 0 must be finite and > 0");
+  EXPECT_THROW_WITH(RobotModel::parse_urdf(xml, {}), io::FileError,
+                    "link 'b': collision shape size 0 must be finite and > 0");
 }
 
 TEST(BuiltinArm, UrdfTextIsAvailable) {
@@ -363,7 +387,8 @@ TEST(BuiltinArm, UrdfTextIsAvailable) {
   // The text parses to the same model as builtin().
   const RobotModel a = RobotModel::parse_urdf(builtin_urdf(), {}), b = RobotModel::builtin();
   EXPECT_EQ(a.links().size(), b.links().size());
-  EXPECT_TRUE(pose_near(a.tcp_pose(Eigen::VectorXd::Zero(7)), b.tcp_pose(Eigen::VectorXd::Zero(7)), 1e-12, 1e-7));
+  EXPECT_TRUE(pose_near(a.tcp_pose(Eigen::VectorXd::Zero(7)), b.tcp_pose(Eigen::VectorXd::Zero(7)),
+                        1e-12, 1e-7));
 }
 
 }  // namespace

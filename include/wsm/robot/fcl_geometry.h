@@ -51,12 +51,15 @@ struct LinkGeometry {
 
 /// True when the two shapes, placed at T_base_a · T_link_shape and T_base_b · T_link_shape,
 /// intersect: bounding spheres first, sphere pairs exactly, the rest by fcl::collide. Thread-safe.
-[[nodiscard]] WSM_ROBOT_EXPORT bool shapes_collide(const ShapeGeometry& a, const core::Pose& T_base_a,
-                                                   const ShapeGeometry& b, const core::Pose& T_base_b);
+[[nodiscard]] WSM_ROBOT_EXPORT bool shapes_collide(const ShapeGeometry& a,
+                                                   const core::Pose& T_base_a,
+                                                   const ShapeGeometry& b,
+                                                   const core::Pose& T_base_b);
 
 /// True when any shape of `a` at pose T_base_a intersects any shape of `b` at T_base_b (the
 /// links' bounding spheres first). Thread-safe.
 [[nodiscard]] WSM_ROBOT_EXPORT bool links_collide(const LinkGeometry& a, const core::Pose& T_base_a,
-                                                  const LinkGeometry& b, const core::Pose& T_base_b);
+                                                  const LinkGeometry& b,
+                                                  const core::Pose& T_base_b);
 
 }  // namespace wsm::robot

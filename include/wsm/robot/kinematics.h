@@ -17,9 +17,9 @@ namespace wsm::robot {
 struct IkParams {
   /// Random starts (uniform within the limits) after the start from q_seed.
   int restarts = 30;
-  double position_tolerance_m = 1e-4;   ///< accepted TCP position error
-  double rotation_tolerance_rad = 1e-3; ///< accepted TCP rotation error
-  int max_iterations = 300;             ///< Levenberg-Marquardt iterations per start
+  double position_tolerance_m = 1e-4;    ///< accepted TCP position error
+  double rotation_tolerance_rad = 1e-3;  ///< accepted TCP rotation error
+  int max_iterations = 300;              ///< Levenberg-Marquardt iterations per start
   /// Solutions collected before the nearest to q_seed is returned; the start from q_seed
   /// ends the search at once when it succeeds.
   int max_solutions = 4;

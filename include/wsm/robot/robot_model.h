@@ -49,8 +49,8 @@ struct RobotLink {
   JointType joint_type = JointType::fixed;
   int joint = -1;  ///< index into q (0..dof-1), -1 for links rigidly attached to their parent
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< joint axis in this link's frame (unit)
-  std::vector<CollisionShape> shapes;  ///< may be empty (a frame only)
-  bool gripper = false;                ///< the hand (tip link and its attachments) or a finger
+  std::vector<CollisionShape> shapes;               ///< may be empty (a frame only)
+  bool gripper = false;  ///< the hand (tip link and its attachments) or a finger
 };
 
 /// How to cut the arm out of a URDF.
@@ -76,10 +76,10 @@ struct RobotLoadParams {
 
 /// The parallel-jaw gripper found at the tip.
 struct GripperInfo {
-  bool present = false;        ///< two or more finger joints hang from the tip
-  double max_opening_m = 0;    ///< widest opening (2 × the smallest finger's upper limit)
-  double opening_m = 0;        ///< opening of the collision geometry (RobotLoadParams)
-  double finger_length_m = 0;  ///< extent of the finger shapes along the TCP's z
+  bool present = false;           ///< two or more finger joints hang from the tip
+  double max_opening_m = 0;       ///< widest opening (2 × the smallest finger's upper limit)
+  double opening_m = 0;           ///< opening of the collision geometry (RobotLoadParams)
+  double finger_length_m = 0;     ///< extent of the finger shapes along the TCP's z
   std::vector<int> finger_links;  ///< indices into RobotModel::links()
 };
 
