@@ -355,6 +355,36 @@ TEST(RobotModel, UnknownOrUnreachableLinks) {
                     "tip_link 'wsm_link_2' is not below base_link 'wsm_link_4'");
 }
 
+TEST(RobotModel, AmbiguousTip) {
+  // Two revolute branches below the base: two chain ends, so the tip must be named.
+  const std::string two_arms =
+      R"(<robot name="twins"><link name="base"/><link name="left"/><link name="right"/>
+      <joint name="jl" type="continuous"><parent link="base"/><child link="left"/></joint>
+      <joint name="jr" type="continuous"><parent link="base"/><child link="right"/></joint></robot>)";
+  EXPECT_THROW_WITH(RobotModel::parse_urdf(two_arms, {}), std::invalid_argument,
+                    "robot 'twins' has several chain ends ('left', 'right'): set "
+                    "RobotLoadParams::tip_link");
+  RobotLoadParams p;
+  p.tip_link = "right";
+  const RobotModel right = RobotModel::parse_urdf(two_arms, {}, p);
+  EXPECT_EQ(right.dof(), 1);
+  EXPECT_EQ(right.joint_names().front(), "jr");
+  EXPECT_EQ(right.link_index("left"), -1);
+}
+
+TEST(RobotModel, GivenTcp) {
+  RobotLoadParams p;
+  p.T_tip_tcp = core::Pose(Eigen::Translation3d(0, 0, 0.1));
+  const RobotModel m = RobotModel::builtin(p);
+  EXPECT_NEAR(m.tcp_pose(Eigen::VectorXd::Zero(7)).translation().z(), 1.306 + 0.1, 1e-12);
+  EXPECT_TRUE(m.gripper().present);  // the fingers are still found
+  core::Pose skew = core::Pose::Identity();
+  skew.linear()(0, 1) = 0.5;
+  p.T_tip_tcp = skew;
+  EXPECT_THROW_WITH(RobotModel::builtin(p), std::invalid_argument,
+                    "T_tip_tcp is not a finite rigid transform");
+}
+
 TEST(RobotModel, MissingMesh) {
   const std::string xml = R"(<robot name="r"><link name="a"/>
       <link name="b"><collision><geometry><mesh filename="package://pkg/meshes/does_not_exist.stl"/></geometry></collision></link>

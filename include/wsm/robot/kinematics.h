@@ -52,8 +52,9 @@ struct IkResult {
 /// possible, and a solution counts only within the limits and tolerances, checked by forward
 /// kinematics.
 ///
-/// Not thread-safe: solve() reuses the KDL solver's buffers. It is cheap to construct (a few
-/// µs), so make one per thread. tcp_pose() is const and safe.
+/// Not thread-safe: solve() reuses the KDL solver's buffers (the solver is made at the first
+/// solve and again when max_iterations or the tolerances change). Construction is cheap
+/// (about 2 µs: the model is shared), so make one per thread. tcp_pose() is const and safe.
 class WSM_ROBOT_EXPORT Kinematics {
  public:
   explicit Kinematics(const RobotModel& model);

@@ -162,7 +162,7 @@ class WSM_ROBOT_EXPORT RobotModel {
   /// it invalid).
   [[nodiscard]] const std::vector<std::pair<int, int>>& self_collision_pairs() const;
 
-  struct Data;
+  struct Data;  ///< implementation detail (src/robot/model_data.h)
 
  private:
   explicit RobotModel(std::shared_ptr<const Data> data) : data_(std::move(data)) {}
