@@ -8,9 +8,9 @@
 
 #include "commands.h"
 #include "json_out.h"
+#include "workspace_target.h"
 #include "wsm/access/accessibility.h"
 #include "wsm/io/mesh_io.h"
-#include "wsm/recognize/object_database.h"
 #include "wsm/render/renderer.h"
 #include "wsm/scene/workspace_file.h"
 
@@ -30,24 +30,6 @@ struct AccessOptions {
   int top = 5;
   access::AccessParams params{};
 };
-
-std::size_t target_index(const scene::WorkspaceModel& m, int id, const std::string& scene) {
-  if (m.objects.empty()) throw std::invalid_argument(scene + " holds no object: nothing to reach");
-  if (id >= 0) {
-    const int i = m.find_object(id);
-    if (i < 0) {
-      std::string ids;
-      for (const auto& o : m.objects) ids += (ids.empty() ? "" : ", ") + std::to_string(o.id);
-      throw std::invalid_argument("--target " + std::to_string(id) + ": no object with that id in " + scene +
-                                  " (ids: " + ids + ")");
-    }
-    return static_cast<std::size_t>(i);
-  }
-  for (std::size_t i = 0; i < m.objects.size(); ++i) {
-    if (m.objects[i].target) return i;
-  }
-  throw std::invalid_argument(scene + " names no target object: choose one with --target ID");
-}
 
 nlohmann::json result_json(const access::AccessResult& r, const scene::ModelObject& target, double load_ms) {
   nlohmann::json j;
@@ -103,15 +85,7 @@ void run(AccessOptions o, const GlobalOptions& global) {
   const auto t0 = std::chrono::steady_clock::now();
   scene::WorkspaceModel model = scene::load_workspace(o.scene);
   const std::size_t ti = target_index(model, o.target, o.scene);
-  if (!o.db.empty()) {
-    const recognize::ObjectDatabase db = recognize::load_database(o.db);
-    const int e = db.find(model.objects[ti].name);
-    if (e < 0) {
-      throw std::invalid_argument("--db " + o.db + " has no entry '" + model.objects[ti].name +
-                                  "' (the target's model): its accessible directions are unknown there");
-    }
-    model.objects[ti].access = db.objects[static_cast<std::size_t>(e)].access;
-  }
+  if (!o.db.empty()) use_database_directions(model, ti, o.db);
   if (o.radius_m < 0) throw std::invalid_argument("--radius must be > 0 (or 0 to estimate it)");
   if (o.radius_m > 0) {
     const core::Bounds3 b = model.objects[ti].mesh.bounds();

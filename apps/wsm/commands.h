@@ -26,5 +26,6 @@ void add_octree_command(CLI::App& app, const GlobalOptions& global);
 void add_register_command(CLI::App& app, const GlobalOptions& global);
 void add_model_command(CLI::App& app, const GlobalOptions& global);
 void add_access_command(CLI::App& app, const GlobalOptions& global);
+void add_plan_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli

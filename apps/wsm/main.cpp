@@ -34,6 +34,7 @@ int run(int argc, char** argv) {
   wsm::cli::add_register_command(app, global);
   wsm::cli::add_model_command(app, global);
   wsm::cli::add_access_command(app, global);
+  wsm::cli::add_plan_command(app, global);
 
   auto logger = spdlog::stderr_color_mt("wsm");
   spdlog::set_default_logger(logger);
