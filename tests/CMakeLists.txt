@@ -195,6 +195,11 @@ wsm_add_test(test_access
 wsm_add_test(test_robot
   SOURCES robot/test_robot_model.cpp robot/test_kinematics.cpp robot/test_collision.cpp
   LIBS wsm::robot)
+# The planner (issue 9): collision world, arm checks, joint-space planning, the pick plan on sim
+# scenes checked against their ground truth.
+wsm_add_test(test_plan
+  SOURCES plan/test_pick_plan.cpp
+  LIBS wsm::plan wsm::sim)
 
 if(WSM_BUILD_CLI)
   # wsm octree: a simulated scene fused from two views with the known objects masked by truth,
