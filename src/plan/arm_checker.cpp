@@ -198,7 +198,7 @@ bool ArmChecker::valid(const Eigen::VectorXd& q, const CheckMode& mode, StateCol
       g.shapes[s]->setTransform(Ts.linear(), Ts.translation());
       g.shapes[s]->computeAABB();
       if (m.world->collides(*g.shapes[s], {mode.with_target, true}, c)) {
-        if (why) *why = {StateCollision::Kind::world, core::format_message("link ", m.names[static_cast<std::size_t>(g.link)], " touches ", contact.name)};
+        if (why) *why = {StateCollision::Kind::world, core::format_message("", "link ", m.names[static_cast<std::size_t>(g.link)], " touches ", contact.name)};
         return false;
       }
     }
@@ -207,7 +207,7 @@ bool ArmChecker::valid(const Eigen::VectorXd& q, const CheckMode& mode, StateCol
     const fcl::CollisionObjectd held = m.held_object(*mode.held);
     // The held object leaving its support may touch the planes; everything else counts.
     if (m.world->collides(held, {false, !mode.held_touches_planes}, c)) {
-      if (why) *why = {StateCollision::Kind::held, core::format_message("the held object touches ", contact.name)};
+      if (why) *why = {StateCollision::Kind::held, core::format_message("", "the held object touches ", contact.name)};
       return false;
     }
     fcl::CollisionRequestd request;
@@ -220,7 +220,7 @@ bool ArmChecker::valid(const Eigen::VectorXd& q, const CheckMode& mode, StateCol
         fcl::CollisionResultd result;
         fcl::collide(&held, g.shapes[s].get(), request, result);
         if (result.isCollision()) {
-          if (why) *why = {StateCollision::Kind::held, core::format_message("the held object touches link ", m.names[static_cast<std::size_t>(g.link)])};
+          if (why) *why = {StateCollision::Kind::held, core::format_message("", "the held object touches link ", m.names[static_cast<std::size_t>(g.link)])};
           return false;
         }
       }
@@ -230,7 +230,7 @@ bool ArmChecker::valid(const Eigen::VectorXd& q, const CheckMode& mode, StateCol
     if (why) {
       const robot::SelfCollision sc = m.self->first_collision(m.poses);
       if (sc.collides) {
-        *why = {StateCollision::Kind::self, core::format_message("link ", sc.name_a, " touches link ", sc.name_b)};
+        *why = {StateCollision::Kind::self, core::format_message("", "link ", sc.name_a, " touches link ", sc.name_b)};
         return false;
       }
     } else if (m.self->collides(m.poses)) {

@@ -104,7 +104,7 @@ struct CollisionWorld::Impl {
       case WorldContact::Kind::object: c.name = object_names[i]; break;
       case WorldContact::Kind::cell: {
         const Eigen::Vector3d& p = cell_centres[i];
-        c.name = core::format_message("octree cell at (", p.x(), ", ", p.y(), ", ", p.z(), ")");
+        c.name = core::format_message("", "octree cell at (", p.x(), ", ", p.y(), ", ", p.z(), ")");
         break;
       }
       case WorldContact::Kind::none: break;
@@ -174,13 +174,13 @@ CollisionWorld::CollisionWorld(const scene::WorkspaceModel& model, int target_in
     plane->setUserData(&w.tags[i]);
     plane->computeAABB();
     w.planes.push_back(std::move(plane));
-    w.plane_names.push_back(p.name.empty() ? core::format_message("plane ", i) : p.name);
+    w.plane_names.push_back(p.name.empty() ? core::format_message("", "plane ", i) : p.name);
     ++w.size.planes;
   }
   const std::size_t object_tag0 = model.planes.size();
   for (std::size_t i = 0; i < model.objects.size(); ++i) {
     const scene::ModelObject& o = model.objects[i];
-    w.object_names.push_back(core::format_message("object ", o.id, " (", o.name, ")"));
+    w.object_names.push_back(core::format_message("", "object ", o.id, " (", o.name, ")"));
     if (o.mesh.triangles.empty()) continue;
     o.mesh.check_consistent(kWhere);
     if (!o.T_world_object.matrix().allFinite() || !core::is_rigid(o.T_world_object, 1e-5)) {

@@ -279,7 +279,7 @@ JointPath plan_joint_path(const ArmChecker& checker, const CheckMode& mode, cons
   out.planning_ms = ms_since(t0) - out.verify_ms;
   out.status = JointPlanStatus::no_path;
   if (out.detail.empty()) {
-    out.detail = core::format_message("no path found by ", params.planner, " in ", out.planner_calls, " call(s) of ",
+    out.detail = core::format_message("", "no path found by ", params.planner, " in ", out.planner_calls, " call(s) of ",
                                       params.max_time_s, " s");
   }
   return out;
