@@ -139,3 +139,15 @@ inline Eigen::VectorXd stretched(double yaw) {
 }
 
 }  // namespace wsm::test
+
+namespace wsm::test {
+
+/// A wall 4 mm thick in the xz-plane of the base (y = 0), over x in [x0, x1] and z in
+/// [z0, z1]: what the built-in arm stretched out horizontally (shoulder at z = 0.36) sweeps
+/// through when joint 1 turns across 0.
+inline scene::ModelObject thin_wall(int id, double x0, double x1, double z0, double z1) {
+  return box_object(id, "wall", Eigen::Vector3d(x1 - x0, 0.004, z1 - z0),
+                    pose_at(Eigen::Vector3d(0.5 * (x0 + x1), 0, 0.5 * (z0 + z1))));
+}
+
+}  // namespace wsm::test
