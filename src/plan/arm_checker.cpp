@@ -44,6 +44,10 @@ HeldObject HeldObject::from_mesh(const core::Mesh& mesh, const core::Pose& T_tcp
   }
   HeldObject h;
   h.geometry = detail::bvh_of(mesh);
+  const core::Bounds3 b = mesh.bounds();
+  const Eigen::Vector3d side = (b.max - b.min).cwiseMax(Eigen::Vector3d::Constant(1e-4));
+  h.box = std::make_shared<fcl::Boxd>(side.x(), side.y(), side.z());
+  h.T_object_box = core::Pose(Eigen::Translation3d(0.5 * (b.min + b.max)));
   h.T_tcp_object = T_tcp_object;
   for (const Eigen::Vector3f& v : mesh.vertices) h.radius_m = std::max(h.radius_m, static_cast<double>(v.norm()));
   return h;
@@ -59,6 +63,8 @@ struct ArmChecker::Impl {
   Eigen::VectorXd reach;            // r_i of displacement_bound, arm alone
   Eigen::VectorXd path_to_tip;      // chain length from joint i's axis point to the tip's origin
   double tcp_offset = 0;            // |T_tip_tcp.translation()|
+  Eigen::Vector3d reach_centre = Eigen::Vector3d::Zero();
+  double reach_radius = 0;
   std::vector<std::string> names;
   mutable std::vector<core::Pose> poses;
 
@@ -147,6 +153,16 @@ ArmChecker::ArmChecker(const robot::RobotModel& robot, const CollisionWorld& wor
       if (j == static_cast<std::size_t>(robot.tip_link())) m.path_to_tip[i] = len;
     }
     m.reach[i] = links[c].joint_type == robot::JointType::prismatic ? 1.0 : r;
+  }
+
+  // The first joint's child origin is on its axis and stays put; the TCP is at most the chain
+  // to the tip plus the TCP offset from it.
+  for (std::size_t c = 0; c < n; ++c) {
+    if (links[c].joint != 0) continue;
+    std::vector<core::Pose> at_reference;
+    robot.link_poses(robot.reference_configuration(), at_reference);
+    m.reach_centre = T_world_base * at_reference[c].translation();
+    m.reach_radius = m.path_to_tip[0] + m.tcp_offset;
   }
 
   // Bodies fixed to the base do not move: not checked against the world.
@@ -268,8 +284,17 @@ double ArmChecker::clearance(const Eigen::VectorXd& q, const CheckMode& mode) co
     fcl::CollisionObjectd grown(std::make_shared<fcl::Sphered>(h.radius_m + cap), T.linear(), T.translation());
     grown.computeAABB();
     if (m.world->collides(grown, held_filter)) {
-      const fcl::CollisionObjectd held = m.held_object(h);
-      best = std::min(best, m.world->distance(held, held_filter));
+      // Its bounding box's distance bounds the object's from below; the mesh only when near.
+      const core::Pose Tb = T * h.T_object_box;
+      fcl::CollisionObjectd box(h.box, Tb.linear(), Tb.translation());
+      box.computeAABB();
+      const double d_box = m.world->distance(box, held_filter);
+      if (d_box > 0.01) {
+        best = std::min(best, d_box);
+      } else {
+        const fcl::CollisionObjectd held = m.held_object(h);
+        best = std::min(best, m.world->distance(held, held_filter));
+      }
     }
   }
   return best;
@@ -287,6 +312,9 @@ double ArmChecker::displacement_bound(const Eigen::VectorXd& qa, const Eigen::Ve
   }
   return L;
 }
+
+const Eigen::Vector3d& ArmChecker::reach_centre() const { return impl_->reach_centre; }
+double ArmChecker::reach_radius_m() const { return impl_->reach_radius; }
 
 core::Pose ArmChecker::tcp_world(const Eigen::VectorXd& q) const { return impl_->T_world_base * impl_->robot.tcp_pose(q); }
 const robot::RobotModel& ArmChecker::robot() const { return impl_->robot; }

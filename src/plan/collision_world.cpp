@@ -45,6 +45,9 @@ bool collide_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* 
   return false;
 }
 
+// Beyond this, a model's bounding-box distance stands for its mesh's (a lower bound).
+constexpr double kBoxEnough = 0.01;
+
 struct DistanceData {
   fcl::DistanceRequestd request;
   fcl::DistanceResultd result;
@@ -72,13 +75,52 @@ bool distance_callback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void*
   return data->best <= data->stop_below;
 }
 
+// The least signed distance of the query's geometry to the plane n·x + d = 0 (positive: wholly
+// on the side the normal points to), from its support point along −n; -inf for geometry whose
+// support is not computed here. A query wholly above a plane's top is at least this far from
+// its slab, whatever the slab's bounds: a cheap and exact test where FCL would run GJK on every
+// triangle of a mesh.
+double height_above(const fcl::CollisionObjectd& q, const Eigen::Vector3d& n, double d) {
+  const fcl::Transform3d& T = q.getTransform();
+  const Eigen::Vector3d n_local = T.linear().transpose() * n;  // the normal in the geometry's frame
+  const double centre = n.dot(T.translation()) + d;
+  const fcl::CollisionGeometryd* g = q.collisionGeometry().get();
+  switch (g->getNodeType()) {
+    case fcl::GEOM_SPHERE: return centre - static_cast<const fcl::Sphered*>(g)->radius;
+    case fcl::GEOM_BOX: {
+      const Eigen::Vector3d h = 0.5 * static_cast<const fcl::Boxd*>(g)->side;
+      return centre - h.cwiseProduct(n_local.cwiseAbs()).sum();
+    }
+    case fcl::GEOM_CYLINDER: {
+      const auto* c = static_cast<const fcl::Cylinderd*>(g);
+      const double axial = std::abs(n_local.z()), radial = std::hypot(n_local.x(), n_local.y());
+      return centre - 0.5 * c->lz * axial - c->radius * radial;
+    }
+    case fcl::BV_OBBRSS: {
+      const auto* m = static_cast<const fcl::BVHModel<fcl::OBBRSSd>*>(g);
+      double low = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < m->num_vertices; ++i) low = std::min(low, n_local.dot(m->vertices[i]));
+      return centre + low;
+    }
+    default: return -std::numeric_limits<double>::infinity();
+  }
+}
+
 }  // namespace
 
 struct CollisionWorld::Impl {
   std::vector<Tag> tags;  // stable storage: objects point into it
-  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
-  std::unique_ptr<fcl::CollisionObjectd> target;
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;  // in the manager: cells
+  // The models (but the target): exact meshes, and their bounding boxes in the object frame,
+  // whose distance bounds the mesh's from below at the cost of one GJK pair instead of one per
+  // triangle (FCL's mesh-shape distance).
+  struct Model {
+    std::unique_ptr<fcl::CollisionObjectd> mesh, box;
+  };
+  std::vector<Model> models;
+  std::unique_ptr<fcl::CollisionObjectd> target, target_box;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> planes;
+  std::vector<core::Plane> plane_equations;  // of the slabs' tops
   fcl::DynamicAABBTreeCollisionManagerd manager;
   std::vector<std::string> plane_names, object_names;
   std::vector<Eigen::Vector3d> cell_centres;
@@ -174,6 +216,7 @@ CollisionWorld::CollisionWorld(const scene::WorkspaceModel& model, int target_in
     plane->setUserData(&w.tags[i]);
     plane->computeAABB();
     w.planes.push_back(std::move(plane));
+    w.plane_equations.push_back(p.plane);
     w.plane_names.push_back(p.name.empty() ? core::format_message("", "plane ", i) : p.name);
     ++w.size.planes;
   }
@@ -187,13 +230,24 @@ CollisionWorld::CollisionWorld(const scene::WorkspaceModel& model, int target_in
       throw std::invalid_argument(core::format_message(kWhere, "object ", o.id, " (", o.name, ") has a pose that is not rigid"));
     }
     auto geometry = detail::bvh_of(o.mesh);
+    const core::Bounds3 b = o.mesh.bounds();
+    const Eigen::Vector3d side = (b.max - b.min).cwiseMax(Eigen::Vector3d::Constant(1e-4));
+    const core::Pose T_box = o.T_world_object * Eigen::Translation3d(0.5 * (b.min + b.max));
+    auto box = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(side.x(), side.y(), side.z()),
+                                                      T_box.linear(), T_box.translation());
+    box->setUserData(&w.tags[object_tag0 + i]);
+    box->computeAABB();
     if (static_cast<int>(i) == target_index) {
       w.target = std::make_unique<fcl::CollisionObjectd>(geometry, o.T_world_object.linear(), o.T_world_object.translation());
       w.target->setUserData(&w.tags[object_tag0 + i]);
       w.target->computeAABB();
+      w.target_box = std::move(box);
       continue;
     }
-    w.add(geometry, o.T_world_object, object_tag0 + i);
+    auto mesh = std::make_unique<fcl::CollisionObjectd>(geometry, o.T_world_object.linear(), o.T_world_object.translation());
+    mesh->setUserData(&w.tags[object_tag0 + i]);
+    mesh->computeAABB();
+    w.models.push_back({std::move(mesh), std::move(box)});
     ++w.size.objects;
   }
   const std::size_t cell_tag0 = object_tag0 + model.objects.size();
@@ -230,10 +284,15 @@ bool CollisionWorld::collides(const fcl::CollisionObjectd& query, const WorldFil
     if (data.result.isCollision()) data.hit = o;
   };
   if (filter.planes) {
-    for (const auto& p : impl_->planes) pair(p.get());
+    for (std::size_t i = 0; i < impl_->planes.size(); ++i) {
+      const core::Plane& e = impl_->plane_equations[i];
+      if (height_above(query, e.normal, e.offset) > 0) continue;  // wholly above the slab's top
+      pair(impl_->planes[i].get());
+    }
   }
   if (filter.target && impl_->target) pair(impl_->target.get());
-  if (!data.hit) impl_->manager.collide(q, &data, collide_callback);
+  for (const Impl::Model& m : impl_->models) pair(m.mesh.get());
+  if (!data.hit && !impl_->objects.empty()) impl_->manager.collide(q, &data, collide_callback);
   if (contact) *contact = impl_->describe(data.hit);
   return data.hit != nullptr;
 }
@@ -248,9 +307,25 @@ double CollisionWorld::distance(const fcl::CollisionObjectd& query, const WorldF
     data.best = std::min(data.best, pair_distance(q, o, data.request, data.result));
   };
   if (filter.planes) {
-    for (const auto& p : impl_->planes) pair(p.get());
+    for (std::size_t i = 0; i < impl_->planes.size(); ++i) {
+      const core::Plane& e = impl_->plane_equations[i];
+      const double h = height_above(query, e.normal, e.offset);
+      if (h > 0) {
+        data.best = std::min(data.best, h);  // a lower bound on the distance to the slab
+      } else {
+        pair(impl_->planes[i].get());
+      }
+    }
   }
-  if (filter.target && impl_->target) pair(impl_->target.get());
+  // A model's bounding box first: far enough, it bounds the mesh's distance well enough.
+  auto model = [&](fcl::CollisionObjectd* mesh, fcl::CollisionObjectd* box) {
+    if (data.best <= stop_below_m) return;
+    const double d_box = pair_distance(q, box, data.request, data.result);
+    if (d_box >= data.best) return;
+    data.best = std::min(data.best, d_box > kBoxEnough ? d_box : pair_distance(q, mesh, data.request, data.result));
+  };
+  if (filter.target && impl_->target) model(impl_->target.get(), impl_->target_box.get());
+  for (const Impl::Model& m : impl_->models) model(m.mesh.get(), m.box.get());
   if (data.best > stop_below_m && !impl_->objects.empty()) impl_->manager.distance(q, &data, distance_callback);
   return data.best;
 }

@@ -53,6 +53,8 @@ struct Context {
 // IK of a world TCP pose, nearest `seed`.
 std::optional<Eigen::VectorXd> solve_ik(Context& c, const core::Pose& T_world_tcp, const Eigen::VectorXd& seed,
                                         const robot::IkParams& ik) {
+  // Out of the arm's reach: no need to ask the solver (a failing solve runs every restart).
+  if ((T_world_tcp.translation() - c.checker.reach_centre()).norm() > c.checker.reach_radius_m()) return std::nullopt;
   ++c.plan.ik_calls;
   const robot::IkResult r = c.kin.solve(c.T_base_world * T_world_tcp, seed, ik);
   if (r.status != robot::IkStatus::ok) return std::nullopt;

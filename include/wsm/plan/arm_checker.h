@@ -20,6 +20,8 @@ namespace wsm::plan {
 /// An object held in the gripper (the target once grasped, seed 000 Fig. 10 "removal").
 struct WSM_PLAN_EXPORT HeldObject {
   std::shared_ptr<fcl::CollisionGeometryd> geometry;
+  std::shared_ptr<fcl::CollisionGeometryd> box;  ///< its bounding box, centred at T_object_box
+  core::Pose T_object_box = core::Pose::Identity();
   core::Pose T_tcp_object = core::Pose::Identity();
   double radius_m = 0;  ///< of the bounding sphere about the object's origin
 
@@ -78,6 +80,11 @@ class WSM_PLAN_EXPORT ArmChecker {
   /// joint). What makes the dense checks of a motion exact (plan/motion_check.h).
   [[nodiscard]] double displacement_bound(const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
                                           const CheckMode& mode) const;
+
+  /// A sphere (world frame) the TCP never leaves: centred on the first joint's axis point,
+  /// of radius the chain's length from there to the TCP. Poses outside it are unreachable.
+  [[nodiscard]] const Eigen::Vector3d& reach_centre() const;
+  [[nodiscard]] double reach_radius_m() const;
 
   /// The TCP in the world frame at q.
   [[nodiscard]] core::Pose tcp_world(const Eigen::VectorXd& q) const;

@@ -71,9 +71,10 @@ class WSM_PLAN_EXPORT CollisionWorld {
   /// obstacle that `filter` counts. `contact` (optional) receives the first obstacle found.
   [[nodiscard]] bool collides(const fcl::CollisionObjectd& query, const WorldFilter& filter,
                               WorldContact* contact = nullptr) const;
-  /// The distance from `query` to the obstacles that `filter` counts, or a value ≤
-  /// `stop_below_m` as soon as one is found that near (the search stops there); ≤ 0 on
-  /// contact, +inf for an empty world.
+  /// A lower bound on the distance from `query` to the obstacles that `filter` counts (exact
+  /// but for a query above a plane's top outside its bounds, where it is the height above the
+  /// plane), or a value ≤ `stop_below_m` as soon as one is found that near (the search stops
+  /// there); ≤ 0 on contact, +inf for an empty world.
   [[nodiscard]] double distance(const fcl::CollisionObjectd& query, const WorldFilter& filter,
                                 double stop_below_m = 0) const;
 

@@ -24,8 +24,9 @@ struct MotionCheckParams {
 };
 
 /// The planner's check: every state at most `step_m` of displacement apart along qa → qb
-/// (both ends included) is valid. Fast, not exact: an obstacle thinner than the step can be
-/// clipped.
+/// (qb included) is valid; qa is taken to be valid, as OMPL's MotionValidator takes a
+/// motion's first state (it is not tested). Fast, not exact: an obstacle thinner than the
+/// step can be clipped.
 [[nodiscard]] WSM_PLAN_EXPORT bool motion_valid(const ArmChecker& checker, const CheckMode& mode,
                                                 const Eigen::VectorXd& qa, const Eigen::VectorXd& qb,
                                                 const MotionCheckParams& params = {});

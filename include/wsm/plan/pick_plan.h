@@ -22,7 +22,7 @@ struct PickParams {
   JointPlanParams planner{};
   robot::IkParams ik{};
   /// Cartesian step of the straight lines (each step solved by IK from the previous one).
-  double linear_step_m = 0.01;
+  double linear_step_m = 0.02;
   /// Largest joint change between two steps of a straight line: more means the IK jumped to
   /// another branch, and the arm would not follow the line.
   double max_joint_step_rad = 0.25;
