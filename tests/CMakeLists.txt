@@ -198,7 +198,7 @@ wsm_add_test(test_robot
 # The planner (issue 9): collision world, arm checks, joint-space planning, the pick plan on sim
 # scenes checked against their ground truth.
 wsm_add_test(test_plan
-  SOURCES plan/test_pick_plan.cpp plan/test_collision_world.cpp plan/test_arm_checker.cpp plan/test_motion_check.cpp plan/test_joint_planner.cpp
+  SOURCES plan/test_pick_plan.cpp plan/test_collision_world.cpp plan/test_arm_checker.cpp plan/test_motion_check.cpp plan/test_joint_planner.cpp plan/test_plan_bad_inputs.cpp
   LIBS wsm::plan wsm::sim)
 
 if(WSM_BUILD_CLI)
