@@ -241,6 +241,26 @@ TEST_F(ArmCheck, DisplacementBoundIsTightForTheStretchedArmTurning) {
   EXPECT_LT(bound, 1.3 * actual);
 }
 
+TEST_F(ArmCheck, TcpStaysInTheReachSphere) {
+  const CollisionWorld world(floor_only(), -1, kSphere);
+  const core::Pose T_world_base = test::pose_at(Vector3d(0.3, -0.2, 0.74), -0.7);
+  const ArmChecker checker(arm, world, T_world_base);
+  // The centre on joint 1's axis, 0.1575 above the base.
+  EXPECT_LT((checker.reach_centre() - T_world_base * Vector3d(0, 0, 0.1575)).norm(), 1e-9);
+  std::mt19937_64 rng(5);
+  double farthest = 0;
+  for (int k = 0; k < 2000; ++k) {
+    VectorXd q(7);
+    for (int i = 0; i < 7; ++i) q[i] = std::uniform_real_distribution<double>(arm.lower()[i], arm.upper()[i])(rng);
+    farthest = std::max(farthest, (checker.tcp_world(q).translation() - checker.reach_centre()).norm());
+  }
+  // Stretched straight up, the TCP is as far as it gets.
+  const double straight = (checker.tcp_world(q_ref).translation() - checker.reach_centre()).norm();
+  EXPECT_LE(farthest, checker.reach_radius_m() + 1e-9);
+  EXPECT_LE(straight, checker.reach_radius_m() + 1e-9);
+  EXPECT_GT(straight, checker.reach_radius_m() - 0.01);  // and the radius is that far
+}
+
 TEST_F(ArmCheck, ClearanceIsCappedAndMeasured) {
   const double cap = ArmCheckParams{}.clearance_cap_m;
   {

@@ -120,6 +120,13 @@ TEST(CollisionWorld, DistanceToTheTable) {
   EXPECT_LE(w.distance(*s, {}, 0.5), 0.5);
   // Touching: ≤ 0.
   EXPECT_LE(w.distance(*sphere_at(0.05, Vector3d(-0.3, -0.3, kTableZ + 0.03)), {}), 0.0);
+  // Above the top but beside the table (its edge at x = 0.5): a lower bound on the true
+  // distance, √(0.3² + 0.1²) − 0.05 to the slab's top edge, positive.
+  const double beside = w.distance(*sphere_at(0.05, Vector3d(0.8, 0, kTableZ + 0.1)), {});
+  EXPECT_GT(beside, 0.0);
+  EXPECT_LE(beside, std::hypot(0.3, 0.1) - 0.05 + 1e-9);
+  // Below the slab (its underside at 0.71), 0.1 under it: exact.
+  EXPECT_NEAR(w.distance(*sphere_at(0.05, Vector3d(-0.3, -0.3, kTableZ - 0.03 - 0.15)), {}), 0.1, 1e-3);
   // Without the planes, the box is what is nearest: more than 0.15 away.
   EXPECT_GT(w.distance(*s, {true, false}), 0.4);
   // An empty world: +inf.
