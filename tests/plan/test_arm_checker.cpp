@@ -119,6 +119,18 @@ TEST_F(ArmCheck, LinksFixedToTheBaseAreNotChecked) {
   EXPECT_NE(why.what.find("link wsm_link_1 touches object 1 (mount)"), std::string::npos) << why.what;
 }
 
+// Disabled, see CollisionWorld.DISABLED_QueryWhollyInsideAnObjectCollides: the arm standing
+// wholly inside a large object (a 4 m cube around the robot) touches none of its triangles,
+// so it is reported valid, at the full clearance cap.
+TEST_F(ArmCheck, DISABLED_ArmInsideALargeObjectIsInvalid) {
+  scene::WorkspaceModel m = floor_only();
+  m.objects.push_back(test::box_object(1, "room-sized box", Vector3d::Constant(4.0), test::pose_at(Vector3d(0, 0, 0.5))));
+  const CollisionWorld world(m, -1, kSphere);
+  const ArmChecker checker(arm, world, core::Pose::Identity());
+  EXPECT_FALSE(checker.valid(q_ref, {}));
+  EXPECT_LE(checker.clearance(q_ref, {}), 0.0);
+}
+
 TEST_F(ArmCheck, SelfCollisionAgreesWithTheRobotsChecker) {
   const CollisionWorld world(floor_only(), -1, kSphere);
   const ArmChecker checker(arm, world, core::Pose::Identity());
