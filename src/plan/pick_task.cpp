@@ -53,6 +53,9 @@ PickTaskResult run_pick_task(render::Renderer& renderer, const scene::WorkspaceM
   out.world = world.size();
   out.world_ms = ms_since(tw);
   out.plan = plan_pick(checker, model, target, out.access.grasps, start, params.pick);
+  if (out.plan.status == PickStatus::no_grasp && !out.access.status.detail.empty()) {
+    out.plan.detail += ": the accessibility analysis found none: " + out.access.status.detail;
+  }
   return out;
 }
 
@@ -63,16 +66,19 @@ core::Pose base_beside_table(const scene::WorkspaceModel& model, std::size_t tar
                                                      " is not an object of the model"));
   }
   const Eigen::Vector3d c = object_centre(model.objects[target]);
+  // The support: the plane named "table", else the bounded horizontal plane nearest below the
+  // target's centre (a model's planes are named plane_0, ...; the floor is farther below).
   const scene::ModelPlane* table = nullptr;
-  double best_area = 0;
+  double best_height = std::numeric_limits<double>::infinity();
   for (const scene::ModelPlane& p : model.planes) {
     if (!p.plane.has_bounds || p.plane.bounds.hull.size() < 3 || p.plane.normal.z() < 0.9) continue;
     if (p.name == "table") {
       table = &p;
       break;
     }
-    if (p.plane.bounds.area_m2 > best_area && p.plane.signed_distance(c) > -0.05) {
-      best_area = p.plane.bounds.area_m2;
+    const double h = p.plane.signed_distance(c);
+    if (h > -0.05 && h < best_height) {
+      best_height = h;
       table = &p;
     }
   }

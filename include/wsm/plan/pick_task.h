@@ -43,7 +43,7 @@ struct PickTaskResult {
                                                            const PickTaskParams& params = {});
 
 /// Where to stand the robot when the user does not say: beside the edge of the plane named
-/// "table" (or the model's largest bounded horizontal plane) nearest the target, at least
+/// "table" (or the bounded horizontal plane nearest below the target's centre) nearest the target, at least
 /// `setback_m` outside it and `reach_distance_m` from the target horizontally (an arm reaching
 /// right beside its base must fold onto itself), at the table's height, facing the target (+x
 /// of the base toward it). Without such a plane, `reach_distance_m` from the target toward −y
