@@ -35,6 +35,7 @@ int run(int argc, char** argv) {
   wsm::cli::add_model_command(app, global);
   wsm::cli::add_access_command(app, global);
   wsm::cli::add_plan_command(app, global);
+  wsm::cli::add_robot_command(app, global);
 
   auto logger = spdlog::stderr_color_mt("wsm");
   spdlog::set_default_logger(logger);
