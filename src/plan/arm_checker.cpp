@@ -208,6 +208,15 @@ bool ArmChecker::valid(const Eigen::VectorXd& q, const CheckMode& mode, StateCol
     const core::Pose T = m.world_link(g.link);
     g.bound->setTransform(T.linear(), T * g.centre);
     g.bound->computeAABB();
+    // A link wholly inside an object touches none of its triangles: its shapes' centres are
+    // tested for being inside (every path is checked from a free start, which cannot reach
+    // an inside without crossing a surface; this catches starts, goals and IK solutions).
+    for (std::size_t s = 0; s < g.shapes.size(); ++s) {
+      if (m.world->inside_object(T * g.T_link_shape[s].translation(), {mode.with_target, true}, c)) {
+        if (why) *why = {StateCollision::Kind::world, core::format_message("", "link ", m.names[static_cast<std::size_t>(g.link)], " is inside ", contact.name)};
+        return false;
+      }
+    }
     if (!m.world->collides(*g.bound, {mode.with_target, true})) continue;
     for (std::size_t s = 0; s < g.shapes.size(); ++s) {
       const core::Pose Ts = T * g.T_link_shape[s];
@@ -265,6 +274,9 @@ double ArmChecker::clearance(const Eigen::VectorXd& q, const CheckMode& mode) co
   const WorldFilter filter{mode.with_target, true};
   for (const LinkObjects& g : m.links) {
     const core::Pose T = m.world_link(g.link);
+    for (std::size_t s = 0; s < g.shapes.size(); ++s) {
+      if (m.world->inside_object(T * g.T_link_shape[s].translation(), filter)) return 0;
+    }
     // The link's sphere grown by the cap touching nothing: the link is at least that clear.
     g.grown->setTransform(T.linear(), T * g.centre);
     g.grown->computeAABB();

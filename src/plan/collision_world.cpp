@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsm/plan/collision_world.h"
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -118,6 +119,14 @@ struct CollisionWorld::Impl {
     std::unique_ptr<fcl::CollisionObjectd> mesh, box;
   };
   std::vector<Model> models;
+  // The same meshes as triangles in the world frame, for the inside test (FCL's meshes are
+  // surfaces: a body wholly inside one touches nothing). Index: the object's.
+  struct Solid {
+    int object = -1;
+    Eigen::AlignedBox3d bounds;
+    std::vector<std::array<Eigen::Vector3d, 3>> triangles;
+  };
+  std::vector<Solid> solids;
   std::unique_ptr<fcl::CollisionObjectd> target, target_box;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> planes;
   std::vector<core::Plane> plane_equations;  // of the slabs' tops
@@ -230,6 +239,17 @@ CollisionWorld::CollisionWorld(const scene::WorkspaceModel& model, int target_in
       throw std::invalid_argument(core::format_message(kWhere, "object ", o.id, " (", o.name, ") has a pose that is not rigid"));
     }
     auto geometry = detail::bvh_of(o.mesh);
+    Impl::Solid solid;
+    solid.object = static_cast<int>(i);
+    for (const auto& t : o.mesh.triangles) {
+      std::array<Eigen::Vector3d, 3> tw;
+      for (std::size_t k = 0; k < 3; ++k) {
+        tw[k] = o.T_world_object * o.mesh.vertices[t[k]].cast<double>();
+        solid.bounds.extend(tw[k]);
+      }
+      solid.triangles.push_back(tw);
+    }
+    w.solids.push_back(std::move(solid));
     const core::Bounds3 b = o.mesh.bounds();
     const Eigen::Vector3d side = (b.max - b.min).cwiseMax(Eigen::Vector3d::Constant(1e-4));
     const core::Pose T_box = o.T_world_object * Eigen::Translation3d(0.5 * (b.min + b.max));
@@ -328,6 +348,39 @@ double CollisionWorld::distance(const fcl::CollisionObjectd& query, const WorldF
   for (const Impl::Model& m : impl_->models) model(m.mesh.get(), m.box.get());
   if (data.best > stop_below_m && !impl_->objects.empty()) impl_->manager.distance(q, &data, distance_callback);
   return data.best;
+}
+
+bool CollisionWorld::inside_object(const Eigen::Vector3d& p, const WorldFilter& filter, WorldContact* contact) const {
+  // Ray parity along a direction no table-top mesh is aligned with: an odd number of crossings
+  // means inside a closed mesh.
+  const Eigen::Vector3d dir = Eigen::Vector3d(0.0123, 0.0457, 1.0).normalized();
+  for (const Impl::Solid& s : impl_->solids) {
+    if (s.object == impl_->target_index && !filter.target) continue;
+    if (!s.bounds.contains(p)) continue;
+    int crossings = 0;
+    for (const auto& t : s.triangles) {
+      // Möller–Trumbore.
+      const Eigen::Vector3d e1 = t[1] - t[0], e2 = t[2] - t[0], h = dir.cross(e2);
+      const double a = e1.dot(h);
+      if (std::abs(a) < 1e-14) continue;
+      const Eigen::Vector3d sp = p - t[0];
+      const double u = sp.dot(h) / a;
+      if (u < 0 || u > 1) continue;
+      const Eigen::Vector3d qv = sp.cross(e1);
+      const double v = dir.dot(qv) / a;
+      if (v < 0 || u + v > 1) continue;
+      if (e2.dot(qv) / a > 0) ++crossings;
+    }
+    if (crossings % 2 == 1) {
+      if (contact) {
+        contact->kind = WorldContact::Kind::object;
+        contact->index = s.object;
+        contact->name = impl_->object_names[static_cast<std::size_t>(s.object)];
+      }
+      return true;
+    }
+  }
+  return false;
 }
 
 const WorldSize& CollisionWorld::size() const { return impl_->size; }

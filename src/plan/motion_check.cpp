@@ -16,6 +16,7 @@ void MotionCheckParams::validate(const char* where) const {
 
 bool motion_valid(const ArmChecker& checker, const CheckMode& mode, const Eigen::VectorXd& qa,
                   const Eigen::VectorXd& qb, const MotionCheckParams& params) {
+  params.validate("wsm::plan::motion_valid");
   const double L = checker.displacement_bound(qa, qb, mode);
   const int n = std::max(1, static_cast<int>(std::ceil(L / params.step_m)));
   // Ends first, then bisection order: a collision in the middle shows sooner.
@@ -32,6 +33,7 @@ bool motion_valid(const ArmChecker& checker, const CheckMode& mode, const Eigen:
 
 MotionVerdict verify_motion(const ArmChecker& checker, const CheckMode& mode, const Eigen::VectorXd& qa,
                             const Eigen::VectorXd& qb, const MotionCheckParams& params) {
+  params.validate("wsm::plan::verify_motion");
   MotionVerdict v;
   v.min_clearance_m = std::numeric_limits<double>::infinity();
   const double L = checker.displacement_bound(qa, qb, mode);

@@ -87,7 +87,7 @@ TEST_F(ArmCheck, BoxAtTheTcpIsAWorldCollision) {
   EXPECT_FALSE(checker.valid(q_ref, {}, &why));
   EXPECT_EQ(why.kind, StateCollision::Kind::world);
   EXPECT_TRUE(names_a_link(why.what)) << why.what;
-  EXPECT_NE(why.what.find("touches object 1 (box)"), std::string::npos) << why.what;
+  EXPECT_NE(why.what.find("object 1 (box)"), std::string::npos) << why.what;
   EXPECT_LE(checker.clearance(q_ref, {}), 0.0);
 
   // The same box as the target, and the target left out (the final approach): valid.
@@ -119,10 +119,9 @@ TEST_F(ArmCheck, LinksFixedToTheBaseAreNotChecked) {
   EXPECT_NE(why.what.find("link wsm_link_1 touches object 1 (mount)"), std::string::npos) << why.what;
 }
 
-// Disabled, see CollisionWorld.DISABLED_QueryWhollyInsideAnObjectCollides: the arm standing
-// wholly inside a large object (a 4 m cube around the robot) touches none of its triangles,
-// so it is reported valid, at the full clearance cap.
-TEST_F(ArmCheck, DISABLED_ArmInsideALargeObjectIsInvalid) {
+// The arm standing wholly inside a large object (a 4 m cube around the robot) touches none of
+// its triangles: the inside test of every shape's centre makes it invalid, at no clearance.
+TEST_F(ArmCheck, ArmInsideALargeObjectIsInvalid) {
   scene::WorkspaceModel m = floor_only();
   m.objects.push_back(test::box_object(1, "room-sized box", Vector3d::Constant(4.0), test::pose_at(Vector3d(0, 0, 0.5))));
   const CollisionWorld world(m, -1, kSphere);

@@ -86,16 +86,20 @@ TEST(CollisionWorld, TurnedBox) {
   EXPECT_NEAR(w.distance(*sphere_at(0.01, beside), {}), 0.02, 1e-3);
 }
 
-// Objects are solids: a query wholly inside one overlaps it. Disabled: objects are triangle
-// soups (OBBRSS BVHs of their meshes), so a sphere, or an arm link, wholly inside an object
-// touches no triangle and is reported free (and at a positive distance). Enable when the
-// collision world treats closed meshes as solids.
-TEST(CollisionWorld, DISABLED_QueryWhollyInsideAnObjectCollides) {
+// Objects' meshes are surfaces to FCL: a sphere wholly inside one touches no triangle, so
+// collides() is false there; inside_object() is the test that sees it (the arm's checks call it
+// for every shape's centre), and says which object, while a point outside is not inside.
+TEST(CollisionWorld, PointWhollyInsideAnObjectIsInside) {
   const scene::WorkspaceModel m = table_and_box();
   const CollisionWorld w(m, -1, kSphere);
-  const auto inside = sphere_at(0.01, kBoxPose * Vector3d(0, 0, 0.1));  // 4 cm from every face
-  EXPECT_TRUE(w.collides(*inside, {}));
-  EXPECT_LE(w.distance(*inside, {}), 0.0);
+  const Vector3d centre = kBoxPose * Vector3d(0, 0, 0.1);  // 4 cm from every face
+  EXPECT_FALSE(w.collides(*sphere_at(0.01, centre), {}));
+  WorldContact c;
+  EXPECT_TRUE(w.inside_object(centre, {}, &c));
+  EXPECT_EQ(c.kind, WorldContact::Kind::object);
+  EXPECT_EQ(c.index, 0);
+  EXPECT_FALSE(w.inside_object(kBoxPose * Vector3d(0, 0.13, 0.1), {}));
+  EXPECT_FALSE(w.inside_object(Vector3d(5, 5, 5), {}));
 }
 
 TEST(CollisionWorld, UnnamedPlaneIsNamedByIndex) {

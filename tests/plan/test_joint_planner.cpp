@@ -134,7 +134,7 @@ TEST_F(JointPlanner, StartOrGoalInCollision) {
   const JointPath s = plan_joint_path(checker, {}, blocked, goal);
   EXPECT_EQ(s.status, JointPlanStatus::start_invalid);
   EXPECT_NE(s.detail.find("start"), std::string::npos) << s.detail;
-  EXPECT_NE(s.detail.find("touches object 1 (wall)"), std::string::npos) << s.detail;
+  EXPECT_NE(s.detail.find("object 1 (wall)"), std::string::npos) << s.detail;
   EXPECT_TRUE(s.waypoints.empty());
   const JointPath g = plan_joint_path(checker, {}, start, blocked);
   EXPECT_EQ(g.status, JointPlanStatus::goal_invalid);

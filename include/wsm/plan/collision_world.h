@@ -78,6 +78,12 @@ class WSM_PLAN_EXPORT CollisionWorld {
   [[nodiscard]] double distance(const fcl::CollisionObjectd& query, const WorldFilter& filter,
                                 double stop_below_m = 0) const;
 
+  /// True when the point lies inside an object's closed mesh (ray parity) that `filter`
+  /// counts: what collides() cannot see, as FCL's meshes are surfaces (a body wholly inside an
+  /// object touches none of its triangles). `contact` (optional) names the object.
+  [[nodiscard]] bool inside_object(const Eigen::Vector3d& p, const WorldFilter& filter,
+                                   WorldContact* contact = nullptr) const;
+
   [[nodiscard]] const WorldSize& size() const;
   [[nodiscard]] int target_index() const;
 
