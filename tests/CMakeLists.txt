@@ -312,6 +312,34 @@ if(WSM_BUILD_CLI)
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" access \"$d\"; rc=$?; rm -rf \"$d\"; exit $rc" $<TARGET_FILE:wsm>)
   set_tests_properties(cli_access_not_a_model PROPERTIES
     PASS_REGULAR_EXPRESSION "holds neither workspace.json \\(a saved workspace model\\) nor scene.json")
+  # wsm plan (issue 9): the pick plan on a sim scene's ground truth with the built-in arm (access,
+  # straight grasp and removal, back to the start), the baseline, the Panda, and bad inputs.
+  add_test(NAME cli_plan_sim
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" plan \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_plan_sim PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"planner_calls\": [0-9]+,.*\"segments\": \\[.*\"kind\": \"free\",.*\"name\": \"start-access\".*\"kind\": \"linear\",.*\"name\": \"access-grasp\".*\"name\": \"grasp-removal\".*\"name\": \"removal-goal\".*\"status\": \"ok\",.*\"success\": true")
+  add_test(NAME cli_plan_no_access
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" plan \"$d\" --no-access --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_plan_no_access PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"mode\": \"no-access\".*\"name\": \"start-grasp\".*\"name\": \"grasp-lift\".*\"success\": true")
+  set(panda "${WSM_TEST_DATA_DIR}/robot_franka_panda/drake_models/urdf/panda_arm_hand.urdf")
+  add_test(NAME cli_plan_panda
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" plan \"$d\" --robot \"$1\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${panda})
+  set_tests_properties(cli_plan_panda PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "\"name\": \"panda\".*\"name\": \"access-grasp\".*\"success\": true")
+  add_test(NAME cli_plan_unreachable
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" plan \"$d\" --base 3,3,0.74,0; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_plan_unreachable PROPERTIES
+    PASS_REGULAR_EXPRESSION "wsm: error: no plan: unreachable: .* out of the arm's reach")
+  add_test(NAME cli_plan_goal_out_of_limits
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" plan \"$d\" --goal 0,0,0,0,0,0,9; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_plan_goal_out_of_limits PROPERTIES
+    PASS_REGULAR_EXPRESSION "--goal violates the joint limits: wsm_joint_7=9")
   # wsm model --out writes the workspace model that wsm access reads (the recognized box with
   # its database directions).
   add_test(NAME cli_model_sim_out_access
@@ -319,6 +347,45 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
   set_tests_properties(cli_model_sim_out_access PROPERTIES FIXTURES_REQUIRED catalog_db
     PASS_REGULAR_EXPRESSION "\"accessible\": true,.*\"grasps\": \\[.*\"T_grasp\".*\"name\": \"cereal_box_3\"")
+  # wsm robot: the built-in arm and the Panda described, forward kinematics (the built-in arm
+  # stands straight up at q = 0: TCP at z = 1.496 m), an IK round trip from a bent
+  # configuration's pose, the exported URDF read back, and bad inputs.
+  add_test(NAME cli_robot_builtin COMMAND wsm robot --json)
+  set_tests_properties(cli_robot_builtin PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"dof\": 7,.*\"max_opening_m\": 0\\.085.*\"present\": true.*\"name\": \"wsm_arm\",.*\"self_collision_pairs\": [1-9][0-9]*,.*\"tip_link\": \"wsm_hand\"")
+  add_test(NAME cli_robot_fk_zero COMMAND wsm robot --fk 0,0,0,0,0,0,0 --json)
+  set_tests_properties(cli_robot_fk_zero PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"fk\": {.*\"position\": \\[[^a-z]*1\\.49[0-9]*[^a-z]*\\],.*\"collides\": false.*\"within_limits\": true")
+  add_test(NAME cli_robot_ik_round_trip
+    COMMAND sh -c "p=$(\"$0\" robot --fk 0.3,0.5,-0.2,-1.0,0.4,0.8,0.1 | sed -n 's/^as --ik: *//p') && test -n \"$p\" && \"$0\" robot --ik=\"$p\" --json"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_robot_ik_round_trip PROPERTIES PASS_REGULAR_EXPRESSION "\"ik\": {.*\"status\": \"ok\"")
+  add_test(NAME cli_robot_ik_unreachable
+    COMMAND sh -c "\"$0\" robot --ik 2,0,0,0,0,0 --json 2>/dev/null; echo \"rc=$?\"" $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_robot_ik_unreachable PROPERTIES PASS_REGULAR_EXPRESSION "\"status\": \"unreachable\".*rc=1")
+  add_test(NAME cli_robot_ik_unreachable_message COMMAND wsm robot --ik 2,0,0,0,0,0)
+  set_tests_properties(cli_robot_ik_unreachable_message PROPERTIES
+    PASS_REGULAR_EXPRESSION "wsm: error: --ik: no solution: unreachable: no start converged to the pose")
+  set(robot_panda "${WSM_TEST_DATA_DIR}/robot_franka_panda/drake_models/urdf/panda_arm_hand.urdf")
+  add_test(NAME cli_robot_panda
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" robot \"$1\" --json"
+            $<TARGET_FILE:wsm> ${robot_panda})
+  set_tests_properties(cli_robot_panda PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "\"dof\": 7,.*\"present\": true.*\"name\": \"panda\",.*\"tip_link\": \"panda_hand\"")
+  add_test(NAME cli_robot_urdf_out
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" robot --urdf-out \"$d/arm.urdf\" -q && \"$0\" robot \"$d/arm.urdf\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_robot_urdf_out PROPERTIES PASS_REGULAR_EXPRESSION "\"dof\": 7,.*\"name\": \"wsm_arm\",.*\"source\": \"[^\"]*arm\\.urdf\"")
+  add_test(NAME cli_robot_urdf_out_needs_builtin COMMAND wsm robot some.urdf --urdf-out x.urdf)
+  set_tests_properties(cli_robot_urdf_out_needs_builtin PROPERTIES
+    PASS_REGULAR_EXPRESSION "wsm: error: --urdf-out exports the built-in arm only")
+  add_test(NAME cli_robot_fk_wrong_size COMMAND wsm robot --fk 1,2)
+  set_tests_properties(cli_robot_fk_wrong_size PROPERTIES
+    PASS_REGULAR_EXPRESSION "wsm: error: --fk needs 7 joint values for wsm_arm \\(got 2\\)")
+  add_test(NAME cli_robot_fk_nan COMMAND wsm robot --fk nan,0,0,0,0,0,0)
+  set_tests_properties(cli_robot_fk_nan PROPERTIES PASS_REGULAR_EXPRESSION "wsm: error: --fk values must be finite numbers")
+  add_test(NAME cli_robot_missing_urdf COMMAND wsm robot does-not-exist.urdf)
+  set_tests_properties(cli_robot_missing_urdf PROPERTIES PASS_REGULAR_EXPRESSION "wsm: error: does-not-exist\\.urdf: cannot open")
 endif()
 
 # Registration (issue 7): ICP against analytic motions; feature + plane registration and the
