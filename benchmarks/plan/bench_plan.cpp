@@ -20,9 +20,10 @@
 //               independent ground-truth check passes (the same in both benchmarks of a robot
 //               once both have run: the second one to run reports it); success = solved /
 //               solvable of this mode's clean plans.
-//   median_ms, p90_ms   total time per workspace of the successful ones: for access the
-//               analysis plus the plan; for no_access the plan alone (its grasps stand for a
-//               database lookup, though the program gets them from the same renderer);
+//   median_ms, p90_ms   total time per workspace of the successful ones: the collision world's
+//               construction and the plan, and for access the analysis too; for no_access
+//               not the analysis (its grasps stand for a database lookup, though the program
+//               gets them from the same renderer);
 //   plan_median_ms      plan alone (access: without the analysis);
 //   calls       mean planner calls; ik  mean IK calls; tried  mean grasps tried;
 //   gt_collisions       states of returned paths in collision with the true meshes, by the
@@ -119,7 +120,7 @@ void run_mode(benchmark::State& state, const robot::RobotModel& arm, const std::
       tried += r.plan.grasps_tried;
       if (r.plan.status != plan::PickStatus::ok) continue;
       ++solved;
-      total_ms.push_back(r.plan.planning_ms + (use_access ? r.access_ms : 0.0));
+      total_ms.push_back(r.world_ms + r.plan.planning_ms + (use_access ? r.access_ms : 0.0));
       plan_ms.push_back(r.plan.planning_ms);
       state.PauseTiming();
       const test::PlanCheck check = test::check_plan_against_truth(w.scene, arm, T_world_base, r.plan);

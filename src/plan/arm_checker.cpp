@@ -242,6 +242,7 @@ bool ArmChecker::valid(const Eigen::VectorXd& q, const CheckMode& mode, StateCol
         const core::Pose Ts = m.world_link(g.link) * g.T_link_shape[s];
         g.shapes[s]->setTransform(Ts.linear(), Ts.translation());
         g.shapes[s]->computeAABB();
+        if (!held.getAABB().overlap(g.shapes[s]->getAABB())) continue;
         fcl::CollisionResultd result;
         fcl::collide(&held, g.shapes[s].get(), request, result);
         if (result.isCollision()) {
