@@ -1,21 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "plan/fcl_mesh.h"
 
+#include "wsm/robot/fcl_geometry.h"
+
 namespace wsm::plan::detail {
 
 std::shared_ptr<fcl::CollisionGeometryd> bvh_of(const core::Mesh& mesh) {
-  auto model = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-  std::vector<fcl::Vector3d> vertices;
-  vertices.reserve(mesh.vertices.size());
-  for (const Eigen::Vector3f& v : mesh.vertices) vertices.push_back(v.cast<double>());
-  std::vector<fcl::Triangle> triangles;
-  triangles.reserve(mesh.triangles.size());
-  for (const auto& t : mesh.triangles) triangles.emplace_back(t[0], t[1], t[2]);
-  model->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-  model->addSubModel(vertices, triangles);
-  model->endModel();
-  model->computeLocalAABB();
-  return model;
+  // One builder of mesh BVHs: the robot module's, for its mesh shapes.
+  robot::CollisionShape shape;
+  shape.kind = robot::ShapeKind::mesh;
+  auto geometry_only = std::make_shared<core::Mesh>();
+  geometry_only->vertices = mesh.vertices;
+  geometry_only->triangles = mesh.triangles;
+  shape.mesh = std::move(geometry_only);
+  return robot::make_fcl_geometry(shape);
 }
 
 std::shared_ptr<fcl::CollisionGeometryd> convex_of(const core::Mesh& mesh) {

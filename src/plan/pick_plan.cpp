@@ -233,6 +233,14 @@ PickPlan plan_pick(const ArmChecker& checker, const scene::WorkspaceModel& model
   bool any_ik = false;
   std::string last_why;
   const int n = std::min(static_cast<int>(grasps.size()), params.max_grasps);
+  // A collision-free IK solution at the pose the plan must stand at; records why not.
+  auto stand_at = [&](const core::Pose& T, const char* what) {
+    std::string why_not;
+    std::optional<Eigen::VectorXd> q = solve_valid_ik(c, T, start, approach, why_not);
+    if (q || !why_not.empty()) any_ik = true;  // reached (if only in collision)
+    if (!q && !why_not.empty()) last_why = what + why_not;
+    return q;
+  };
   for (int gi = 0; gi < n; ++gi) {
     const access::GraspCandidate& g = grasps[static_cast<std::size_t>(gi)];
     ++plan.grasps_tried;
@@ -243,21 +251,15 @@ PickPlan plan_pick(const ArmChecker& checker, const scene::WorkspaceModel& model
       if (params.use_access) {
         // Seed 000 Fig. 10: the planner to the access pose, straight lines inside the sphere.
         const core::Pose T_access = flipped(approach_pose(g.T_world_grasp, g.T_world_access, params.max_approach_m), flip != 0);
-        std::string ik_why;
-        const std::optional<Eigen::VectorXd> q_access = solve_valid_ik(c, T_access, start, approach, ik_why);
-        if (!q_access) {
-          if (!ik_why.empty()) {
-            any_ik = true;
-            last_why = "the access pose: " + ik_why;
-          }
-          continue;
-        }
-        any_ik = true;
+        const std::optional<Eigen::VectorXd> q_access = stand_at(T_access, "the access pose: ");
+        if (!q_access) continue;
         const Line in = straight_line(c, {false, nullptr, false}, *q_access, T_access, T_grasp);
         if (!in.ok) {
           last_why = "access to grasp: " + in.why;
           continue;
         }
+        const double in_ms = ms_since(ts);
+        const auto to = Clock::now();
         const HeldObject held = held_at(c, object, in.waypoints.back());
         const core::Pose T_removal =
             lifted(flipped(approach_pose(g.T_world_grasp, g.T_world_removal, params.max_approach_m), flip != 0), params.lift_m);
@@ -266,7 +268,7 @@ PickPlan plan_pick(const ArmChecker& checker, const scene::WorkspaceModel& model
           last_why = "grasp to removal: " + out.why;
           continue;
         }
-        const double lines_ms = ms_since(ts);
+        const double out_ms = ms_since(to);
         const auto tf = Clock::now();
         const auto to_access = free_motion(c, approach, start, *q_access, last_why);
         if (!to_access) continue;
@@ -275,21 +277,13 @@ PickPlan plan_pick(const ArmChecker& checker, const scene::WorkspaceModel& model
         const auto to_goal = free_motion(c, {false, &held, false}, out.waypoints.back(), goal, last_why);
         if (!to_goal) continue;
         segments.push_back({PlanSegment::Kind::free, "start-access", *to_access, false, to_access_ms});
-        segments.push_back({PlanSegment::Kind::linear, "access-grasp", in.waypoints, false, lines_ms / 2});
-        segments.push_back({PlanSegment::Kind::linear, "grasp-removal", out.waypoints, true, lines_ms / 2});
+        segments.push_back({PlanSegment::Kind::linear, "access-grasp", in.waypoints, false, in_ms});
+        segments.push_back({PlanSegment::Kind::linear, "grasp-removal", out.waypoints, true, out_ms});
         segments.push_back({PlanSegment::Kind::free, "removal-goal", *to_goal, true, ms_since(tg)});
       } else {
         // The baseline: the planner straight to the grasp, a lift, the planner to the goal.
-        std::string ik_why;
-        const std::optional<Eigen::VectorXd> q_grasp = solve_valid_ik(c, T_grasp, start, approach, ik_why);
-        if (!q_grasp) {
-          if (!ik_why.empty()) {
-            any_ik = true;
-            last_why = "the grasp pose: " + ik_why;
-          }
-          continue;
-        }
-        any_ik = true;
+        const std::optional<Eigen::VectorXd> q_grasp = stand_at(T_grasp, "the grasp pose: ");
+        if (!q_grasp) continue;
         const auto tf = Clock::now();
         const auto to_grasp = free_motion(c, approach, start, *q_grasp, last_why);
         if (!to_grasp) continue;

@@ -35,6 +35,14 @@ inline core::Plane floor_plane(double z) {
   return core::Plane::from_point_normal(Eigen::Vector3d(0, 0, z), Eigen::Vector3d::UnitZ());
 }
 
+/// A floor 1 m below the base and the given objects.
+inline scene::WorkspaceModel floor_and(std::vector<scene::ModelObject> objects) {
+  scene::WorkspaceModel m;
+  m.planes.push_back({"floor", floor_plane(-1.0)});
+  m.objects = std::move(objects);
+  return m;
+}
+
 inline core::Pose pose_at(const Eigen::Vector3d& t, double yaw_rad = 0) {
   core::Pose T = core::Pose::Identity();
   T.linear() = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();

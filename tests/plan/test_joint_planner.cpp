@@ -18,13 +18,6 @@ using Eigen::VectorXd;
 
 const octree::LocalitySphere kSphere{};
 
-scene::WorkspaceModel floor_and(std::vector<scene::ModelObject> objects) {
-  scene::WorkspaceModel m;
-  m.planes.push_back({"floor", test::floor_plane(-1.0)});
-  m.objects = std::move(objects);
-  return m;
-}
-
 // Every segment of `path` interpolated at steps of at most `step_rad` on every joint, each
 // state checked by ArmChecker::valid. Returns the number of invalid states; `first` the first.
 int dense_invalid(const ArmChecker& checker, const std::vector<VectorXd>& path, double step_rad, std::string& first) {
@@ -49,8 +42,8 @@ class JointPlanner : public ::testing::Test {
   const robot::RobotModel arm = robot::RobotModel::builtin();
   const VectorXd start = test::stretched(-0.6), goal = test::stretched(0.6);
   // 4 mm wall across the sweep, x in [0.3, 0.7], z in [0.21, 0.51] (the shoulder at 0.36).
-  const CollisionWorld walled{floor_and({test::thin_wall(1, 0.3, 0.7, 0.21, 0.51)}), -1, kSphere};
-  const CollisionWorld open{floor_and({}), -1, kSphere};
+  const CollisionWorld walled{test::floor_and({test::thin_wall(1, 0.3, 0.7, 0.21, 0.51)}), -1, kSphere};
+  const CollisionWorld open{test::floor_and({}), -1, kSphere};
 
   void expect_sound(const ArmChecker& checker, const JointPath& p) const {
     ASSERT_EQ(p.status, JointPlanStatus::ok) << p.detail;

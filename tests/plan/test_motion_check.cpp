@@ -16,13 +16,6 @@ using Eigen::VectorXd;
 
 const octree::LocalitySphere kSphere{};
 
-scene::WorkspaceModel floor_and(std::vector<scene::ModelObject> objects) {
-  scene::WorkspaceModel m;
-  m.planes.push_back({"floor", test::floor_plane(-1.0)});
-  m.objects = std::move(objects);
-  return m;
-}
-
 // The first t (in steps of 1/4000) at which the arm is invalid along qa → qb, or 2.
 double first_invalid(const ArmChecker& checker, const VectorXd& qa, const VectorXd& qb) {
   for (int k = 0; k <= 4000; ++k) {
@@ -41,7 +34,7 @@ class MotionCheck : public ::testing::Test {
 };
 
 TEST_F(MotionCheck, WallAcrossTheSweepIsCaught) {
-  const CollisionWorld world(floor_and({test::thin_wall(1, 0.3, 0.7, 0.21, 0.51)}), -1, kSphere);
+  const CollisionWorld world(test::floor_and({test::thin_wall(1, 0.3, 0.7, 0.21, 0.51)}), -1, kSphere);
   const ArmChecker checker(arm, world, core::Pose::Identity());
   StateCollision why;
   ASSERT_TRUE(checker.valid(qa, {}, &why)) << why.what;
@@ -68,7 +61,7 @@ TEST_F(MotionCheck, WallOnlyTheFingertipsCrossIsCaught) {
   // The wall out where only the hand and fingers pass (x in [1.0, 1.2], 8 cm tall about the
   // arm's axis at z = 0.36): a coarse sampling of the sweep can step over it; the exact check
   // cannot.
-  const CollisionWorld world(floor_and({test::thin_wall(1, 1.0, 1.2, 0.32, 0.40)}), -1, kSphere);
+  const CollisionWorld world(test::floor_and({test::thin_wall(1, 1.0, 1.2, 0.32, 0.40)}), -1, kSphere);
   const ArmChecker checker(arm, world, core::Pose::Identity());
   ASSERT_TRUE(checker.valid(qa, {}));
   ASSERT_TRUE(checker.valid(qb, {}));
@@ -84,7 +77,7 @@ TEST_F(MotionCheck, WallOnlyTheFingertipsCrossIsCaught) {
 }
 
 TEST_F(MotionCheck, FreeMotionVerifies) {
-  const CollisionWorld world(floor_and({}), -1, kSphere);
+  const CollisionWorld world(test::floor_and({}), -1, kSphere);
   const ArmChecker checker(arm, world, core::Pose::Identity());
   const MotionVerdict v = verify_motion(checker, {}, qa, qb);
   EXPECT_TRUE(v.ok) << v.collision.what;
@@ -104,7 +97,7 @@ TEST_F(MotionCheck, FreeMotionVerifies) {
 }
 
 TEST_F(MotionCheck, EndInCollisionFails) {
-  const CollisionWorld world(floor_and({test::thin_wall(1, 0.3, 0.7, 0.21, 0.51)}), -1, kSphere);
+  const CollisionWorld world(test::floor_and({test::thin_wall(1, 0.3, 0.7, 0.21, 0.51)}), -1, kSphere);
   const ArmChecker checker(arm, world, core::Pose::Identity());
   const VectorXd blocked = test::stretched(0.0);
   EXPECT_FALSE(motion_valid(checker, {}, qa, blocked));
@@ -119,7 +112,7 @@ TEST_F(MotionCheck, InvalidEndFailsTheFastCheck) {
   // One end just beyond joint 1's upper limit, every other state of the motion within the
   // limits: the fast check tests the far end (the first is taken to be valid, as OMPL
   // takes it), the exact one both.
-  const CollisionWorld world(floor_and({}), -1, kSphere);
+  const CollisionWorld world(test::floor_and({}), -1, kSphere);
   const ArmChecker checker(arm, world, core::Pose::Identity());
   const VectorXd beyond = test::stretched(arm.upper()[0] + 1e-3), inside = test::stretched(2.0);
   ASSERT_FALSE(checker.valid(beyond, {}));
@@ -130,7 +123,7 @@ TEST_F(MotionCheck, InvalidEndFailsTheFastCheck) {
 }
 
 TEST_F(MotionCheck, PathOverTheWall) {
-  const CollisionWorld world(floor_and({test::thin_wall(1, 0.3, 0.7, 0.21, 0.51)}), -1, kSphere);
+  const CollisionWorld world(test::floor_and({test::thin_wall(1, 0.3, 0.7, 0.21, 0.51)}), -1, kSphere);
   const ArmChecker checker(arm, world, core::Pose::Identity());
   // Over the wall: the arm raised 45° at joint 2 (its axis at x ≥ 0.3 is above z = 0.66).
   VectorXd up_a = qa, up_b = qb, over = test::stretched(0.0);
