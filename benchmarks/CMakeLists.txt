@@ -168,3 +168,12 @@ target_link_libraries(bench_plan PRIVATE wsm::plan wsm::sim benchmark::benchmark
 target_include_directories(bench_plan PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(bench_plan PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
 wsm_set_warnings(bench_plan)
+
+# Octree leaves as boxes in an AABB tree (what the planner uses) against FCL's OcTree.
+find_package(octomap QUIET)
+if(octomap_FOUND)
+  add_executable(bench_collision_world plan/bench_collision_world.cpp)
+  target_link_libraries(bench_collision_world PRIVATE wsm::plan wsm::sim benchmark::benchmark ${OCTOMAP_LIBRARIES})
+  target_include_directories(bench_collision_world PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  wsm_set_warnings(bench_collision_world)
+endif()
