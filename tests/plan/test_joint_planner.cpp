@@ -106,6 +106,9 @@ TEST_F(JointPlanner, OtherPlanners) {
   {
     JointPlanParams params;
     params.planner = "prm";
+    // Time limits far beyond need (the planners stop at their first path, 0.5 s here in a
+    // Release build): the result must not depend on the machine's speed or a sanitizer's.
+    params.max_time_s = 60;
     SCOPED_TRACE("prm");
     expect_sound(checker, plan_joint_path(checker, {}, start, goal, params));
   }
@@ -113,7 +116,7 @@ TEST_F(JointPlanner, OtherPlanners) {
     JointPlanParams params;
     params.planner = "rrt";
     params.motion.step_m = 0.05;
-    params.max_time_s = 3;
+    params.max_time_s = 60;
     params.seed = 2;
     SCOPED_TRACE("rrt");
     expect_sound(checker, plan_joint_path(checker, {}, start, goal, params));
