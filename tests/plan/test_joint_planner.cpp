@@ -98,29 +98,17 @@ TEST_F(JointPlanner, StraightMotionWhenFree) {
 }
 
 TEST_F(JointPlanner, OtherPlanners) {
-  // PRM, and the unidirectional RRT: far slower here (its tree must grow around the wall
-  // until a goal-biased step goes straight to the goal: 1 to 7 s at the default 1 cm check
-  // step for seeds 1 to 3), so with the planner's check at 5 cm (the exact check of the
-  // result is unchanged) and a seed that takes about 0.5 s.
+  // PRM by name. (OMPL's unidirectional RRT is left out: its goal-bias draws come from OMPL's
+  // process-wide generator, not from the seeded sampler, so whether it finds this path within
+  // a time limit is not reproducible — under the sanitizers it missed three 60 s calls.)
   const ArmChecker checker(arm, walled, core::Pose::Identity());
-  {
-    JointPlanParams params;
-    params.planner = "prm";
-    // Time limits far beyond need (the planners stop at their first path, 0.5 s here in a
-    // Release build): the result must not depend on the machine's speed or a sanitizer's.
-    params.max_time_s = 60;
-    SCOPED_TRACE("prm");
-    expect_sound(checker, plan_joint_path(checker, {}, start, goal, params));
-  }
-  {
-    JointPlanParams params;
-    params.planner = "rrt";
-    params.motion.step_m = 0.05;
-    params.max_time_s = 60;
-    params.seed = 2;
-    SCOPED_TRACE("rrt");
-    expect_sound(checker, plan_joint_path(checker, {}, start, goal, params));
-  }
+  JointPlanParams params;
+  params.planner = "prm";
+  // A time limit far beyond need (PRM stops at its first path, 0.5 s here in a Release build):
+  // the result must not depend on the machine's speed or a sanitizer's.
+  params.max_time_s = 60;
+  SCOPED_TRACE("prm");
+  expect_sound(checker, plan_joint_path(checker, {}, start, goal, params));
 }
 
 TEST_F(JointPlanner, StartOrGoalInCollision) {
