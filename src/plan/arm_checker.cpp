@@ -76,12 +76,19 @@ struct ArmChecker::Impl {
     return T_world_base * poses[static_cast<std::size_t>(link)];
   }
 
-  // The held object's FCL object at the current poses.
-  [[nodiscard]] fcl::CollisionObjectd held_object(const HeldObject& h) const {
+  // The held object's FCL object at the current poses. Made once per geometry: FCL's object
+  // constructor recomputes a mesh's local bounds from every vertex, which every checked state
+  // would pay again.
+  mutable std::unique_ptr<fcl::CollisionObjectd> held;
+  [[nodiscard]] const fcl::CollisionObjectd& held_object(const HeldObject& h) const {
     const core::Pose T = world_link(robot.tip_link()) * robot.T_tip_tcp() * h.T_tcp_object;
-    fcl::CollisionObjectd o(h.geometry, to_fcl(T));
-    o.computeAABB();
-    return o;
+    if (!held || held->collisionGeometry() != h.geometry) {
+      held = std::make_unique<fcl::CollisionObjectd>(h.geometry, to_fcl(T));
+    } else {
+      held->setTransform(to_fcl(T));
+    }
+    held->computeAABB();
+    return *held;
   }
 };
 
@@ -229,7 +236,7 @@ bool ArmChecker::valid(const Eigen::VectorXd& q, const CheckMode& mode, StateCol
     }
   }
   if (mode.held) {
-    const fcl::CollisionObjectd held = m.held_object(*mode.held);
+    const fcl::CollisionObjectd& held = m.held_object(*mode.held);
     // The held object leaving its support may touch the planes; everything else counts.
     if (m.world->collides(held, {false, !mode.held_touches_planes}, c)) {
       if (why) *why = {StateCollision::Kind::held, core::format_message("", "the held object touches ", contact.name)};
@@ -305,7 +312,7 @@ double ArmChecker::clearance(const Eigen::VectorXd& q, const CheckMode& mode) co
       if (d_box > 0.01) {
         best = std::min(best, d_box);
       } else {
-        const fcl::CollisionObjectd held = m.held_object(h);
+        const fcl::CollisionObjectd& held = m.held_object(h);
         best = std::min(best, m.world->distance(held, held_filter));
       }
     }

@@ -153,9 +153,11 @@ std::optional<std::vector<Eigen::VectorXd>> free_motion(Context& c, const CheckM
   return path.waypoints;
 }
 
-// The target held as the hand holds it at configuration q.
-HeldObject held_at(const Context& c, const scene::ModelObject& target, const Eigen::VectorXd& q) {
-  return HeldObject::from_mesh(target.mesh, c.checker.tcp_world(q).inverse() * target.T_world_object);
+// The target (its geometry built once per plan, `shape`) held as the hand holds it at q.
+HeldObject held_at(const Context& c, const HeldObject& shape, const scene::ModelObject& target, const Eigen::VectorXd& q) {
+  HeldObject h = shape;
+  h.T_tcp_object = c.checker.tcp_world(q).inverse() * target.T_world_object;
+  return h;
 }
 
 }  // namespace
@@ -217,10 +219,11 @@ PickPlan plan_pick(const ArmChecker& checker, const scene::WorkspaceModel& model
   if (!checker.valid(start, approach, &why)) return finish(PickStatus::start_invalid, "the start is in collision: " + why.what);
   if (!robot.within_limits(goal)) return finish(PickStatus::goal_invalid, "the goal is outside the joint limits");
   if (!checker.valid(goal, approach, &why)) return finish(PickStatus::goal_invalid, "the goal is in collision: " + why.what);
+  // The target's geometry, for the overlap test here and in the hand from the grasp on.
+  const HeldObject target_shape = HeldObject::from_mesh(object.mesh, core::Pose::Identity());
   {
     // The target standing inside another object or occupied space cannot be picked.
-    const HeldObject t = HeldObject::from_mesh(object.mesh, core::Pose::Identity());
-    fcl::CollisionObjectd o(t.geometry, object.T_world_object.linear(), object.T_world_object.translation());
+    fcl::CollisionObjectd o(target_shape.geometry, object.T_world_object.linear(), object.T_world_object.translation());
     o.computeAABB();
     WorldContact contact;
     if (checker.world().collides(o, {false, false}, &contact)) {
@@ -260,7 +263,7 @@ PickPlan plan_pick(const ArmChecker& checker, const scene::WorkspaceModel& model
         }
         const double in_ms = ms_since(ts);
         const auto to = Clock::now();
-        const HeldObject held = held_at(c, object, in.waypoints.back());
+        const HeldObject held = held_at(c, target_shape, object, in.waypoints.back());
         const core::Pose T_removal =
             lifted(flipped(approach_pose(g.T_world_grasp, g.T_world_removal, params.max_approach_m), flip != 0), params.lift_m);
         const Line out = straight_line(c, {false, &held, true}, in.waypoints.back(), T_grasp, T_removal);
@@ -289,7 +292,7 @@ PickPlan plan_pick(const ArmChecker& checker, const scene::WorkspaceModel& model
         if (!to_grasp) continue;
         const double to_grasp_ms = ms_since(tf);
         const auto tl = Clock::now();
-        const HeldObject held = held_at(c, object, *q_grasp);
+        const HeldObject held = held_at(c, target_shape, object, *q_grasp);
         const Line up = straight_line(c, {false, &held, true}, *q_grasp, T_grasp, lifted(T_grasp, std::max(params.lift_m, 0.01)));
         if (!up.ok) {
           last_why = "the lift: " + up.why;

@@ -35,7 +35,7 @@ struct WorldContact {
   enum class Kind { none, plane, object, cell };
   Kind kind = Kind::none;
   int index = -1;    ///< into WorkspaceModel::planes or ::objects; the leaf's number for a cell
-  std::string name;  ///< "table", "object 3 (cereal_box_1)", "occupied cell at (x, y, z)"
+  std::string name;  ///< "table", "object 3 (cereal_box_1)", "octree cell at (x, y, z)"
 };
 
 /// Which obstacles a query counts.
