@@ -66,6 +66,7 @@ TrackedPlane track_plane(const core::Cloud& cloud, const ExtractedPlane& plane, 
   t.rmse_m = plane.rmse_m;
   t.views = 1;
   t.last_view = view;
+  t.first_view = view;
   if (!t.plane.has_bounds) {
     t.plane.bounds = plane_bounds(t.plane, cloud, plane.inliers);
     t.plane.has_bounds = true;

@@ -343,6 +343,28 @@ void bound_sim_plane(ModelPlane& p, const std::optional<Eigen::Vector3d>& table)
   q.has_bounds = true;
 }
 
+json provenance_json(const Provenance& p) {
+  return {{"source", p.source}, {"first_view", p.first_view}, {"last_view", p.last_view}, {"views", p.views},
+          {"confidence", p.confidence}, {"matches", p.matches}, {"rmse_m", p.rmse_m}};
+}
+
+// Provenance is optional in a file (version 1 files written before it have none).
+Provenance provenance_of(const json& owner, const std::string& file, const std::string& what) {
+  Provenance p;
+  const auto it = owner.find("provenance");
+  if (it == owner.end()) return p;
+  const std::string w = what + ".provenance";
+  p.source = string_of(member(*it, "source", file, w), file, w + ".source");
+  p.first_view = int_of(member(*it, "first_view", file, w), file, w + ".first_view");
+  p.last_view = int_of(member(*it, "last_view", file, w), file, w + ".last_view");
+  p.views = int_of(member(*it, "views", file, w), file, w + ".views");
+  p.confidence = number_of(member(*it, "confidence", file, w), file, w + ".confidence");
+  if (!(p.confidence >= 0 && p.confidence <= 1)) throw io::FileError(file, w + ".confidence must be in [0, 1]");
+  if (const auto m = it->find("matches"); m != it->end()) p.matches = int_of(*m, file, w + ".matches");
+  if (const auto r = it->find("rmse_m"); r != it->end()) p.rmse_m = number_of(*r, file, w + ".rmse_m");
+  return p;
+}
+
 // ---- workspace.json ----------------------------------------------------------------------------
 
 WorkspaceModel read_workspace_json(const fs::path& dir) {
@@ -386,6 +408,7 @@ WorkspaceModel read_workspace_json(const fs::path& dir) {
       if (b.area_m2 < 0) throw io::FileError(file, what + ".area_m2 must be >= 0");
       p.plane.has_bounds = true;
     }
+    p.provenance = provenance_of(pj, file, what);
     m.planes.push_back(std::move(p));
   }
 
@@ -406,8 +429,22 @@ WorkspaceModel read_workspace_json(const fs::path& dir) {
         throw io::FileError(file, wa + ".quality must be in [0, 1]");
       o.access.push_back(a);
     }
+    o.provenance = provenance_of(oj, file, what);
     m.objects.push_back(std::move(o));
   }
+  if (const auto it = j.find("views"); it != j.end()) {
+    const json& views = array_of(*it, file, "views");
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      const std::string what = item("views", i);
+      ModelView v;
+      v.name = string_of(member(views[i], "name", file, what), file, what + ".name");
+      v.T_world_camera = pose_of(member(views[i], "T_world_camera", file, what), file, what + ".T_world_camera");
+      v.registered = bool_of(member(views[i], "registered", file, what), file, what + ".registered");
+      v.status = string_of(member(views[i], "status", file, what), file, what + ".status");
+      m.views.push_back(std::move(v));
+    }
+  }
+  m.obstacles_provenance = provenance_of(j.contains("obstacles_provenance") ? json{{"provenance", j["obstacles_provenance"]}} : json::object(), file, "obstacles");
 
   if (const auto it = j.find("locality"); it != j.end()) {
     octree::LocalitySphere s;
@@ -449,6 +486,7 @@ WorkspaceModel load_sim_ground_truth(const fs::path& sim_folder) {
     const std::string what = item("objects", i);
     const json& oj = objects[i];
     m.objects.push_back(object_of(oj, "model", sim_folder, file, what, ids));
+    m.objects.back().provenance.source = "ground_truth";
   }
 
   // The table's size and height (x, y, height), when the file has them.
@@ -483,7 +521,11 @@ void save_workspace(const fs::path& dir, const WorkspaceModel& model) {
             {"version", kWorkspaceVersion},
             {"planes", json::array()},
             {"objects", json::array()}};
-  for (const ModelPlane& p : model.planes) j["planes"].push_back(plane_json(p));
+  for (const ModelPlane& p : model.planes) {
+    json pj = plane_json(p);
+    pj["provenance"] = provenance_json(p.provenance);
+    j["planes"].push_back(std::move(pj));
+  }
   for (const ModelObject& o : model.objects) {
     const std::string mesh = "models/" + mesh_file_name(o);
     io::write_ply(dir / mesh, o.mesh);
@@ -497,7 +539,16 @@ void save_workspace(const fs::path& dir, const WorkspaceModel& model) {
                             {"target", o.target},
                             {"T_world_object", rows_json(o.T_world_object)},
                             {"mesh", mesh},
-                            {"accessible_directions", std::move(access)}});
+                            {"accessible_directions", std::move(access)},
+                            {"provenance", provenance_json(o.provenance)}});
+  }
+  if (!model.views.empty()) {
+    j["views"] = json::array();
+    for (const ModelView& v : model.views) {
+      j["views"].push_back({{"name", v.name}, {"T_world_camera", rows_json(v.T_world_camera)},
+                            {"registered", v.registered}, {"status", v.status}, {"inliers", v.inliers},
+                            {"rmse_m", v.rmse_m}});
+    }
   }
   if (model.locality) {
     j["locality"] = {{"centre", vector_json(model.locality->centre)},
@@ -506,6 +557,7 @@ void save_workspace(const fs::path& dir, const WorkspaceModel& model) {
   if (model.obstacles) {
     octree::write_octomap_bt(*model.obstacles, dir / kObstacleFile);
     j["obstacles"] = kObstacleFile;
+    j["obstacles_provenance"] = provenance_json(model.obstacles_provenance);
   }
   io::write_file_atomic(dir / kModelFile, j.dump(2) + "\n");
 }

@@ -22,6 +22,7 @@ struct TrackedPlane {
   double rmse_m = 0;
   int views = 1;      ///< views that contributed points
   int last_view = 0;  ///< the latest of them
+  int first_view = 0; ///< the view it was first extracted in
 };
 
 /// A tracked plane from a plane extracted in `view`.

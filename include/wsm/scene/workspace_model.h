@@ -18,6 +18,32 @@
 
 namespace wsm::scene {
 
+/// Where an element of the model comes from and how sure wsm is of it — beyond the seeds and
+/// the peers, which keep neither. Views are indices into WorkspaceModel::views.
+struct Provenance {
+  /// "recognized" (matched in the views), "measured" (planes and obstacles from the views),
+  /// "ground_truth" (a simulator's scene), "file" (read from a model that did not say).
+  std::string source = "file";
+  int first_view = -1;      ///< first view that saw it; -1 when not from views
+  int last_view = -1;       ///< latest view that saw it
+  int views = 0;            ///< views that saw it
+  /// In [0, 1]. Objects: from the verified matches and the fit residual (see
+  /// scene::object_confidence); planes: from their inliers and views; 1 for ground truth.
+  double confidence = 1;
+  int matches = 0;          ///< objects: verified feature matches over all views
+  double rmse_m = 0;        ///< objects: the best detection's ICP residual; planes: RMS distance
+};
+
+/// One view of the model: its pose in the model's world and how it got it.
+struct ModelView {
+  std::string name;
+  core::Pose T_world_camera = core::Pose::Identity();
+  bool registered = true;
+  std::string status = "ok";  ///< the registration's status
+  std::size_t inliers = 0;
+  double rmse_m = 0;
+};
+
 /// One object of the model, as its solid model at its pose.
 struct ModelObject {
   int id = 0;                ///< unique within the model (`wsm access --target ID`)
@@ -31,6 +57,7 @@ struct ModelObject {
   /// Accessible directions in the object frame (seed 000 Fig. 11); empty means "derive the
   /// defaults from the mesh bounds" (recognize::default_access_directions).
   std::vector<recognize::AccessDirection> access;
+  Provenance provenance{};
 };
 
 /// A plane of the model: its name ("table", "floor", "wall", "plane_3"), the plane (normal
@@ -39,6 +66,7 @@ struct ModelObject {
 struct ModelPlane {
   std::string name;
   core::Plane plane;
+  Provenance provenance{};
 };
 
 struct WorkspaceModel {
@@ -46,6 +74,8 @@ struct WorkspaceModel {
   std::vector<ModelObject> objects;
   std::optional<octree::Octree> obstacles;        ///< unknown obstacles (occupied / empty / unknown)
   std::optional<octree::LocalitySphere> locality; ///< the target's, when computed
+  Provenance obstacles_provenance{};              ///< of the octree
+  std::vector<ModelView> views;                   ///< the views it was built from, in order
   /// Index of the object whose id is `id`, or -1.
   [[nodiscard]] int find_object(int id) const {
     for (std::size_t i = 0; i < objects.size(); ++i) {
