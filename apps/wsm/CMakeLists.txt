@@ -8,3 +8,6 @@ target_link_libraries(wsm PRIVATE wsm::io wsm::sim wsm::segment wsm::sensing wsm
 target_compile_definitions(wsm PRIVATE WSM_VERSION="${PROJECT_VERSION}")
 wsm_set_warnings(wsm)
 wsm_set_sanitizers(wsm)
+# wsm view: the static file server of an export's report (one thread per connection)
+target_sources(wsm PRIVATE view_command.cpp viewer_assets.cpp)
+target_link_libraries(wsm PRIVATE Threads::Threads)

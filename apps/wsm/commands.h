@@ -28,5 +28,6 @@ void add_model_command(CLI::App& app, const GlobalOptions& global);
 void add_access_command(CLI::App& app, const GlobalOptions& global);
 void add_plan_command(CLI::App& app, const GlobalOptions& global);
 void add_robot_command(CLI::App& app, const GlobalOptions& global);
+void add_view_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli
