@@ -42,6 +42,7 @@ add_subdirectory(src/scene)
 add_subdirectory(src/access)
 add_subdirectory(src/robot)
 add_subdirectory(src/plan)
+add_subdirectory(src/cycle)
 
 if(WSM_BUILD_CLI)
   add_subdirectory(apps/wsm)

@@ -202,6 +202,21 @@ wsm_add_test(test_plan
   SOURCES plan/test_pick_plan.cpp plan/test_collision_world.cpp plan/test_arm_checker.cpp plan/test_motion_check.cpp plan/test_joint_planner.cpp plan/test_plan_bad_inputs.cpp
   LIBS wsm::plan wsm::sim)
 
+# The cycle's configuration file (every stage's parameters): defaults, overrides, bad files; and
+# `wsm config`: the printed defaults pass --check, a bad file exits 2 naming the key.
+wsm_add_test(test_cycle SOURCES cycle/test_config.cpp LIBS wsm::cycle nlohmann_json::nlohmann_json)
+if(WSM_BUILD_CLI)
+  add_test(NAME cli_config_defaults_check
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" config --print-defaults > \"$d/cycle.json\" && \"$0\" config --check \"$d/cycle.json\"; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_config_defaults_check PROPERTIES PASS_REGULAR_EXPRESSION "cycle\\.json: ok")
+  add_test(NAME cli_config_bad_file
+    COMMAND sh -c "d=$(mktemp -d) && echo '{\"model\": {\"octree\": {\"finest_leaf_mm\": 1}}}' > \"$d/bad.json\" && \"$0\" config --check \"$d/bad.json\"; echo \"exit status $?\"; rm -rf \"$d\""
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_config_bad_file PROPERTIES
+    PASS_REGULAR_EXPRESSION "bad\\.json: unknown key model\\.octree\\.finest_leaf_mm \\(known keys here: finest_leaf_m,.*exit status 2")
+endif()
+
 if(WSM_BUILD_CLI)
   # wsm octree: a simulated scene fused from two views with the known objects masked by truth,
   # written as .bt; real PCL mug scene; bad target and radius.

@@ -29,5 +29,7 @@ void add_access_command(CLI::App& app, const GlobalOptions& global);
 void add_plan_command(CLI::App& app, const GlobalOptions& global);
 void add_robot_command(CLI::App& app, const GlobalOptions& global);
 void add_view_command(CLI::App& app, const GlobalOptions& global);
+void add_config_command(CLI::App& app, const GlobalOptions& global);
+void add_demo_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli

@@ -37,6 +37,8 @@ int run(int argc, char** argv) {
   wsm::cli::add_plan_command(app, global);
   wsm::cli::add_robot_command(app, global);
   wsm::cli::add_view_command(app, global);
+  wsm::cli::add_config_command(app, global);
+  wsm::cli::add_demo_command(app, global);
 
   auto logger = spdlog::stderr_color_mt("wsm");
   spdlog::set_default_logger(logger);
@@ -55,15 +57,15 @@ int run(int argc, char** argv) {
     // whichever of CLI11's own codes the error carries.
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
-  } catch (const wsm::io::FileError& e) {
+  } catch (const wsm::io::FileError& e) {  // bad input: exit 2, as a bad command line
     std::fprintf(stderr, "wsm: error: %s\n", e.what());
-    return 1;
+    return 2;
   } catch (const std::runtime_error& e) {  // e.g. no EGL display, objects that do not fit
     std::fprintf(stderr, "wsm: error: %s\n", e.what());
     return 1;
   } catch (const std::invalid_argument& e) {
     std::fprintf(stderr, "wsm: error: %s\n", e.what());
-    return 1;
+    return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "wsm: internal error: %s\n", e.what());
     return 1;

@@ -61,19 +61,9 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
                   : opt->sensor == "tof"  ? sim::SensorKind::tof
                                           : sim::SensorKind::rgbd;
     sensor.noise = !opt->noise_free;
-    const core::PinholeCamera camera{525, 525, 319.5, 239.5, 640, 480, 0.1, 10.0};
-    const Eigen::Vector3d target = scene.objects.empty()
-                                       ? Eigen::Vector3d(0, 0, scene.table_height_m)
-                                       : Eigen::Vector3d(scene.target().T_world_object.translation());
-    // Views from the room side of the table (toward -y, away from the wall), 50 degrees up,
-    // spread over 120 degrees of azimuth.
-    const auto poses = sim::views_around(target + Eigen::Vector3d(0, 0, 0.05), opt->views, opt->distance,
-                                         50 * std::numbers::pi / 180, 120 * std::numbers::pi / 180,
-                                         target - Eigen::Vector3d(0, 1, 0));
-    sim::Random rng(opt->seed ^ 0x5eed5eedULL);
-    std::vector<sim::SensorFrame> frames;
     auto render_stage = timer.scope("render views");
-    for (const auto& T : poses) frames.push_back(sim::simulate_view(scene_renderer, camera, T, sensor, rng));
+    const std::vector<sim::SensorFrame> frames =
+        sim::target_views(scene_renderer, scene, opt->views, sensor, opt->distance, opt->seed);
     render_stage.stop();
     auto write = timer.scope("write files");
     sim::write_sim_output(opt->out, scene, frames, sensor);

@@ -163,4 +163,18 @@ std::vector<core::Pose> views_around(const Eigen::Vector3d& target, int count, d
   return poses;
 }
 
+std::vector<SensorFrame> target_views(SceneRenderer& scene, const Scene& description, int count,
+                                      const SensorParams& params, double distance_m, std::uint64_t seed) {
+  const core::PinholeCamera camera{525, 525, 319.5, 239.5, 640, 480, 0.1, 10.0};
+  const Eigen::Vector3d target = description.objects.empty()
+                                     ? Eigen::Vector3d(0, 0, description.table_height_m)
+                                     : Eigen::Vector3d(description.target().T_world_object.translation());
+  const auto poses = views_around(target + Eigen::Vector3d(0, 0, 0.05), count, distance_m, 50 * M_PI / 180,
+                                  120 * M_PI / 180, target - Eigen::Vector3d(0, 1, 0));
+  Random rng(seed ^ 0x5eed5eedULL);
+  std::vector<SensorFrame> frames;
+  for (const auto& T : poses) frames.push_back(simulate_view(scene, camera, T, params, rng));
+  return frames;
+}
+
 }  // namespace wsm::sim

@@ -105,4 +105,12 @@ class WSM_SIM_EXPORT SceneRenderer {
 /// A camera at `eye` looking at `target` with world +z up (now in core; kept here for callers).
 using core::look_at;
 
+/// The views `wsm sim` renders: `count` cameras (640 × 480, f = 525 px) `distance_m` from a
+/// point 5 cm above the scene's target (the table's centre when it has no object), 50° up,
+/// spread over 120° of azimuth on the room side of the table (toward −y, away from the wall),
+/// with the sensor's noise drawn from `seed`. The same seed gives the same views.
+[[nodiscard]] WSM_SIM_EXPORT std::vector<SensorFrame> target_views(SceneRenderer& scene, const Scene& description,
+                                                                   int count, const SensorParams& params,
+                                                                   double distance_m, std::uint64_t seed);
+
 }  // namespace wsm::sim
