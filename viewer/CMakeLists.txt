@@ -74,8 +74,8 @@ if(EXISTS ${three_root}/build/three.module.js AND EXISTS ${three_root}/examples/
 else()
   message(WARNING "viewer: run npm ci in viewer/ (scripts/install-deps does); the reports are "
                   "assembled without three.js and say so in the page")
-  # Configure again once npm ci has put three there.
-  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json)
+  # Configure again once npm ci has put three there: creating node_modules/ changes the folder.
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR})
 endif()
 
 set(outputs "")

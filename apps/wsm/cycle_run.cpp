@@ -148,6 +148,7 @@ cycle::CycleRecord run_cycle(const CycleRequest& rq, const GlobalOptions& global
   scene::ModelBuilder builder(std::move(db), rq.target, rq.config.model);
   std::optional<scene::WorkspaceModel> truth;
   if (rq.truth) truth = scene::load_sim_ground_truth(*rq.truth);
+  bool scene_truth = truth.has_value();
   std::vector<core::Pose> true_poses;
   bool all_posed = true;
   sim::Random rng(rq.seed ^ 0x70a5e5eedULL);
@@ -183,6 +184,11 @@ cycle::CycleRecord run_cycle(const CycleRequest& rq, const GlobalOptions& global
     render::Renderer renderer;
     record.pick = cycle::plan_target_pick(renderer, record.model, *record.robot, rq.config.pick);
   }
+  if (!truth && all_posed && !true_poses.empty()) {
+    // A dataset's ground-truth trajectory alone: the registration error against it.
+    truth = scene::WorkspaceModel{};
+    scene_truth = false;
+  }
   if (truth) {
     // Without input poses as the start, the model's world is the first view's camera: the
     // true poses are expressed in it (M0 · G0⁻¹ · G_i).
@@ -193,6 +199,7 @@ cycle::CycleRecord run_cycle(const CycleRequest& rq, const GlobalOptions& global
     }
     record.evaluation = cycle::evaluate(record.model, *truth, all_posed ? poses : std::vector<core::Pose>{},
                                         record.pick ? &*record.pick : nullptr);
+    record.evaluation->scene_truth = scene_truth;
   }
   return record;
 }
@@ -251,6 +258,12 @@ void print_cycle(const cycle::CycleRecord& r, const GlobalOptions& global) {
   if (r.evaluation) {
     const cycle::Evaluation& e = *r.evaluation;
     std::printf("against the ground truth:\n");
+    if (!e.scene_truth) {
+      std::printf("  registration (against the input's camera poses): %zu views, median %.1f mm / %.2f°, worst %.1f mm / "
+                  "%.2f°\n", e.registered_views, e.registration_median_m * 1000, e.registration_median_deg,
+                  e.registration_max_m * 1000, e.registration_max_deg);
+      return;
+    }
     if (e.table_found) {
       std::printf("  table plane: normal %.2f°, offset %.1f mm\n", e.table_normal_deg, e.table_offset_m * 1000);
     } else {

@@ -250,6 +250,7 @@ std::string summary_json(const CycleRecord& r) {
                           {"max_m", e.registration_max_m}, {"median_deg", e.registration_median_deg},
                           {"max_deg", e.registration_max_deg}}},
         {"plan_success", e.plan_success}};
+    if (!e.scene_truth) j["evaluation"] = {{"registration", j["evaluation"]["registration"]}};
   }
   return j.dump(2) + "\n";
 }

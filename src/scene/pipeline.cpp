@@ -53,6 +53,7 @@ struct ModelBuilder::Impl {
   Eigen::Vector3d obstacle_sum = Eigen::Vector3d::Zero();
   std::vector<ModelView> views;
   int octree_first = -1, octree_last = -1, octree_views = 0;
+  std::optional<core::Plane> first_table;  ///< world frame: the first view's table
   bool world_is_input = false;  ///< the first view was placed at its input pose (world +z up)
   bool finished = false;
 
@@ -102,18 +103,14 @@ struct ModelBuilder::Impl {
 
   // Seed 000 §3.2: recognition searches the keypoints above the view's table, up to the
   // tallest known object. The table is chosen among the view's own planes.
-  std::vector<std::uint32_t> search_space(const registration::PreparedView& pv, const core::Pose& T_world_view,
-                                          ViewReport& r) const {
+  std::vector<std::uint32_t> search_space(const registration::PreparedView& pv, const ViewReport& r) const {
     std::vector<std::uint32_t> all;
     for (std::uint32_t i = 0; i < pv.keypoints.size(); ++i) {
       if (pv.keypoints.keypoints[i].position.allFinite()) all.push_back(i);
     }
     if (!params.reduce_search_space) return all;
-    segment::TableParams tp = params.table;
-    if (world_is_input && !tp.up) tp.up = T_world_view.linear().transpose() * Eigen::Vector3d::UnitZ();
-    const segment::TableChoice table = segment::select_table(pv.planes, Eigen::Vector3d::Zero(), tp);
-    r.table = table.index;
-    if (table.index < 0) return all;
+    if (r.table < 0) return all;
+    const segment::TableChoice table{r.table};
     segment::SearchSpaceParams sp = params.search_space;
     if (object_height_m > 0) sp.max_height_m = object_height_m;
     std::vector<Eigen::Vector3f> positions;
@@ -190,11 +187,24 @@ struct ModelBuilder::Impl {
     }
     const core::Pose& T_world_view = r.step.T_world_view;
 
+    // The view's table among its planes (seed 003 §IV-A): the recognizer's search space, and
+    // the model's "table" when the world's up is not known.
+    {
+      segment::TableParams tp = params.table;
+      if (world_is_input && !tp.up) tp.up = T_world_view.linear().transpose() * Eigen::Vector3d::UnitZ();
+      r.table = segment::select_table(pv.planes, Eigen::Vector3d::Zero(), tp).index;
+      if (r.table >= 0 && !first_table) {
+        const core::Plane& p = pv.planes[static_cast<std::size_t>(r.table)].plane;
+        const Eigen::Vector3d n = T_world_view.linear() * p.normal;
+        first_table = core::Plane::from_point_normal(T_world_view * (-p.offset * p.normal), n);
+      }
+    }
+
     // Recognition in the reduced search space (seeds 000/001 §IV).
     std::vector<recognize::Detection> detections;
     if (recognizer && pv.keypoints.size() > 0) {
       t0 = Clock::now();
-      const std::vector<std::uint32_t> search = search_space(pv, T_world_view, r);
+      const std::vector<std::uint32_t> search = search_space(pv, r);
       r.search_space = search.size();
       const recognize::Recognition rec = recognizer->recognize({&pv.keypoints, &search, &pv.cloud, pv.camera});
       detections = rec.detections;
@@ -366,6 +376,20 @@ struct ModelBuilder::Impl {
     std::optional<Eigen::Vector3d> first_camera;
     for (const ModelView& v : views) {
       if (v.registered && !first_camera) first_camera = v.T_world_camera.translation();
+    }
+    if (table < 0 && first_table) {
+      // Without the world's up: the tracked plane that is the first view's table.
+      double best_offset = 0.05;
+      for (std::size_t i = 0; i < tracked.size(); ++i) {
+        const core::Plane& p = tracked[i].plane;
+        const double c = p.normal.dot(first_table->normal);
+        if (std::abs(c) < std::cos(10.0 * M_PI / 180.0)) continue;
+        const double d = std::abs(p.offset - (c > 0 ? first_table->offset : -first_table->offset));
+        if (d < best_offset) {
+          best_offset = d;
+          table = static_cast<int>(i);
+        }
+      }
     }
     for (std::size_t i = 0; i < tracked.size(); ++i) {
       ModelPlane p;

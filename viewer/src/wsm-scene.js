@@ -114,14 +114,22 @@ function pointAlong(path, t, out) {
   return out.lerpVectors(path.points[i - 1], path.points[i], l1 > l0 ? (s - l0) / (l1 - l0) : 0);
 }
 
-/** Bounds of what is shown by default (the empty octree cells and the marker left out). */
-function visibleBounds(layers) {
-  const box = new THREE.Box3();
-  for (const [name, info] of Object.entries(layers)) {
-    if (name === 'octree_empty') continue;
-    for (const o of info.objects) box.expandByObject(o, true);
+/**
+ * Bounds to frame the view on: the workspace's content (objects, obstacle points, occupied cells,
+ * grasps, path, robot), not the unknown or empty cells (the octree's unobserved space reaches
+ * far beyond the table); the planes when there is no such content, everything as a last resort.
+ */
+function frameBounds(layers) {
+  const bounds = (names) => {
+    const box = new THREE.Box3();
+    for (const name of names) for (const o of layers[name]?.objects ?? []) box.expandByObject(o, true);
+    return box;
+  };
+  for (const names of [['objects', 'points', 'octree_occupied', 'grasps', 'path', 'robot'], ['planes'], LAYERS]) {
+    const box = bounds(names);
+    if (!box.isEmpty()) return box;
   }
-  return box;
+  return new THREE.Box3();
 }
 
 /**
@@ -194,7 +202,7 @@ export async function createScene(container, opts = {}) {
   const layers = assignLayers(root);
   adjustMaterials(root, gltf.parser);
 
-  const box = visibleBounds(layers);
+  const box = frameBounds(layers);
   const size = box.isEmpty() ? 1 : Math.max(box.getSize(new THREE.Vector3()).length(), 1e-3);
   const centre = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
 

@@ -113,10 +113,17 @@ function errorText(error) {
   }).join(', ');
 }
 
+/** A field of an object or plane, or of its provenance (where wsm's model keeps it). */
+function field(o, key) {
+  return o[key] !== undefined ? o[key] : o.provenance?.[key];
+}
+
 function viewsSeen(o) {
-  const v = Array.isArray(o.views) ? o.views.length : o.views;
+  const views = field(o, 'views');
+  const v = Array.isArray(views) ? views.length : views;
   if (v === undefined) return '';
-  const span = o.first_view !== undefined && o.last_view !== undefined ? ` (${o.first_view}–${o.last_view})` : '';
+  const [first, last] = [field(o, 'first_view'), field(o, 'last_view')];
+  const span = first !== undefined && last !== undefined ? ` (${first}–${last})` : '';
   return `${v}${span}`;
 }
 
@@ -136,7 +143,7 @@ function fillObjects(objects) {
   for (const o of objects) {
     const row = el('tr', { dataset: { objectId: String(o.id ?? '') }, class: o.target ? 'target' : '' },
       el('td', {}, `${o.name ?? '?'}${o.id !== undefined ? ` #${o.id}` : ''}`),
-      el('td', { class: 'num' }, number(o.confidence)),
+      el('td', { class: 'num' }, number(field(o, 'confidence'))),
       el('td', { class: 'num' }, viewsSeen(o)));
     if (hasError) row.append(el('td', { class: 'error' }, errorText(o.error_vs_truth)));
     body.append(row);
@@ -158,20 +165,44 @@ function fillPlanes(planes) {
     const normal = Array.isArray(p.normal) ? p.normal.map((x) => number(x, 3)).join(' ') : '';
     body.append(el('tr', { dataset: { plane: String(p.name ?? '') } }, el('td', {}, p.name ?? '?'),
       el('td', { class: 'num' }, number(p.area_m2, 3)), el('td', {}, `${normal}, ${number(p.d, 3)}`),
-      el('td', { class: 'num' }, Array.isArray(p.views) ? p.views.length : (p.views ?? '')),
-      el('td', { class: 'num' }, number(p.confidence))));
+      el('td', { class: 'num' }, viewsSeen(p)),
+      el('td', { class: 'num' }, number(field(p, 'confidence')))));
   }
   table.append(body);
 }
 
-function fillFacts(dl, facts) {
-  dl.replaceChildren();
-  for (const [k, v] of Object.entries(facts)) {
-    if (v === undefined) continue;
-    const text = typeof v === 'object' && v !== null ? JSON.stringify(v) : typeof v === 'number' && !Number.isInteger(v)
-      ? v.toPrecision(4) : String(v);
-    dl.append(el('dt', {}, k), el('dd', { dataset: { key: k } }, text));
+/** One figure as text: metres as mm, radians and degrees as °, fractions as %. */
+function valueText(key, v) {
+  if (typeof v === 'boolean' || typeof v === 'string') return String(v);
+  if (typeof v !== 'number') return JSON.stringify(v);
+  if (Number.isInteger(v)) return String(v);
+  if (key.endsWith('_m')) return `${(v * 1000).toFixed(1)} mm`;
+  if (key.endsWith('_deg')) return `${v.toFixed(2)}°`;
+  if (key.endsWith('_rad')) return `${(v * 180 / Math.PI).toFixed(2)}°`;
+  if (key.endsWith('_ms')) return `${v.toFixed(1)} ms`;
+  if (key.endsWith('fraction')) return `${(100 * v).toFixed(1)} %`;
+  return v.toPrecision(4);
+}
+
+/** Nested objects as "a b" keys; matrices and long lists are left out (the JSON files have them). */
+function flatten(facts, prefix = '', out = []) {
+  for (const [k, v] of Object.entries(facts ?? {})) {
+    const key = prefix ? `${prefix} ${k}` : k;
+    if (v === undefined || v === null) continue;
+    if (Array.isArray(v)) {
+      if (v.length <= 4 && v.every((x) => typeof x !== 'object')) out.push([key, v.map((x) => valueText(k, x)).join(', ')]);
+    } else if (typeof v === 'object') {
+      flatten(v, key, out);
+    } else {
+      out.push([key, valueText(k, v)]);
+    }
   }
+  return out;
+}
+
+function fillFacts(dl, facts, prefix = '') {
+  dl.replaceChildren();
+  for (const [k, text] of flatten(facts, prefix)) dl.append(el('dt', {}, k), el('dd', { dataset: { key: k } }, text));
 }
 
 function fillPlan(plan) {
@@ -183,7 +214,7 @@ function fillPlan(plan) {
   status.textContent = `plan: ${plan.success ? 'success' : 'failed'}${plan.status ? ` (${plan.status})` : ''}`;
   status.classList.add(plan.success ? 'ok' : 'bad');
   status.dataset.success = String(Boolean(plan.success));
-  fillFacts($('#plan-details'), plan);
+  fillFacts($('#plan-details'), plan, 'plan');
 }
 
 /** Draws a view's detection boxes (bbox_px in image pixels) on the canvas over its image. */
@@ -262,7 +293,7 @@ async function loadFigures() {
     fillObjects(Array.isArray(s.objects) ? s.objects : []);
     fillPlanes(Array.isArray(s.planes) ? s.planes : []);
     fillPlan(s.plan);
-    fillFacts($('#octree-counts'), Object.fromEntries(Object.entries(s.octree ?? {}).map(([k, v]) => [`octree ${k}`, v])));
+    fillFacts($('#octree-counts'), s.octree ?? {}, 'octree');
     if (s.evaluation) fillFacts($('#evaluation'), s.evaluation);
     images = fillViews(Array.isArray(s.views) ? s.views : []);
   } else {

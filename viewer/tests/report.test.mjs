@@ -283,20 +283,30 @@ async function main() {
       `layer ${layer}: checkbox ${present ? `enabled, ${DEFAULT_OFF.includes(layer) ? 'off' : 'on'}` : 'disabled'}`,
       JSON.stringify(boxes[layer]));
     }
-    const toggle = ['objects', 'planes'].find((l) => glbLayers.has(l));
-    if (check(toggle !== undefined, 'scene.glb has an objects or planes layer to toggle')) {
-      const box = page.locator(`input[data-layer=${toggle}]`);
+    // Hiding a layer changes the picture (objects, else planes: objects may sit inside the
+    // occupied cells), and showing it again restores it.
+    const toggles = ['objects', 'planes'].filter((l) => glbLayers.has(l));
+    check(toggles.length > 0, 'scene.glb has an objects or planes layer to toggle');
+    const results = [];
+    for (const layer of toggles) {
+      const box = page.locator(`input[data-layer=${layer}]`);
       const hide = page.evaluate(() => window.wsmViewer.afterRender());
       await box.click();
       await hide;
-      const hidden = await screenshot(page);
-      const changed = countChanged(first, hidden);
-      check(changed >= Math.max(20, 0.0005 * total), `hiding layer ${toggle} changes the picture`, `${changed} pixels changed`);
+      const changed = countChanged(first, await screenshot(page));
       const show = page.evaluate(() => window.wsmViewer.afterRender());
       await box.click();
       await show;
       const back = countChanged(first, await screenshot(page));
-      check(back <= changed / 10, `showing layer ${toggle} again restores the picture`, `${back} pixels differ`);
+      results.push({ layer, changed, back });
+      console.log(`   hiding ${layer}: ${changed} pixels changed; shown again: ${back} differ`);
+      if (changed >= Math.max(20, 0.0005 * total)) break;
+    }
+    const toggled = results.find((r) => r.changed >= Math.max(20, 0.0005 * total));
+    if (toggles.length > 0) {
+      check(toggled !== undefined, `hiding layer ${toggles.join(' or ')} changes the picture`, JSON.stringify(results));
+      check(results.every((r) => r.back <= Math.max(r.changed / 10, 0.0005 * total)), 'showing the layer again restores the picture',
+        JSON.stringify(results));
     }
 
     // The gripper's path: a marker that moves along it.

@@ -53,6 +53,9 @@ struct StageRow {
 /// A model against a simulator's ground truth (scene::load_sim_ground_truth and the views'
 /// true camera poses, in the same world).
 struct Evaluation {
+  /// False when only camera poses were known (a dataset's ground-truth trajectory): then
+  /// only the registration fields mean anything.
+  bool scene_truth = true;
   // The table (seed 001 §III): the model plane named "table" against the true one.
   bool table_found = false;
   double table_normal_deg = 0, table_offset_m = 0;
