@@ -63,6 +63,15 @@ function adjustMaterials(root, parser) {
       o.material = layerMaterial(o, o.userData.wsmLayer);
       return;
     }
+    // Unlit boxes read as flat blots: octree cells get a lit material of the same colour.
+    if (o.isMesh && o.material.isMeshBasicMaterial && o.userData.wsmLayer?.startsWith('octree_')) {
+      const m = o.material;
+      o.material = new THREE.MeshStandardMaterial({
+        color: m.color, opacity: m.opacity, transparent: m.transparent, depthWrite: m.depthWrite,
+        side: m.side, metalness: 0, roughness: 0.9,
+      });
+      return;
+    }
     const materials = Array.isArray(o.material) ? o.material : [o.material];
     for (const m of materials) {
       if (m.isMeshStandardMaterial && m.metalness > 0.5 && !m.metalnessMap) m.metalness = 0.1;
@@ -115,18 +124,22 @@ function pointAlong(path, t, out) {
 }
 
 /**
- * Bounds to frame the view on: the workspace's content (objects, obstacle points, occupied cells,
- * grasps, path, robot), not the unknown or empty cells (the octree's unobserved space reaches
- * far beyond the table); the planes when there is no such content, everything as a last resort.
+ * Bounds to frame the view on: the table and what stands on it or reaches it (objects, grasps,
+ * path, robot); else the obstacles (points, occupied cells); else the planes; else everything.
+ * Not the unknown or empty cells: the octree's unobserved space reaches far beyond the table.
  */
 function frameBounds(layers) {
-  const bounds = (names) => {
+  const nameOf = (o) => o.userData.name ?? o.name;
+  const groups = [
+    [...['objects', 'grasps', 'path', 'robot'].flatMap((l) => layers[l]?.objects ?? []),
+      ...(layers.planes?.objects ?? []).filter((o) => nameOf(o) === 'plane:table')],
+    ['points', 'octree_occupied'].flatMap((l) => layers[l]?.objects ?? []),
+    layers.planes?.objects ?? [],
+    Object.values(layers).flatMap((l) => l.objects),
+  ];
+  for (const objects of groups) {
     const box = new THREE.Box3();
-    for (const name of names) for (const o of layers[name]?.objects ?? []) box.expandByObject(o, true);
-    return box;
-  };
-  for (const names of [['objects', 'points', 'octree_occupied', 'grasps', 'path', 'robot'], ['planes'], LAYERS]) {
-    const box = bounds(names);
+    for (const o of objects) box.expandByObject(o, true);
     if (!box.isEmpty()) return box;
   }
   return new THREE.Box3();
@@ -227,7 +240,7 @@ export async function createScene(container, opts = {}) {
   // A view from the front-right and above, as a robot's operator stands (y is up in glTF).
   camera.near = size / 500;
   camera.far = size * 50;
-  camera.position.copy(centre).add(new THREE.Vector3(0.55, 0.55, 0.75).normalize().multiplyScalar(size * 1.3));
+  camera.position.copy(centre).add(new THREE.Vector3(0.55, 0.55, 0.75).normalize().multiplyScalar(size * 1.6));
   controls.target.copy(centre);
   controls.update();
   resize();

@@ -23,7 +23,7 @@ const CHROMIUM_ARGS = ['--headless', '--no-sandbox', '--disable-gpu', '--disable
   '--disable-component-update', '--disable-sync', '--no-first-run'];
 const LAYERS = ['planes', 'objects', 'octree_occupied', 'octree_unknown', 'octree_empty', 'points', 'grasps',
   'path', 'robot'];
-const DEFAULT_OFF = ['octree_empty'];
+const DEFAULT_OFF = ['octree_unknown', 'octree_empty'];  // unknown space hides the rest when shown
 const SKIP = 77;
 
 const [dirArg, wsmArg] = process.argv.slice(2);

@@ -12,5 +12,9 @@ command -v node >/dev/null || { echo "SKIP: node is missing (apt-get install nod
 "$wsm" demo --help >/dev/null 2>&1 || { echo "SKIP: $wsm has no demo command (yet)"; exit 77; }
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-"$wsm" demo --out "$out" --quiet
+# A demo whose plan fails still writes its report (and exits 1): the report is what is tested here.
+if ! "$wsm" demo --out "$out" --quiet; then
+  [[ -f "$out/report.html" ]] || { echo "FAILED: $wsm demo --out $out wrote no report.html"; exit 1; }
+  echo "note: $wsm demo exited non-zero; testing the report it wrote"
+fi
 node "$here/report.test.mjs" "$out" "$wsm"
