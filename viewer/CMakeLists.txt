@@ -105,8 +105,9 @@ if(WSM_BUILD_TESTS AND TARGET wsm)
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/run-report-test.sh $<TARGET_FILE:wsm>)
   set_tests_properties(viewer_report PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 LABELS "browser"
     ENVIRONMENT "WSM_VIEWER_ASSETS=${WSM_VIEWER_ASSETS_DIR}")
-  # wsm view refuses a folder with no report.html, in one line.
-  add_test(NAME cli_view_no_report COMMAND wsm view ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  # wsm view refuses a folder with no report.html, in one line, with exit status 2 (bad input).
+  add_test(NAME cli_view_no_report
+    COMMAND sh -c "\"$0\" view \"$1\" 2>&1; echo \"exit $?\"" $<TARGET_FILE:wsm> ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(cli_view_no_report PROPERTIES
-    PASS_REGULAR_EXPRESSION "wsm: error: [^\n]*tests has no report.html: write one with wsm demo --out ")
+    PASS_REGULAR_EXPRESSION "^wsm: error: [^\n]*tests has no report.html: write one with wsm demo --out [^\n]*\nexit 2\n$")
 endif()

@@ -53,7 +53,7 @@ struct ViewOptions {
 constexpr std::size_t kMaxHeaderBytes = 16 * 1024;
 constexpr std::size_t kMaxConnections = 64;
 constexpr auto kPollSlice = std::chrono::milliseconds(200);
-constexpr auto kIdleTimeout = std::chrono::seconds(5);     ///< keep-alive connection with no request
+constexpr auto kIdleTimeout = std::chrono::seconds(5);  ///< keep-alive connection with no request
 constexpr auto kHeaderTimeout = std::chrono::seconds(10);  ///< a request's headers, once begun
 constexpr int kSendTimeoutSeconds = 10;                    ///< a client that stops reading
 
@@ -110,7 +110,8 @@ class Fd {
 
 [[nodiscard]] std::string_view trim(std::string_view s) {
   while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -192,16 +193,26 @@ struct Resolved {
 
 [[nodiscard]] std::string_view reason(int status) {
   switch (status) {
-    case 200: return "OK";
-    case 400: return "Bad Request";
-    case 403: return "Forbidden";
-    case 404: return "Not Found";
-    case 405: return "Method Not Allowed";
-    case 408: return "Request Timeout";
-    case 431: return "Request Header Fields Too Large";
-    case 500: return "Internal Server Error";
-    case 503: return "Service Unavailable";
-    default: return "Error";
+    case 200:
+      return "OK";
+    case 400:
+      return "Bad Request";
+    case 403:
+      return "Forbidden";
+    case 404:
+      return "Not Found";
+    case 405:
+      return "Method Not Allowed";
+    case 408:
+      return "Request Timeout";
+    case 431:
+      return "Request Header Fields Too Large";
+    case 500:
+      return "Internal Server Error";
+    case 503:
+      return "Service Unavailable";
+    default:
+      return "Error";
   }
 }
 
@@ -230,7 +241,8 @@ bool send_all(int fd, std::string_view data) {
 
 bool send_error(int fd, int status, bool head, bool keep_alive, std::string_view extra = {}) {
   const std::string body = std::to_string(status) + " " + std::string(reason(status)) + "\n";
-  std::string response = header_block(status, "text/plain; charset=utf-8", body.size(), keep_alive, extra);
+  std::string response =
+      header_block(status, "text/plain; charset=utf-8", body.size(), keep_alive, extra);
   if (!head) response += body;
   return send_all(fd, response);
 }
@@ -305,7 +317,8 @@ struct Request {
   const std::string_view version = line.substr(sp2 + 1);
   if (version != "HTTP/1.1" && version != "HTTP/1.0") return r;
   r.keep_alive = version == "HTTP/1.1";
-  std::string_view rest = line_end == std::string_view::npos ? std::string_view{} : header.substr(line_end + 2);
+  std::string_view rest =
+      line_end == std::string_view::npos ? std::string_view{} : header.substr(line_end + 2);
   while (!rest.empty()) {
     const std::size_t end = rest.find("\r\n");
     const std::string_view field = rest.substr(0, end);
@@ -382,7 +395,8 @@ void serve_connection(int fd, const fs::path& root, const std::atomic<bool>& sto
     const int error = errno;
     ::close(fd);
     throw std::runtime_error("cannot listen on " + host + ":" + std::to_string(port) + ": " +
-                             std::strerror(error) + (port != 0 ? " (--port 0 picks a free port)" : ""));
+                             std::strerror(error) +
+                             (error == EADDRINUSE ? " (--port 0 picks a free port)" : ""));
   }
   return fd;
 }
@@ -404,16 +418,19 @@ struct Worker {
 void run(const ViewOptions& opt, const GlobalOptions& global) {
   std::error_code ec;
   if (!fs::is_regular_file(fs::path(opt.dir) / "report.html", ec)) {
-    throw std::runtime_error(opt.dir + " has no report.html: write one with wsm demo --out " + opt.dir +
-                             " or wsm model ... --out " + opt.dir);
+    throw std::invalid_argument(opt.dir + " has no report.html: write one with wsm demo --out " +
+                                opt.dir + " or wsm model ... --out " + opt.dir);
   }
   const fs::path root = fs::canonical(opt.dir);
   const Fd listener(listen_on(opt.host, opt.port));
   const int port = bound_port(listener.get());
-  const std::string url = "http://" + (opt.host == "0.0.0.0" ? std::string("127.0.0.1") : opt.host) + ":" +
+  const std::string url = "http://" +
+                          (opt.host == "0.0.0.0" ? std::string("127.0.0.1") : opt.host) + ":" +
                           std::to_string(port) + "/report.html";
   if (global.json) {
-    std::printf("%s\n", nlohmann::json{{"url", url}, {"port", port}, {"dir", root.string()}}.dump().c_str());
+    std::printf(
+        "%s\n",
+        nlohmann::json{{"url", url}, {"port", port}, {"dir", root.string()}}.dump().c_str());
   } else {
     std::printf("%s\n", url.c_str());
   }
@@ -423,10 +440,11 @@ void run(const ViewOptions& opt, const GlobalOptions& global) {
   const SignalScope signals;
   std::atomic<bool> stop{false};
   std::list<Worker> workers;
-  const auto deadline = opt.once_seconds > 0
-                            ? std::optional(Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                                               std::chrono::duration<double>(opt.once_seconds)))
-                            : std::nullopt;
+  const auto deadline =
+      opt.once_seconds > 0
+          ? std::optional(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(opt.once_seconds)))
+          : std::nullopt;
   while (g_signalled == 0 && (!deadline || Clock::now() < *deadline)) {
     for (auto it = workers.begin(); it != workers.end();) {
       if (it->done->load()) {
@@ -450,7 +468,8 @@ void run(const ViewOptions& opt, const GlobalOptions& global) {
     workers.push_back({std::thread([fd, &root, &stop, done] {
                          try {
                            serve_connection(fd, root, stop);
-                         } catch (const std::exception& e) {  // e.g. out of memory: drop the connection
+                         } catch (
+                             const std::exception& e) {  // e.g. out of memory: drop the connection
                            spdlog::warn("view: connection dropped: {}", e.what());
                          }
                          done->store(true);
@@ -465,13 +484,18 @@ void run(const ViewOptions& opt, const GlobalOptions& global) {
 }  // namespace
 
 void add_view_command(CLI::App& app, const GlobalOptions& global) {
-  auto* cmd = app.add_subcommand(
-      "view", "Serve an export folder (wsm demo/model --out DIR) on 127.0.0.1 and print its report's address");
+  auto* cmd = app.add_subcommand("view",
+                                 "Serve an export folder (wsm demo/model --out DIR) on 127.0.0.1 "
+                                 "and print its report's address");
   auto opt = std::make_shared<ViewOptions>();
   cmd->add_option("dir", opt->dir, "Export folder with report.html")->required();
-  cmd->add_option("--port", opt->port, "TCP port; 0 picks a free one")->check(CLI::Range(0, 65535))->capture_default_str();
-  cmd->add_option("--host", opt->host, "IPv4 address to listen on (0.0.0.0: every interface)")->capture_default_str();
-  cmd->add_option("--once-seconds", opt->once_seconds, "Serve this many seconds, then exit 0 (for tests; 0: until Ctrl-C)")
+  cmd->add_option("--port", opt->port, "TCP port; 0 picks a free one")
+      ->check(CLI::Range(0, 65535))
+      ->capture_default_str();
+  cmd->add_option("--host", opt->host, "IPv4 address to listen on (0.0.0.0: every interface)")
+      ->capture_default_str();
+  cmd->add_option("--once-seconds", opt->once_seconds,
+                  "Serve this many seconds, then exit 0 (for tests; 0: until Ctrl-C)")
       ->check(CLI::NonNegativeNumber);
   cmd->callback([opt, &global] { run(*opt, global); });
 }
