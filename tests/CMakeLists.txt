@@ -275,24 +275,25 @@ if(WSM_BUILD_CLI)
     COMMAND sh -c "d=$(mktemp -d) && ${write_scan} && \"$0\" register \"$d/scan.ply\" \"$d/scan.ply\" --method features; echo \"exit status $?\"; rm -rf \"$d\""
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_register_features_without_image_fails PROPERTIES
-    PASS_REGULAR_EXPRESSION "scan\\.ply has no image registered with its points, so it has no SIFT features: use --method icp.*exit status 1")
+    PASS_REGULAR_EXPRESSION "scan\\.ply has no image registered with its points, so it has no SIFT features: use --method icp.*exit status 2")
   add_test(NAME cli_register_missing_file_fails
     COMMAND sh -c "\"$0\" register does-not-exist.pcd does-not-exist-either.pcd --method icp; echo \"exit status $?\""
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_register_missing_file_fails PROPERTIES
-    PASS_REGULAR_EXPRESSION "wsm: error: does-not-exist\\.pcd: cannot open.*exit status 1")
+    PASS_REGULAR_EXPRESSION "wsm: error: does-not-exist\\.pcd: cannot open.*exit status 2")
   add_test(NAME cli_model_not_a_dataset_fails
-    COMMAND sh -c "d=$(mktemp -d) && ${write_scan} && \"$0\" model \"$d/scan.ply\"; echo \"exit status $?\"; rm -rf \"$d\""
+    COMMAND sh -c "d=$(mktemp -d) && ${write_scan} && \"$0\" model \"$d/scan.ply\" --out \"$d/out\"; echo \"exit status $?\"; test -e \"$d/out\" && echo 'partial output left'; rm -rf \"$d\""
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_model_not_a_dataset_fails PROPERTIES
-    PASS_REGULAR_EXPRESSION "scan\\.ply is not a dataset folder; wsm model registers a sequence of views \\(use wsm register for two files\\).*exit status 1")
+    PASS_REGULAR_EXPRESSION "scan\\.ply is not an organized camera-frame cloud.*exit status 2"
+    FAIL_REGULAR_EXPRESSION "partial output left")
   # A simulated scene, no database: every view registered, near the scene's camera poses (the
   # median includes the first view, whose error is 0 by definition, so the worst is checked too).
   add_test(NAME cli_model_sim
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 3 --objects 1 --clutter 1 --seed 5 -q && \"$0\" model \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_model_sim PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"error_vs_truth\": {[^}]*\"max_translation_m\": ${below_2cm}[^}]*\"median_translation_m\": ${below_1cm}.*\"registered\": 3,"
+    PASS_REGULAR_EXPRESSION "\"registration\": {[^}]*\"max_m\": ${below_2cm}[^}]*\"median_m\": ${below_1cm}[^}]*\"views\": 3"
     FAIL_REGULAR_EXPRESSION "\"registered\": false")
   # Repeated texture: the table's print is tiled 4 x 4 (a ~0.3 m period) and these views are 60
   # degrees apart; the transform one tile off has more keypoint matches than the true one, and
@@ -302,14 +303,14 @@ if(WSM_BUILD_CLI)
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 3 --objects 1 --clutter 1 --seed 6 -q && \"$0\" model \"$d\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_model_sim_repeated_print PROPERTIES
-    PASS_REGULAR_EXPRESSION "\"error_vs_truth\": {[^}]*\"max_translation_m\": ${below_2cm}[^}]*\"median_translation_m\": ${below_1cm}.*\"registered\": 3,"
+    PASS_REGULAR_EXPRESSION "\"registration\": {[^}]*\"max_m\": ${below_2cm}[^}]*\"median_m\": ${below_1cm}[^}]*\"views\": 3"
     FAIL_REGULAR_EXPRESSION "\"registered\": false")
   # 7-Scenes frames 0, 10, 20, 30 into one model: all four registered, within 2 cm of the poses.
   add_test(NAME cli_model_sevenscenes
-    COMMAND sh -c "test -f \"$1/frame-000030.pose.txt\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" model \"$1\" --frames 0:40:10 --json"
+    COMMAND sh -c "test -f \"$1/frame-000030.pose.txt\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" model \"$1\" --frames 0:40:10 --no-plan --json"
             $<TARGET_FILE:wsm> ${kitchen})
   set_tests_properties(cli_model_sevenscenes PROPERTIES SKIP_RETURN_CODE 77
-    PASS_REGULAR_EXPRESSION "\"error_vs_truth\": {[^}]*\"max_translation_m\": ${below_2cm}.*\"registered\": 4,.*\"frame\": \"frame-000030\""
+    PASS_REGULAR_EXPRESSION "\"registration\": {[^}]*\"max_m\": ${below_2cm}[^}]*\"views\": 4.*\"name\": \"frame-000030\""
     FAIL_REGULAR_EXPRESSION "\"registered\": false")
 
   # wsm access (issue 8): a sim scene's ground truth (seed 4: its can is reachable along four of
@@ -359,10 +360,39 @@ if(WSM_BUILD_CLI)
   # wsm model --out writes the workspace model that wsm access reads (the recognized box with
   # its database directions).
   add_test(NAME cli_model_sim_out_access
-    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 2 --objects 1 --clutter 1 --seed 5 -q && \"$0\" model \"$d/s\" --db \"$1\" --guess --out \"$d/w\" -q && test -s \"$d/w/workspace.json\" && \"$0\" access \"$d/w\" --target 0 --json; rc=$?; rm -rf \"$d\"; exit $rc"
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 2 --objects 1 --clutter 1 --seed 5 -q && \"$0\" model \"$d/s\" --db \"$1\" --guess --out \"$d/w\" -q && test -s \"$d/w/workspace.json\" && \"$0\" access \"$d/w\" --target 0 --allow-unknown --json; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
   set_tests_properties(cli_model_sim_out_access PROPERTIES FIXTURES_REQUIRED catalog_db
     PASS_REGULAR_EXPRESSION "\"accessible\": true,.*\"grasps\": \\[.*\"T_grasp\".*\"name\": \"cereal_box_3\"")
+  # wsm demo (issue 10): the whole cycle on the default cluttered table with three views: the
+  # target recognized, a plan found, every output written; bad options exit 2.
+  add_test(NAME cli_demo
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" demo --out \"$d/demo\" --views 3 --db \"$1\" && for f in workspace.json scene.glb obstacles.bt plan.json timings.csv summary.json; do test -s \"$d/demo/$f\" || { echo \"missing $f\"; exit 1; }; done; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
+  set_tests_properties(cli_demo PROPERTIES FIXTURES_REQUIRED catalog_db TIMEOUT 600
+    PASS_REGULAR_EXPRESSION "target pose: [0-9.]+ mm.*plan: found"
+    FAIL_REGULAR_EXPRESSION "missing ")
+  add_test(NAME cli_demo_bad_sensor COMMAND sh -c "\"$0\" demo --sensor sonar; echo \"exit status $?\"" $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_demo_bad_sensor PROPERTIES PASS_REGULAR_EXPRESSION "sonar.*exit status 2")
+  # wsm model on the PCL mug scan: the table among its planes, the mug an obstacle in the octree.
+  add_test(NAME cli_model_mug
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; d=$(mktemp -d) && \"$0\" model \"$1\" --out \"$d/mug\" --json && test -s \"$d/mug/scene.glb\"; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${mug})
+  set_tests_properties(cli_model_mug PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "\"octree\": {[^}]*\"locality\": {[^}]*}[^\"]*\"occupied\": [1-9][0-9]*,.*\"name\": \"table\"")
+  # Bad input: a target the database does not hold, a missing input; one error line, exit 2,
+  # no output folder.
+  add_test(NAME cli_model_bad_target
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d/s\" --views 1 --objects 1 --clutter 0 -q && \"$0\" model \"$d/s\" --db \"$1\" --target no_such_object --out \"$d/out\"; echo \"exit status $?\"; test -e \"$d/out\" && echo 'partial output left'; rm -rf \"$d\""
+            $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
+  set_tests_properties(cli_model_bad_target PROPERTIES FIXTURES_REQUIRED catalog_db
+    PASS_REGULAR_EXPRESSION "the target no_such_object is not in the object database.*exit status 2"
+    FAIL_REGULAR_EXPRESSION "partial output left")
+  add_test(NAME cli_model_missing_input
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" model \"$d/nothing\" --out \"$d/out\"; echo \"exit status $?\"; test -e \"$d/out\" && echo 'partial output left'; rm -rf \"$d\""
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_model_missing_input PROPERTIES
+    PASS_REGULAR_EXPRESSION "nothing: does not exist.*exit status 2" FAIL_REGULAR_EXPRESSION "partial output left")
   # wsm robot: the built-in arm and the Panda described, forward kinematics (the built-in arm
   # stands straight up at q = 0: TCP at z = 1.496 m), an IK round trip from a bent
   # configuration's pose, the exported URDF read back, and bad inputs.

@@ -326,7 +326,8 @@ struct Fields<scene::PipelineParams> {
                                           field("locality_radius_m", &S::locality_radius_m),
                                           field("locality", &S::locality),
                                           field("registration", &S::registration),
-                                          field("use_camera_poses", &S::use_camera_poses)};
+                                          field("use_camera_poses", &S::use_camera_poses),
+                                          field("kinematics_gate_m", &S::kinematics_gate_m)};
 };
 
 template <>

@@ -33,6 +33,16 @@ struct ObjectTrack {
   double best_rmse_m = std::numeric_limits<double>::infinity();
 };
 
+registration::ModelRegistrarParams registrar_params(const PipelineParams& p) {
+  registration::ModelRegistrarParams r = p.registration;
+  if (!(p.kinematics_gate_m >= 0) || !std::isfinite(p.kinematics_gate_m)) {
+    throw std::invalid_argument("wsm::scene::ModelBuilder: kinematics_gate_m must be finite and >= 0, got " +
+                                std::to_string(p.kinematics_gate_m));
+  }
+  if (p.use_camera_poses && r.registration.features.guess_gate_m == 0) r.registration.features.guess_gate_m = p.kinematics_gate_m;
+  return r;
+}
+
 }  // namespace
 
 struct ModelBuilder::Impl {
@@ -58,7 +68,7 @@ struct ModelBuilder::Impl {
   bool finished = false;
 
   Impl(recognize::ObjectDatabase db, const TargetChoice& t, const PipelineParams& p)
-      : params(p), target(t), registrar(p.registration) {
+      : params(p), target(t), registrar(registrar_params(p)) {
     params.octree.validate("wsm::scene::ModelBuilder");
     if (!(params.locality_radius_m >= 0) || !std::isfinite(params.locality_radius_m)) {
       throw std::invalid_argument("wsm::scene::ModelBuilder: locality_radius_m must be finite and >= 0, got " +

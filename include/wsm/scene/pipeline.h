@@ -69,6 +69,12 @@ struct PipelineParams {
   /// kinematics); the model's world frame is then the input's. False: features alone, the first
   /// view's camera frame is the world.
   bool use_camera_poses = true;
+  /// With use_camera_poses: feature matches that the view's input pose places farther than this
+  /// from their model keypoint are dropped (the registration's guess_gate_m, when that is 0).
+  /// An arm's kinematics is a few centimetres off; repeated texture and symmetric views can
+  /// otherwise win with a transform tens of centimetres away (seen: 32 cm on a two-view sim
+  /// scene). 0 keeps every match.
+  double kinematics_gate_m = 0.1;
 };
 
 /// One view as the pipeline takes it. Exactly one of: `depth` given through `cloud` (an
