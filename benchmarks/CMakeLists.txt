@@ -177,3 +177,8 @@ if(octomap_FOUND)
   target_include_directories(bench_collision_world PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   wsm_set_warnings(bench_collision_world)
 endif()
+
+# The whole cycle (wsm demo's scene): stage times of the pipeline, the analysis and the plan.
+add_executable(bench_cycle cycle/bench_cycle.cpp)
+target_link_libraries(bench_cycle PRIVATE wsm::cycle wsm::sim benchmark::benchmark)
+wsm_set_warnings(bench_cycle)

@@ -2,6 +2,8 @@
 // `wsm db build` / `wsm db info`: the object database of known objects (seed 002 §IV-A).
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -92,7 +94,12 @@ void add_build(CLI::App& parent, const GlobalOptions& global) {
       auto stage = timer.scope("render_and_detect");
       db.objects.push_back(recognize::build_object_entry(name, mesh, opt->params));
       if (!global.quiet && !global.json) {
-        std::fprintf(stderr, "%s: %zu features\n", name.c_str(), db.objects.back().features.size());
+        if (::isatty(2) == 1) {  // a progress line, rewritten in place
+          std::fprintf(stderr, "\rdatabase: %zu objects, last %s (%zu features)%10s", db.objects.size(), name.c_str(),
+                       db.objects.back().features.size(), "");
+        } else {
+          std::fprintf(stderr, "%s: %zu features\n", name.c_str(), db.objects.back().features.size());
+        }
       }
     };
     if (opt->sim_catalog) {
@@ -106,6 +113,7 @@ void add_build(CLI::App& parent, const GlobalOptions& global) {
       }
       add(std::filesystem::path(path).stem().string(), mesh);
     }
+    if (!global.quiet && !global.json && ::isatty(2) == 1) std::fprintf(stderr, "\n");
     {
       auto stage = timer.scope("write");
       recognize::save_database(opt->out, db);
