@@ -77,20 +77,9 @@ ReadView read_view(const ViewSource& s, const scene::KeypointParams& kp) {
   v.name = fs::path(s.path).filename().string();
   core::Cloud cloud = std::move(in.cloud);
   if (cloud.count_finite() == 0) throw std::invalid_argument(s.path + " has no finite points: nothing to model");
-  // A cloud file: its points in the sensor frame (PCD VIEWPOINT) when a pinhole fits there;
-  // some files carry a VIEWPOINT that is not the sensor's (PCL's test scenes), and then the
-  // cloud's own frame is the camera's.
-  const core::Cloud in_sensor = core::transformed(cloud, cloud.T_cloud_sensor.inverse());
-  if (auto cam = core::fit_pinhole(in_sensor)) {
-    v.camera = cam;
-    cloud = in_sensor;
-  } else if ((cam = core::fit_pinhole(cloud))) {
-    v.camera = cam;
-  } else {
-    throw std::invalid_argument(s.path + " is not an organized camera-frame cloud (no pinhole fits its pixels): the "
-                                         "octree's free space needs depth images; give an RGB-D pair or a dataset folder");
-  }
-  cloud.T_cloud_sensor = core::Pose::Identity();
+  CameraCloud cc = camera_frame_cloud(std::move(cloud), s.path);
+  cloud = std::move(cc.cloud);
+  v.camera = cc.camera;
   if (cloud.has_colors()) v.image = core::color_image(cloud);
   v.cloud = std::move(cloud);
   return out;

@@ -34,6 +34,27 @@ void RgbdOptions::add_to(CLI::App& cmd) {
       ->check(CLI::PositiveNumber);
 }
 
+CameraCloud camera_frame_cloud(core::Cloud cloud, const std::string& path) {
+  CameraCloud out;
+  core::Cloud in_sensor = core::transformed(cloud, cloud.T_cloud_sensor.inverse());
+  std::optional<core::PinholeCamera> cam = core::fit_pinhole(in_sensor);
+  if (cam) {
+    out.T_world_camera = cloud.T_cloud_sensor;
+    out.cloud = std::move(in_sensor);
+  } else if ((cam = core::fit_pinhole(cloud))) {
+    spdlog::warn("{}: its VIEWPOINT is not the camera's pose (no pinhole fits the points in that frame); using the "
+                 "cloud's own frame as the camera frame",
+                 path);
+    out.cloud = std::move(cloud);
+  } else {
+    throw std::invalid_argument(path + " is not an organized camera-frame cloud (no pinhole fits its pixels): free "
+                                       "space needs depth images; give an RGB-D pair or a dataset folder");
+  }
+  out.cloud.T_cloud_sensor = core::Pose::Identity();
+  out.camera = *cam;
+  return out;
+}
+
 core::Cloud frame_to_cloud(const io::Frame& frame) {
   if (!frame.cloud.empty()) return frame.cloud;
   if (frame.depth.empty() || !frame.camera) {

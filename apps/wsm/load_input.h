@@ -63,6 +63,19 @@ struct StereoPairInput {
 /// `size` frames. Throws std::invalid_argument naming --frames for a malformed or empty selection.
 [[nodiscard]] std::vector<std::size_t> parse_frames(const std::string& spec, std::size_t size);
 
+/// A cloud file as a camera's view: its points in the sensor frame (PCD VIEWPOINT) with the
+/// intrinsics fitted to them, T_world_camera the VIEWPOINT (the cloud's own frame stays the
+/// world). Some files carry a VIEWPOINT that is not the sensor's (PCL's test scenes: a half
+/// turn about x, which puts every point behind the camera); then the cloud's own frame is the
+/// camera's when a pinhole fits there (warned). Throws std::invalid_argument naming `path` when
+/// no pinhole fits either way (not an organized camera-frame cloud).
+struct CameraCloud {
+  core::Cloud cloud;  ///< camera frame, T_cloud_sensor identity
+  core::PinholeCamera camera;
+  core::Pose T_world_camera = core::Pose::Identity();
+};
+[[nodiscard]] CameraCloud camera_frame_cloud(core::Cloud cloud, const std::string& path);
+
 /// An organized cloud from a dataset frame (its cloud, or its depth + colour + camera).
 [[nodiscard]] core::Cloud frame_to_cloud(const io::Frame& frame);
 

@@ -122,27 +122,10 @@ std::vector<ViewInput> load_views(const OctreeOptions& o, core::StageTimer& time
   if (in.first_frame.camera) {
     v.camera = *in.first_frame.camera;
   } else {
-    // A cloud file: its points in the sensor frame (PCD VIEWPOINT), intrinsics fitted to them.
-    // Some files carry a VIEWPOINT that is not the sensor's (PCL's test scenes: a half turn
-    // about x, which puts every point behind the camera); then the cloud's own frame is the
-    // camera's when a pinhole fits there.
-    const core::Cloud in_sensor = core::transformed(in.cloud, in.cloud.T_cloud_sensor.inverse());
-    std::optional<core::PinholeCamera> cam = core::fit_pinhole(in_sensor);
-    if (cam) {
-      v.T_world_camera = in.cloud.T_cloud_sensor;  // the cloud's own frame stays the world frame
-      in.cloud = in_sensor;
-    } else if ((cam = core::fit_pinhole(in.cloud))) {
-      spdlog::warn("{}: its VIEWPOINT is not the camera's pose (no pinhole fits the points in that frame); using "
-                   "the cloud's own frame as the camera frame",
-                   o.input);
-      v.T_world_camera = core::Pose::Identity();
-      in.cloud.T_cloud_sensor = core::Pose::Identity();
-    } else {
-      throw std::invalid_argument(o.input +
-                                  " is not an organized camera-frame cloud (no pinhole fits its pixels): free space "
-                                  "needs depth images; give --depth/--intrinsics or a dataset folder");
-    }
-    v.camera = *cam;
+    CameraCloud cc = camera_frame_cloud(std::move(in.cloud), o.input);
+    in.cloud = std::move(cc.cloud);
+    v.camera = cc.camera;
+    v.T_world_camera = cc.T_world_camera;
   }
   if (!o.db.empty() && in.cloud.has_colors()) v.image = core::color_image(in.cloud);
   if (!o.db.empty() && in.kind == InputKind::rgbd) v.image = in.first_frame.color;
