@@ -179,10 +179,14 @@ endif()
 # Self filter (masking, seed 002 §V-B): the rules on analytic cases, bad inputs, and known
 # objects / robot links / detections in free space against the simulator's ground truth; the
 # workspace model's files (a sim folder's ground truth, save / load round trip, bad files).
+# The modelling pipeline (scene::ModelBuilder) on sim scenes against their ground truth
+# (PipelineSim.*, slow under the sanitizers) and its bad inputs (PipelineInputs.*); it loads the
+# catalog database the recognition fixture writes.
 wsm_add_test(test_scene
   SOURCES scene/test_self_filter.cpp scene/test_self_filter_sim.cpp scene/test_object_fusion.cpp
-          scene/test_workspace_file.cpp
-  LIBS wsm::scene wsm::sim nlohmann_json::nlohmann_json)
+          scene/test_workspace_file.cpp scene/test_pipeline.cpp
+  LIBS wsm::scene wsm::sim wsm::sensing nlohmann_json::nlohmann_json
+  PROPERTIES FIXTURES_REQUIRED catalog_db ENVIRONMENT "WSM_TEST_CATALOG_DB=${WSM_TEST_CATALOG_DB}")
 
 # Accessibility by visibility tests (seed 000 §4): walls, thin poles, neighbours, unknown
 # space and the ranking of eq. (1) on scenes with known answers.
@@ -204,7 +208,12 @@ wsm_add_test(test_plan
 
 # The cycle's configuration file (every stage's parameters): defaults, overrides, bad files; and
 # `wsm config`: the printed defaults pass --check, a bad file exits 2 naming the key.
-wsm_add_test(test_cycle SOURCES cycle/test_config.cpp LIBS wsm::cycle nlohmann_json::nlohmann_json)
+# The cycle's stage table, outputs and evaluation on hand-made models and records, and the
+# whole cycle on a sim scene (CycleSim.*, slow under the sanitizers; the catalog database of the
+# recognition fixture).
+wsm_add_test(test_cycle SOURCES cycle/test_config.cpp cycle/test_cycle_outputs.cpp
+  LIBS wsm::cycle wsm::sim wsm::sensing nlohmann_json::nlohmann_json
+  PROPERTIES FIXTURES_REQUIRED catalog_db ENVIRONMENT "WSM_TEST_CATALOG_DB=${WSM_TEST_CATALOG_DB}")
 if(WSM_BUILD_CLI)
   add_test(NAME cli_config_defaults_check
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" config --print-defaults > \"$d/cycle.json\" && \"$0\" config --check \"$d/cycle.json\"; rc=$?; rm -rf \"$d\"; exit $rc"

@@ -62,6 +62,7 @@ struct ModelBuilder::Impl {
   std::size_t obstacle_seen = 0;
   Eigen::Vector3d obstacle_sum = Eigen::Vector3d::Zero();
   std::vector<ModelView> views;
+  std::vector<int> registrar_views;  ///< the view index of each view given to the registrar
   int octree_first = -1, octree_last = -1, octree_views = 0;
   std::optional<core::Plane> first_table;  ///< world frame: the first view's table
   bool world_is_input = false;  ///< the first view was placed at its input pose (world +z up)
@@ -156,9 +157,18 @@ struct ModelBuilder::Impl {
       if (!v.camera) fail(v.name, "a stereo pair needs its camera (intrinsics)");
       if (!(v.baseline_m > 0) || !std::isfinite(v.baseline_m)) fail(v.name, "a stereo pair needs a baseline > 0");
       if (v.image.empty()) fail(v.name, "a stereo pair needs its left image");
+    } else if (!v.image.empty() && !v.cloud.empty() && !v.cloud.is_organized()) {
+      fail(v.name, "a cloud with an image must be organized (the image's pixel grid); it has " +
+                       std::to_string(v.cloud.size()) + " points in one row");
     } else if (!v.image.empty() && v.cloud.is_organized() &&
                (static_cast<std::size_t>(v.image.width) != v.cloud.width || static_cast<std::size_t>(v.image.height) != v.cloud.height)) {
       fail(v.name, "the image (" + std::to_string(v.image.width) + "×" + std::to_string(v.image.height) +
+                       ") and the cloud (" + std::to_string(v.cloud.width) + "×" + std::to_string(v.cloud.height) +
+                       ") differ in size");
+    }
+    if (!stereo && v.camera && v.cloud.is_organized() &&
+        (static_cast<std::size_t>(v.camera->width) != v.cloud.width || static_cast<std::size_t>(v.camera->height) != v.cloud.height)) {
+      fail(v.name, "the camera (" + std::to_string(v.camera->width) + "×" + std::to_string(v.camera->height) +
                        ") and the cloud (" + std::to_string(v.cloud.width) + "×" + std::to_string(v.cloud.height) +
                        ") differ in size");
     }
@@ -183,11 +193,20 @@ struct ModelBuilder::Impl {
     r.planes = pv.planes.size();
     for (std::size_t i = 0; i < pv.cloud.size(); ++i) r.measured_points += pv.cloud.is_finite(i) ? 1 : 0;
 
-    // Registration into the model (seed 000 §3.4).
+    // Registration into the model (seed 000 §3.4). A view without a finite point is not
+    // registered and not given to the registrar: as its first view it would fix the world and
+    // leave a model that no later view can register to.
     t0 = Clock::now();
     const std::optional<core::Pose> guess = params.use_camera_poses ? v.T_world_camera : std::nullopt;
-    if (views.empty()) world_is_input = guess.has_value();
-    r.step = registrar.add(pv.view(), guess);
+    if (r.measured_points == 0) {
+      r.step.result.status = core::StatusCode::too_few_points;
+      r.step.T_world_view = guess.value_or(core::Pose::Identity());
+      r.step.result.T_target_source = r.step.T_world_view;
+    } else {
+      if (registrar_views.empty()) world_is_input = guess.has_value();
+      registrar_views.push_back(r.index);
+      r.step = registrar.add(pv.view(), guess);
+    }
     r.timing.registration_ms = ms_since(t0);
     views.push_back({v.name, r.step.T_world_view, r.step.registered, std::string(core::to_string(r.step.result.status)),
                      r.step.result.inliers, r.step.result.rmse_m});
@@ -309,6 +328,11 @@ struct ModelBuilder::Impl {
     }
   }
 
+  // The view index of the registrar's view `i` (the registrar does not see views without points).
+  int view_of(int i) const {
+    return i >= 0 && static_cast<std::size_t>(i) < registrar_views.size() ? registrar_views[static_cast<std::size_t>(i)] : i;
+  }
+
   WorkspaceModel finish(FinishReport* report) {
     if (finished) throw std::logic_error("wsm::scene::ModelBuilder::finish: called twice");
     finished = true;
@@ -407,9 +431,9 @@ struct ModelBuilder::Impl {
       p.plane = tracked[i].plane;
       if (first_camera) p.plane = p.plane.oriented_towards(*first_camera);  // the free side faces the cameras
       p.provenance.source = "measured";
-      p.provenance.last_view = tracked[i].last_view;
+      p.provenance.last_view = view_of(tracked[i].last_view);
       p.provenance.views = tracked[i].views;
-      p.provenance.first_view = tracked[i].first_view;
+      p.provenance.first_view = view_of(tracked[i].first_view);
       p.provenance.rmse_m = tracked[i].rmse_m;
       p.provenance.confidence = plane_confidence(static_cast<std::size_t>(tracked[i].statistics.count), tracked[i].rmse_m, tracked[i].views);
       m.planes.push_back(std::move(p));
