@@ -59,8 +59,8 @@ struct CycleRecord {
 
 /// Writes the whole folder (see the top of this file). `viewer_assets`: the viewer's assets
 /// folder (report.html and viewer/), copied in; without it no report.html is written and the
-/// rest is. An existing DIR is replaced. Throws io::FileError naming the path that failed; DIR
-/// is then as it was.
+/// rest is. An existing DIR is replaced. Throws io::FileError naming the path that failed, and
+/// std::invalid_argument for a model save_workspace rejects; DIR is then as it was.
 WSM_CYCLE_EXPORT void write_outputs(const std::filesystem::path& dir, const CycleRecord& record,
                                     const std::optional<std::filesystem::path>& viewer_assets);
 

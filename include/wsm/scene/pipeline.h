@@ -124,7 +124,7 @@ struct FinishReport {
   double octree_build_ms = 0;
   octree::LocalitySphere locality;
   std::string locality_source;  ///< "given", "target" (the recognized target), "obstacles"
-  core::Status status;          ///< ok; invalid_input when no view had a valid point
+  core::Status status;          ///< ok; not_found when no view registered
 };
 
 /// The target the model is built around: a database model by name, or a point (world frame of
