@@ -13,6 +13,7 @@
 #include "load_input.h"
 #include "viewer_assets.h"
 #include "wsm/core/depth_to_cloud.h"
+#include "wsm/core/memory_policy.h"
 #include "wsm/io/file_error.h"
 #include "wsm/recognize/object_database.h"
 #include "wsm/render/renderer.h"
@@ -123,6 +124,9 @@ std::optional<fs::path> viewer_assets_or_warn() {
 }
 
 cycle::CycleRecord run_cycle(const CycleRequest& rq, const GlobalOptions& global) {
+  // A real-time cycle keeps its freed memory (core/memory_policy.h: 3x faster keypoints), with
+  // the heap grown once to what a 640 x 480 cycle uses.
+  core::retain_freed_memory(std::size_t{256} << 20);
   cycle::CycleRecord record;
   record.input = rq.input;
   recognize::ObjectDatabase db;

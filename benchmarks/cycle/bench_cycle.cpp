@@ -7,10 +7,12 @@
 // also split into SIFT detection and lifting with depth, which dominate it.
 #include <benchmark/benchmark.h>
 
+#include <cstdlib>
 #include <memory>
 #include <vector>
 
 #include "wsm/core/depth_to_cloud.h"
+#include "wsm/core/memory_policy.h"
 #include "wsm/cycle/cycle.h"
 #include "wsm/recognize/object_database.h"
 #include "wsm/robot/robot_model.h"
@@ -118,4 +120,13 @@ BENCHMARK(BM_RgbdKeypoints)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// As wsm demo and wsm model run: freed memory kept (core/memory_policy.h); WSM_BENCH_DEFAULT_MALLOC=1
+// measures glibc's default policy instead.
+int main(int argc, char** argv) {
+  if (std::getenv("WSM_BENCH_DEFAULT_MALLOC") == nullptr) wsm::core::retain_freed_memory(std::size_t{256} << 20);
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
