@@ -52,7 +52,7 @@ struct ReadView {
   std::optional<core::Pose> true_pose;  ///< the input's camera pose (ground truth or kinematics)
 };
 
-ReadView read_view(const ViewSource& s, const scene::KeypointParams& kp) {
+ReadView read_view(const ViewSource& s) {
   ReadView out;
   scene::PipelineView& v = out.view;
   if (s.frame) {
@@ -70,7 +70,6 @@ ReadView read_view(const ViewSource& s, const scene::KeypointParams& kp) {
       v.cloud = frame_to_cloud(f);
       if (!f.color.empty() && f.color.width == f.depth.width && f.color.height == f.depth.height) v.image = std::move(f.color);
     }
-    (void)kp;
     return out;
   }
   LoadedInput in = load_input(s.path, {});
@@ -147,7 +146,7 @@ cycle::CycleRecord run_cycle(const CycleRequest& rq, const GlobalOptions& global
   sim::Random rng(rq.seed ^ 0x70a5e5eedULL);
   const Progress progress("modelling", rq.views.size(), global);
   for (std::size_t i = 0; i < rq.views.size(); ++i) {
-    ReadView rv = read_view(rq.views[i], rq.config.model.keypoints);
+    ReadView rv = read_view(rq.views[i]);
     if (rv.true_pose) {
       true_poses.push_back(*rv.true_pose);
     } else {

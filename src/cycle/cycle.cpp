@@ -60,6 +60,8 @@ PickOutcome plan_target_pick(render::Renderer& renderer, const scene::WorkspaceM
 
 std::vector<StageRow> stage_rows(const std::vector<scene::ViewReport>& views, const scene::FinishReport& finish,
                                  const PickOutcome* pick) {
+  static const char* const names[7] = {"keypoints", "planes", "recognition", "masking", "octree", "registration",
+                                       "view_total"};
   std::vector<StageRow> rows;
   std::vector<double> sum(7, 0.0);
   double views_total = 0;
@@ -68,8 +70,6 @@ std::vector<StageRow> stage_rows(const std::vector<scene::ViewReport>& views, co
     const double values[7] = {t.keypoints_ms, t.planes_ms,       t.recognition_ms, t.masking_ms,
                               t.octree_ms,    t.registration_ms, t.total_ms};
     StageRow r{v.name, {}};
-    static const char* const names[7] = {"keypoints", "planes",       "recognition", "masking",
-                                         "octree",    "registration", "view_total"};
     for (int k = 0; k < 7; ++k) {
       r.stages.emplace_back(names[k], values[k]);
       sum[static_cast<std::size_t>(k)] += values[k];

@@ -170,6 +170,8 @@ io::GltfNode grasp_node(const access::GraspCandidate& g, int rank) {
   return n;
 }
 
+json plan_value(const CycleRecord& r, bool with_path);
+
 }  // namespace
 
 std::string summary_json(const CycleRecord& r) {
@@ -234,9 +236,7 @@ std::string summary_json(const CycleRecord& r) {
                                  {"source", r.finish.locality_source}};
     }
   }
-  j["plan"] = json::parse(plan_json(r));
-  j["plan"].erase("segments");
-  j["plan"].erase("tcp_path");
+  j["plan"] = plan_value(r, false);
   if (r.evaluation) {
     const Evaluation& e = *r.evaluation;
     j["evaluation"] = {
@@ -268,16 +268,20 @@ std::string timings_csv(const std::vector<StageRow>& rows) {
   return s.str();
 }
 
-std::string plan_json(const CycleRecord& r) {
+namespace {
+
+// plan.json's content; `with_path`: the segments' waypoints and the TCP path too (summary.json
+// leaves them out).
+json plan_value(const CycleRecord& r, bool with_path) {
   json j = {{"attempted", false}, {"success", false}};
-  if (!r.pick) return j.dump(2) + "\n";
+  if (!r.pick) return j;
   const PickOutcome& p = *r.pick;
   j["attempted"] = p.attempted;
   j["robot"] = p.robot;
   if (!p.attempted) {
     j["status"] = "not_attempted";
     j["detail"] = p.skipped;
-    return j.dump(2) + "\n";
+    return j;
   }
   const plan::PickPlan& plan = p.result.plan;
   j["success"] = p.success();
@@ -294,6 +298,7 @@ std::string plan_json(const CycleRecord& r) {
     j["grasp"] = {{"index", plan.grasp}, {"score", plan.candidate.score}, {"opening_m", plan.candidate.opening_m},
                   {"T_world_grasp", rows_json(plan.candidate.T_world_grasp)}};
   }
+  if (!with_path) return j;
   j["segments"] = json::array();
   for (const plan::PlanSegment& s : plan.segments) {
     json w = json::array();
@@ -303,8 +308,12 @@ std::string plan_json(const CycleRecord& r) {
   }
   j["tcp_path"] = json::array();
   for (const Eigen::Vector3d& x : tcp_path(r)) j["tcp_path"].push_back(vec_json(x));
-  return j.dump(2) + "\n";
+  return j;
 }
+
+}  // namespace
+
+std::string plan_json(const CycleRecord& r) { return plan_value(r, true).dump(2) + "\n"; }
 
 io::GltfScene scene_gltf(const CycleRecord& r) {
   io::GltfScene s;

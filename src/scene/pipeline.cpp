@@ -121,13 +121,12 @@ struct ModelBuilder::Impl {
     }
     if (!params.reduce_search_space) return all;
     if (r.table < 0) return all;
-    const segment::TableChoice table{r.table};
     segment::SearchSpaceParams sp = params.search_space;
     if (object_height_m > 0) sp.max_height_m = object_height_m;
     std::vector<Eigen::Vector3f> positions;
     positions.reserve(pv.keypoints.size());
     for (const auto& k : pv.keypoints.keypoints) positions.push_back(k.position);
-    const core::Plane plane = pv.planes[static_cast<std::size_t>(table.index)].plane;
+    const core::Plane plane = pv.planes[static_cast<std::size_t>(r.table)].plane;
     return segment::reduce_search_space(positions, std::span<const core::Plane>(&plane, 1), sp).kept;
   }
 
