@@ -26,26 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// A progress bar on stderr, only when it is a terminal.
-class Progress {
- public:
-  Progress(std::string what, std::size_t total, const GlobalOptions& g)
-      : what_(std::move(what)), total_(total), on_(!g.quiet && !g.json && ::isatty(2) == 1) {}
-  void step(std::size_t done, const std::string& note) const {
-    if (!on_) return;
-    const int width = 30;
-    const int filled = total_ == 0 ? width : static_cast<int>(width * done / total_);
-    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu %-30.30s", what_.c_str(), std::string(static_cast<std::size_t>(filled), '#').c_str(),
-                 std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total_, note.c_str());
-    if (done == total_) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  std::string what_;
-  std::size_t total_;
-  bool on_;
-};
 
 struct ReadView {
   scene::PipelineView view;
@@ -96,6 +76,19 @@ core::Pose perturbed(const core::Pose& T, double sigma_m, double sigma_rad, sim:
 }
 
 }  // namespace
+
+Progress::Progress(std::string what, std::size_t total, const GlobalOptions& g)
+    : what_(std::move(what)), total_(total), on_(!g.quiet && !g.json && ::isatty(2) == 1) {}
+
+void Progress::step(std::size_t done, const std::string& note) const {
+  if (!on_) return;
+  const int width = 30;
+  const int filled = total_ == 0 ? width : static_cast<int>(width * done / total_);
+  std::fprintf(stderr, "\r%s [%s%s] %zu/%zu %-30.30s", what_.c_str(), std::string(static_cast<std::size_t>(filled), '#').c_str(),
+               std::string(static_cast<std::size_t>(width - filled), '.').c_str(), done, total_, note.c_str());
+  if (done == total_) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
 
 std::vector<ViewSource> list_views(const std::vector<std::string>& inputs, const std::string& frames) {
   std::vector<ViewSource> out;

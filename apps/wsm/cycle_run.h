@@ -15,6 +15,18 @@
 
 namespace wsm::cli {
 
+/// A progress bar on stderr, drawn only when stderr is a terminal (never with --quiet / --json).
+class Progress {
+ public:
+  Progress(std::string what, std::size_t total, const GlobalOptions& global);
+  void step(std::size_t done, const std::string& note) const;
+
+ private:
+  std::string what_;
+  std::size_t total_;
+  bool on_;
+};
+
 /// One view to read: a frame of a dataset folder, or a file (cloud, mesh) standing alone.
 struct ViewSource {
   std::string path;

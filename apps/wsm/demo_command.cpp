@@ -93,13 +93,11 @@ void add_demo_command(CLI::App& app, const GlobalOptions& global) {
     } else {
       recognize::ObjectDatabase db;
       const auto& catalog = sim::known_catalog();
+      const Progress progress("database", catalog.size(), global);
       for (std::size_t i = 0; i < catalog.size(); ++i) {
-        if (!global.quiet && !global.json && ::isatty(2) == 1) {
-          std::fprintf(stderr, "\rdatabase [%zu/%zu] %-20s", i + 1, catalog.size(), catalog[i].name.c_str());
-        }
         db.objects.push_back(recognize::build_object_entry(catalog[i].name, catalog[i].mesh, {}));
+        progress.step(i + 1, catalog[i].name);
       }
-      if (!global.quiet && !global.json && ::isatty(2) == 1) std::fprintf(stderr, "\n");
       rq.database = std::move(db);
     }
     rq.views = list_views({input.string()}, "");
