@@ -112,6 +112,7 @@ if(WSM_BUILD_CLI)
     PASS_REGULAR_EXPRESSION "450x375x1.*disparities 0 \\.\\.\\. 63 px.*disparity: 8[0-9]\\.[0-9] % of pixels valid")
 endif()
 wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/test_table_scene.cpp
+             segment/test_view_search_space.cpp
              LIBS wsm::segment wsm::io wsm::sim)
 wsm_add_test(test_sensing SOURCES sensing/test_stereo.cpp LIBS wsm::sensing wsm::io wsm::sim)
 
