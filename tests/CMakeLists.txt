@@ -60,6 +60,13 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_sim_bare_environment PROPERTIES
     PASS_REGULAR_EXPRESSION "frames:  2; first view_00: colour 640x480, depth 640x480, camera pose yes, 2 ground-truth objects")
+  # wsm sim --textureless: exit 0 and the flag in scene.json; the known objects' PLY files carry
+  # their colours, so only the clutter object has a texture PNG (ok is echoed only on success).
+  add_test(NAME cli_sim_textureless
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --objects 2 --clutter 1 --textureless && grep -q '\"textureless\": true' \"$d/scene.json\" && test $(ls \"$d\"/models/*.ply | wc -l) -eq 3 && test $(ls \"$d\"/models/*.png | wc -l) -eq 1 && echo textureless-ok; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_sim_textureless PROPERTIES
+    PASS_REGULAR_EXPRESSION "wrote [^\n]*: 3 objects \\(target [a-z_0-9]+\\), 1 rgbd views, known objects textureless.*textureless-ok")
   add_test(NAME cli_planes_mug_scene
     COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" planes \"$1\" --json"
             $<TARGET_FILE:wsm> ${mug})
@@ -160,6 +167,14 @@ if(WSM_BUILD_CLI)
   add_test(NAME cli_recognize_needs_a_database COMMAND wsm recognize . --db does-not-exist)
   set_tests_properties(cli_recognize_needs_a_database PROPERTIES
     PASS_REGULAR_EXPRESSION "is not an object database .*wsm db build")
+  # The textureless catalog: the same six names; --textureless alone is refused.
+  add_test(NAME cli_db_build_textureless
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" db build --sim-catalog --textureless --views 6 --out \"$d/db\" -q && \"$0\" db info \"$d/db\" && echo textureless-ok; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_db_build_textureless PROPERTIES
+    PASS_REGULAR_EXPRESSION "6 objects.*cereal_box_0 +[0-9]+ +6 .*mug_5.*textureless-ok")
+  add_test(NAME cli_db_build_textureless_needs_catalog COMMAND wsm db build --textureless --out x)
+  set_tests_properties(cli_db_build_textureless_needs_catalog PROPERTIES PASS_REGULAR_EXPRESSION "--textureless requires --sim-catalog")
   add_test(NAME cli_db_build_needs_models COMMAND wsm db build --out x)
   set_tests_properties(cli_db_build_needs_models PROPERTIES PASS_REGULAR_EXPRESSION "name mesh files to add, or --sim-catalog")
 endif()

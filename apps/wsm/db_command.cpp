@@ -24,6 +24,7 @@ struct DbBuildOptions {
   std::vector<std::string> meshes;
   std::string out;
   bool sim_catalog = false;
+  bool textureless = false;
   double scale = 1.0;
   recognize::BuildParams params{};
 };
@@ -63,7 +64,11 @@ void add_build(CLI::App& parent, const GlobalOptions& global) {
   auto opt = std::make_shared<DbBuildOptions>();
   cmd->add_option("meshes", opt->meshes, "Textured mesh files (OBJ, PLY, glTF, ...; metres unless --scale)");
   cmd->add_option("--out", opt->out, "Database folder to write")->required();
-  cmd->add_flag("--sim-catalog", opt->sim_catalog, "Add the known objects that `wsm sim` places");
+  auto* catalog = cmd->add_flag("--sim-catalog", opt->sim_catalog, "Add the known objects that `wsm sim` places");
+  cmd->add_flag("--textureless", opt->textureless,
+                "With --sim-catalog: its textureless variants (`wsm sim --textureless`; same names, plain "
+                "colours, few SIFT features)")
+      ->needs(catalog);
   cmd->add_option("--views", opt->params.views, "Views per object on a sphere")->capture_default_str()->check(CLI::Range(1, 5000));
   cmd->add_option("--distance", opt->params.distances_m, "Camera distances of the view spheres, metres (one or more)")
       ->capture_default_str()
@@ -79,6 +84,7 @@ void add_build(CLI::App& parent, const GlobalOptions& global) {
       "Each object's name is its file's stem; its frame is the mesh's own (objects standing on\n"
       "z = 0 get the right height). Examples:\n"
       "  wsm db build --sim-catalog --out db\n"
+      "  wsm db build --sim-catalog --textureless --out db_plain\n"
       "  wsm db build cereal.obj can.ply --out db --views 120");
   cmd->callback([opt, &global] {
     if (opt->meshes.empty() && !opt->sim_catalog) {
@@ -103,7 +109,9 @@ void add_build(CLI::App& parent, const GlobalOptions& global) {
       }
     };
     if (opt->sim_catalog) {
-      for (const sim::ObjectModel& m : sim::known_catalog()) add(m.name, m.mesh);
+      for (const sim::ObjectModel& m : opt->textureless ? sim::textureless_catalog() : sim::known_catalog()) {
+        add(m.name, m.mesh);
+      }
     }
     for (const std::string& path : opt->meshes) {
       core::Mesh mesh;

@@ -25,6 +25,7 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
     std::string sensor = "rgbd";
     int objects = 3, clutter = 3;
     bool noise_free = false;
+    bool textureless = false;
     double distance = 0.75;
     std::vector<std::string> models;
     double model_scale = 1.0;
@@ -34,14 +35,19 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--seed", opt->seed, "Seed: the same seed gives byte-identical output");
   cmd->add_option("--views", opt->views, "Number of views around the target (seed 000 uses 5)")->check(CLI::Range(1, 100));
   cmd->add_option("--sensor", opt->sensor, "rgbd | stereo | tof")->check(CLI::IsMember({"rgbd", "stereo", "tof"}));
-  cmd->add_option("--objects", opt->objects, "Known (textured, database) objects on the table")->check(CLI::Range(0, 50));
+  cmd->add_option("--objects", opt->objects, "Known (database) objects from the catalog on the table")->check(CLI::Range(0, 50));
   cmd->add_option("--clutter", opt->clutter, "Unknown clutter objects on the table")->check(CLI::Range(0, 50));
   cmd->add_option("--distance", opt->distance, "Camera distance from the target, metres")->check(CLI::Range(0.2, 5.0));
   cmd->add_flag("--noise-free", opt->noise_free, "Exact depth and colour (no sensor noise)");
+  cmd->add_flag("--textureless", opt->textureless,
+                "Known objects without their print: one plain matte colour each, same shapes, names and "
+                "placement (for CAD matching; database: wsm db build --sim-catalog --textureless)");
   cmd->add_option("--model", opt->models, "A mesh file to place as a known object (repeatable; the first is the target)");
   cmd->add_option("--model-scale", opt->model_scale, "Scale of --model files (0.001 for millimetres, e.g. BOP)")
       ->check(CLI::PositiveNumber);
-  cmd->footer("Example:\n  wsm sim --out /tmp/scene --seed 7 --views 5 --sensor rgbd\n  wsm info /tmp/scene");
+  cmd->footer(
+      "Examples:\n  wsm sim --out /tmp/scene --seed 7 --views 5 --sensor rgbd\n  wsm info /tmp/scene\n"
+      "  wsm sim --out /tmp/plain --seed 7 --textureless   # the same scene, its known objects unprinted");
   cmd->callback([opt, &global] {
     core::StageTimer timer;
     auto generate = timer.scope("generate scene");
@@ -49,6 +55,7 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
     params.seed = opt->seed;
     params.known_objects = opt->objects;
     params.clutter_objects = opt->clutter;
+    params.textureless = opt->textureless;
     for (const auto& m : opt->models) params.model_files.push_back({m, opt->model_scale, true});
     const sim::Scene scene = sim::generate_scene(params);
     generate.stop();
@@ -71,13 +78,14 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
     spdlog::debug("{}\n{}", renderer.description(), timer.table());
     if (global.json) {
       nlohmann::json j{{"out", opt->out}, {"seed", opt->seed}, {"views", frames.size()}, {"objects", scene.objects.size()},
-                       {"sensor", opt->sensor}, {"renderer", renderer.description()}};
+                       {"sensor", opt->sensor}, {"textureless", opt->textureless}, {"renderer", renderer.description()}};
       j["timing_ms"] = timings_json(timer);
       std::cout << j.dump(2) << '\n';
     } else if (!global.quiet) {
       std::cout << "wrote " << opt->out << ": " << scene.objects.size() << " objects (target "
                 << (scene.objects.empty() ? std::string("none") : scene.target().model) << "), " << frames.size()
-                << " " << opt->sensor << " views\n" << timer.table();
+                << " " << opt->sensor << " views" << (opt->textureless ? ", known objects textureless" : "") << "\n"
+                << timer.table();
     }
   });
 }

@@ -2,6 +2,7 @@
 #include "wsm/sim/objects.h"
 
 #include <cmath>
+#include <iterator>
 #include <numbers>
 #include <stdexcept>
 
@@ -163,6 +164,29 @@ const std::vector<ObjectModel>& known_catalog() {
   static const std::vector<ObjectModel> catalog = [] {
     Random rng(0x5eed'ca7a'1095ULL);
     return make_object_library(kCatalogSize, 0, rng);
+  }();
+  return catalog;
+}
+
+const std::vector<ObjectModel>& textureless_catalog() {
+  // Plain light household colours (a white mug, a cream box, ...), one per catalog index.
+  static constexpr core::Rgb8 kPlain[kCatalogSize] = {
+      {238, 228, 200},  // cream
+      {200, 202, 204},  // light grey
+      {245, 245, 242},  // white
+      {190, 210, 232},  // pale blue
+      {204, 226, 200},  // pale green
+      {226, 214, 192},  // light beige
+  };
+  static const std::vector<ObjectModel> catalog = [] {
+    std::vector<ObjectModel> plain = known_catalog();
+    for (std::size_t i = 0; i < plain.size(); ++i) {
+      core::Mesh& m = plain[i].mesh;
+      m.texture = {};
+      m.uvs.clear();
+      m.colors.assign(m.vertices.size(), kPlain[i % std::size(kPlain)]);
+    }
+    return plain;
   }();
   return catalog;
 }

@@ -44,6 +44,7 @@ Scene generate_scene(const SceneParams& p) {
   Random rng(p.seed);
   Scene s;
   s.seed = p.seed;
+  s.textureless = p.textureless;
   s.table_size_m = p.table_size_m;
   s.table_height_m = p.table_height_m;
   // Room: floor, wall; table: a 4 cm top and four legs.
@@ -78,7 +79,9 @@ Scene generate_scene(const SceneParams& p) {
   }
   // Known objects come from the fixed catalog (so one object database serves every scene): a
   // random order of its entries, repeated when more are asked for (several instances of one model).
-  const std::vector<ObjectModel>& catalog = known_catalog();
+  // The textureless catalog has the same shapes in the same order and draws nothing from the
+  // generators, so both catalogs give the same placement for a seed.
+  const std::vector<ObjectModel>& catalog = p.textureless ? textureless_catalog() : known_catalog();
   std::vector<std::size_t> order(catalog.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   for (std::size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[model_rng.index(i)]);

@@ -71,16 +71,24 @@ void write_sim_output(const fs::path& dir, const Scene& scene, const std::vector
   j["seed"] = scene.seed;
   j["sensor"] = to_string(sensor.kind);
   j["noise"] = sensor.noise;
+  // Absent from older files: false. The models' appearance itself is in their PLY files.
+  j["textureless"] = scene.textureless;
   j["objects"] = nlohmann::json::array();
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const SceneObject& o = scene.objects[i];
     const ObjectModel& m = scene.models[i];
-    j["objects"].push_back({{"id", o.id}, {"model", o.model}, {"known", o.known}, {"target", o.target},
-                            {"label", o.label()}, {"T_world_object", matrix_rows(o.T_world_object)},
-                            {"mesh", "models/" + m.name + ".ply"}, {"texture", "models/" + m.name + ".png"},
-                            {"footprint_radius_m", m.footprint_radius_m}, {"height_m", m.height_m}});
+    nlohmann::json oj = {{"id", o.id}, {"model", o.model}, {"known", o.known}, {"target", o.target},
+                         {"label", o.label()}, {"T_world_object", matrix_rows(o.T_world_object)},
+                         {"mesh", "models/" + m.name + ".ply"}};
     io::write_ply(dir / "models" / (m.name + ".ply"), m.mesh);
-    if (!m.mesh.texture.empty()) io::write_image(dir / "models" / (m.name + ".png"), m.mesh.texture);
+    // Only a texture that is written is named (a textureless model has vertex colours instead).
+    if (!m.mesh.texture.empty()) {
+      io::write_image(dir / "models" / (m.name + ".png"), m.mesh.texture);
+      oj["texture"] = "models/" + m.name + ".png";
+    }
+    oj["footprint_radius_m"] = m.footprint_radius_m;
+    oj["height_m"] = m.height_m;
+    j["objects"].push_back(std::move(oj));
   }
   j["planes"] = {plane_json("table", scene.table_plane), plane_json("floor", scene.floor_plane),
                  plane_json("wall", scene.wall_plane)};

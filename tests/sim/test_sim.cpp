@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // The simulator against its own ground truth in independent ways: planes from back-projected
 // depth, silhouettes from each object rendered alone, noise statistics against the model.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -9,6 +10,7 @@
 #include "wsm/core/mesh_primitives.h"
 #include "wsm/io/dataset.h"
 #include "wsm/io/file_access.h"
+#include "wsm/io/ply.h"
 #include "wsm/sim/scene.h"
 #include "wsm/sim/scene_writer.h"
 #include "wsm/sim/sensors.h"
@@ -64,6 +66,124 @@ TEST(SimScene, SameSeedSameSceneOtherSeedOtherScene) {
     EXPECT_EQ(a.models[i].mesh.texture.data, b.models[i].mesh.texture.data);
   }
   EXPECT_FALSE(a.objects[0].T_world_object.isApprox(c.objects[0].T_world_object, 1e-6));
+}
+
+TEST(SimScene, TexturelessCatalogIsTheKnownCatalogUnprinted) {
+  const auto& printed = known_catalog();
+  const auto& plain = textureless_catalog();
+  ASSERT_EQ(plain.size(), printed.size());
+  ASSERT_EQ(plain.size(), static_cast<std::size_t>(kCatalogSize));
+  std::vector<core::Rgb8> colours;
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    const core::Mesh& m = plain[i].mesh;
+    EXPECT_EQ(plain[i].name, printed[i].name);  // the same object, so the same name
+    EXPECT_TRUE(plain[i].known);
+    EXPECT_EQ(m.vertices, printed[i].mesh.vertices);
+    EXPECT_EQ(m.triangles, printed[i].mesh.triangles);
+    EXPECT_DOUBLE_EQ(plain[i].footprint_radius_m, printed[i].footprint_radius_m);
+    EXPECT_DOUBLE_EQ(plain[i].height_m, printed[i].height_m);
+    EXPECT_TRUE(printed[i].mesh.has_texture());
+    EXPECT_TRUE(m.texture.empty()) << plain[i].name;
+    EXPECT_TRUE(m.uvs.empty()) << plain[i].name;
+    ASSERT_EQ(m.colors.size(), m.vertices.size()) << plain[i].name;
+    for (const core::Rgb8& c : m.colors) ASSERT_EQ(c, m.colors.front()) << plain[i].name;  // uniform
+    const core::Rgb8 c = m.colors.front();
+    EXPECT_GE(std::min({c.r, c.g, c.b}), 180) << plain[i].name << ": a light colour";
+    EXPECT_EQ(std::count(colours.begin(), colours.end(), c), 0) << plain[i].name << ": one colour per entry";
+    colours.push_back(c);
+  }
+  EXPECT_EQ(&textureless_catalog(), &plain);  // built once
+}
+
+TEST(SimScene, TexturelessSceneHasTheTexturedScenesPlacement) {
+  // Same seed, textured and not: the same models in the same places, only the known objects'
+  // appearance differs (clutter keeps its plain texture).
+  const Scene a = generate_scene({.seed = 3, .known_objects = 4, .clutter_objects = 2});
+  const Scene b = generate_scene({.seed = 3, .known_objects = 4, .clutter_objects = 2, .textureless = true});
+  EXPECT_FALSE(a.textureless);
+  EXPECT_TRUE(b.textureless);
+  ASSERT_EQ(a.objects.size(), 6u);
+  ASSERT_EQ(b.objects.size(), a.objects.size());
+  for (std::size_t i = 0; i < a.objects.size(); ++i) {
+    EXPECT_EQ(b.objects[i].model, a.objects[i].model);
+    EXPECT_EQ(b.objects[i].known, a.objects[i].known);
+    EXPECT_EQ(b.objects[i].target, a.objects[i].target);
+    EXPECT_TRUE(b.objects[i].T_world_object.isApprox(a.objects[i].T_world_object, 0)) << i;
+    EXPECT_EQ(b.models[i].mesh.vertices, a.models[i].mesh.vertices) << i;
+    if (a.objects[i].known) {
+      EXPECT_TRUE(a.models[i].mesh.has_texture());
+      EXPECT_FALSE(b.models[i].mesh.has_texture());
+      EXPECT_TRUE(b.models[i].mesh.uvs.empty());
+      ASSERT_TRUE(b.models[i].mesh.has_colors());
+      const core::Rgb8 c = b.models[i].mesh.colors.front();
+      EXPECT_EQ(std::count(b.models[i].mesh.colors.begin(), b.models[i].mesh.colors.end(), c),
+                static_cast<std::ptrdiff_t>(b.models[i].mesh.vertices.size()));
+    } else {
+      EXPECT_EQ(b.models[i].mesh.texture.data, a.models[i].mesh.texture.data) << i;
+    }
+  }
+}
+
+// The colour variance of the pixels labelled `label`, as the variance of their chromaticity
+// (r, g, b) / (r + g + b) summed over the three: Lambertian shading multiplies R, G and B by one
+// factor, which the chromaticity divides out, so a plain albedo leaves only 8-bit quantization
+// (pixels brighter than r + g + b = 90: ≤ 0.5/90 ≈ 0.006 per channel, variance ≲ 1e-4), while a
+// print of random colour patches (channels in 40 … 240) varies by ~0.1 per channel.
+struct MaskColour {
+  double chroma_variance = 0;
+  std::size_t pixels = 0;
+};
+MaskColour mask_colour(const SensorFrame& f, std::uint32_t label) {
+  double sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0};
+  std::size_t bright = 0;
+  MaskColour m;
+  for (int v = 0; v < f.labels.height; ++v) {
+    for (int u = 0; u < f.labels.width; ++u) {
+      if (f.labels.at(u, v) != label) continue;
+      ++m.pixels;
+      double rgb[3], total = 0;
+      for (int c = 0; c < 3; ++c) total += rgb[c] = static_cast<double>(f.color.at(u, v, c));
+      if (total < 90) continue;  // too dark: the chromaticity is mostly quantization
+      ++bright;
+      for (int c = 0; c < 3; ++c) {
+        sum[c] += rgb[c] / total;
+        sum2[c] += rgb[c] / total * (rgb[c] / total);
+      }
+    }
+  }
+  if (bright == 0) return m;
+  const auto n = static_cast<double>(bright);
+  for (int c = 0; c < 3; ++c) m.chroma_variance += sum2[c] / n - (sum[c] / n) * (sum[c] / n);
+  return m;
+}
+
+TEST(SimSensors, TexturelessObjectsLookPlain) {
+  // The same view of the textured and the textureless scene of one seed: the same silhouettes
+  // (same geometry), and inside each known object's mask the colour changes only in brightness
+  // (shading 0.25 + 0.75 |cos|), not in hue as across the print's patches. (The raw RGB variance
+  // does not show it: a white cylinder shaded from 245 down to 61 varies more than a dark print.)
+  const SceneParams params{.seed = 3, .known_objects = 3, .clutter_objects = 2};
+  SceneParams plain_params = params;
+  plain_params.textureless = true;
+  const Scene a = generate_scene(params), b = generate_scene(plain_params);
+  render::Renderer ra, rb;
+  SceneRenderer sa(ra, a), sb(rb, b);
+  Random rng_a(1), rng_b(1);
+  const SensorFrame fa = simulate_view(sa, kCam, view_of(a), noise_free(), rng_a);
+  const SensorFrame fb = simulate_view(sb, kCam, view_of(b), noise_free(), rng_b);
+  EXPECT_TRUE(fb.T_world_camera.isApprox(fa.T_world_camera, 0));
+  EXPECT_EQ(fb.labels.data, fa.labels.data);
+  int seen = 0;
+  for (const SceneObject& o : a.objects) {
+    if (!o.known) continue;
+    const MaskColour ca = mask_colour(fa, o.label()), cb = mask_colour(fb, o.label());
+    ASSERT_EQ(ca.pixels, cb.pixels);
+    if (ca.pixels < 500) continue;  // hardly seen: no statistics
+    ++seen;
+    EXPECT_GT(ca.chroma_variance, 0.01) << o.model << " (" << ca.pixels << " pixels)";
+    EXPECT_LT(cb.chroma_variance, 1e-4) << o.model << " (" << cb.pixels << " pixels)";
+  }
+  EXPECT_GE(seen, 2);  // of the three known objects, two are well in view
 }
 
 TEST(SimScene, BadParametersAndTooManyObjects) {
@@ -281,6 +401,36 @@ TEST(SimOutput, WrittenViewsReadBackWithTheirGroundTruth) {
       EXPECT_TRUE(std::isnan(f.depth.data[p]));
     }
   }
+}
+
+TEST(SimOutput, TexturelessSceneReadsBackWithItsColours) {
+  // The PLY files carry the plain vertex colours (no UVs, no texture PNG named or written);
+  // scene.json records the flag. Clutter keeps its texture.
+  test::ScratchDir dir;
+  const Scene s = generate_scene({.seed = 6, .known_objects = 2, .clutter_objects = 1, .textureless = true});
+  render::Renderer r;
+  SceneRenderer sr(r, s);
+  Random rng(6);
+  write_sim_output(dir.path(), s, {simulate_view(sr, kCam, view_of(s), {}, rng)}, {});
+  const std::string json = io::read_file(dir / "scene.json");
+  EXPECT_NE(json.find("\"textureless\": true"), std::string::npos);
+  for (std::size_t i = 0; i < s.objects.size(); ++i) {
+    const std::string name = s.models[i].name;
+    const core::Mesh m = io::read_ply_mesh(dir / "models" / (name + ".ply"));
+    EXPECT_EQ(m.vertices.size(), s.models[i].mesh.vertices.size()) << name;
+    const bool png = std::filesystem::exists(dir / "models" / (name + ".png"));
+    EXPECT_EQ(json.find("\"models/" + name + ".png\"") != std::string::npos, png) << name;
+    if (s.objects[i].known) {
+      EXPECT_FALSE(png) << name;
+      EXPECT_TRUE(m.uvs.empty()) << name;
+      EXPECT_EQ(m.colors, s.models[i].mesh.colors) << name;
+    } else {
+      EXPECT_TRUE(png) << name;
+    }
+  }
+  const auto ds = io::open_dataset(dir.path());
+  ASSERT_EQ(ds->size(), 1u);
+  EXPECT_EQ(ds->read(0).objects.size(), s.objects.size());
 }
 
 TEST(SimOutput, StereoViewsHaveTwoImagesAndACalibration) {

@@ -58,4 +58,13 @@ WSM_SIM_EXPORT void canonicalize(ObjectModel& model);
 inline constexpr int kCatalogSize = 6;
 [[nodiscard]] WSM_SIM_EXPORT const std::vector<ObjectModel>& known_catalog();
 
+/// The known catalog without its print, for CAD matching of textureless objects: the same
+/// shapes, in the same order and under the same names as known_catalog() (an object is the same
+/// object whatever its appearance, so ground truth, masks and databases match by name), each
+/// mesh with its texture and UVs removed and one plain light vertex colour (matte under the
+/// renderer's Lambertian shading). The colour is fixed by the catalog index: cream, light grey,
+/// white, pale blue, pale green, light beige (index 2, the first mug, is white). Such models
+/// give few SIFT features: recognising them is the CAD matcher's job. Built once; thread-safe.
+[[nodiscard]] WSM_SIM_EXPORT const std::vector<ObjectModel>& textureless_catalog();
+
 }  // namespace wsm::sim

@@ -26,12 +26,17 @@ struct ModelFile {
 
 struct SceneParams {
   std::uint64_t seed = 1;
-  int known_objects = 3;   ///< M: textured objects from known_catalog() (repeats beyond its size)
+  int known_objects = 3;   ///< M: objects from known_catalog() (repeats beyond its size)
   int clutter_objects = 3; ///< C: unknown obstacles
   Eigen::Vector2d table_size_m{1.2, 0.8};
   double table_height_m = 0.74;
   double gap_m = 0.015;    ///< least free space between two objects' footprints
   std::vector<ModelFile> model_files{};  ///< placed first (so a known file model is the target)
+  /// The known catalog objects are placed without their print: one plain matte colour each, as
+  /// household objects without texture; for CAD matching. They come from textureless_catalog()
+  /// instead of known_catalog(): the same names, shapes and placement as the textured scene of
+  /// the same seed. Model files and clutter are unchanged.
+  bool textureless = false;
 };
 
 /// One placed object.
@@ -53,11 +58,13 @@ struct Scene {
   Eigen::Vector2d table_size_m = Eigen::Vector2d::Zero();
   double table_height_m = 0;
   std::uint64_t seed = 0;
+  bool textureless = false;  ///< the known catalog objects are textureless_catalog()'s
   [[nodiscard]] const SceneObject& target() const;
 };
 
 /// Generates a scene from `params.seed`: the model files first, then a 6 × 6 m floor, a back wall at y = 1.5 m, a table
-/// centred at the origin, M known and C clutter objects placed upright with random yaw on the
+/// centred at the origin, M known (from known_catalog(), or textureless_catalog() with
+/// `params.textureless`) and C clutter objects placed upright with random yaw on the
 /// table top without interpenetration (footprint circles at least gap_m apart, rejection
 /// sampling), the first known object (or the first object) the target. Throws
 /// std::invalid_argument for negative counts or sizes, and std::runtime_error when the objects
