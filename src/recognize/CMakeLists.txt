@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: BSD-3-Clause
 wsm_add_module(recognize
-  SOURCES build_object_entry.cpp descriptor_index.cpp model_samples.cpp object_database.cpp
+  SOURCES build_object_entry.cpp cad_matcher.cpp descriptor_index.cpp edge_templates.cpp model_samples.cpp
+          object_database.cpp pose_refinement.cpp view_templates.cpp
           recognizer.cpp
-  PUBLIC_DEPS wsm::features
+  PUBLIC_DEPS wsm::features wsm::segment
   PRIVATE_DEPS wsm::render wsm::io nanoflann::nanoflann nlohmann_json::nlohmann_json)

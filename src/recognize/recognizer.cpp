@@ -9,6 +9,7 @@
 
 #include "descriptor_index.h"
 #include "model_samples.h"
+#include "pose_refinement.h"
 #include "wsm/features/triangle_verification.h"
 #include "wsm/core/format.h"
 #include "wsm/core/parallel.h"
@@ -57,125 +58,6 @@ void check_params(const RecognizeParams& p) {
           "in [0, 1]");
   require(p.explain_distance_m > 0, "explain_distance_m", p.explain_distance_m, "> 0");
   require(p.threads >= 0, "threads", p.threads, ">= 0");
-}
-
-// Scene points (scene frame) within the model's bounding sphere at T, subsampled evenly.
-std::vector<Eigen::Vector3f> points_near(const core::Cloud& cloud, const ModelSamples& ms, const core::Pose& T,
-                                         double margin, int max_points) {
-  const Eigen::Vector3f c = (T * ms.centre).cast<float>();
-  const float r = static_cast<float>(ms.radius + margin), r2 = r * r;
-  std::vector<Eigen::Vector3f> near;
-  for (const Eigen::Vector3f& x : cloud.positions) {
-    if ((x - c).squaredNorm() <= r2) near.push_back(x);  // false for NaN
-  }
-  if (near.size() > static_cast<std::size_t>(max_points)) {
-    std::vector<Eigen::Vector3f> sub;
-    const double step = static_cast<double>(near.size()) / max_points;
-    for (int i = 0; i < max_points; ++i) sub.push_back(near[static_cast<std::size_t>(i * step)]);
-    near = std::move(sub);
-  }
-  return near;
-}
-
-struct IcpResult {
-  core::Pose T = core::Pose::Identity();
-  double rmse = 0;
-  int points = 0, iterations = 0;
-  bool converged = false;
-  std::vector<Eigen::Vector3d> model, scene;  // final pairs, for the covariance
-};
-
-// Point-to-point ICP of the scene points near the model onto the model's surface samples
-// (model-side kd-tree, built once), using only samples facing the sensor; pairs beyond twice the
-// mean distance are dropped and the pose re-estimated (seed 002 §IV-A).
-IcpResult icp(const std::vector<Eigen::Vector3f>& scene, const ModelSamples& ms, core::Pose T,
-              const Eigen::Vector3d& sensor, const RecognizeParams& p) {
-  IcpResult r;
-  r.T = T;
-  const float max2 = static_cast<float>(p.icp_max_distance_m * p.icp_max_distance_m);
-  for (int it = 0; it < p.icp_iterations; ++it) {
-    const core::Pose Tinv = r.T.inverse();
-    const Eigen::Vector3f view_obj = (Tinv * sensor).cast<float>();
-    std::vector<std::pair<std::uint32_t, float>> nn(scene.size());
-    double sum = 0;
-    int used = 0;
-    for (std::size_t i = 0; i < scene.size(); ++i) {
-      const Eigen::Vector3f x = (Tinv * scene[i].cast<double>()).cast<float>();
-      nn[i] = ms.nearest(x);
-      if (!(nn[i].second <= max2) ||
-          !(ms.normals[nn[i].first].dot(view_obj - ms.samples->points[nn[i].first]) > 0)) {  // far, or a back face
-        nn[i].second = -1;
-        continue;
-      }
-      sum += std::sqrt(nn[i].second);
-      ++used;
-    }
-    if (used < 10) return r;
-    const double limit = 2 * sum / used;
-    std::vector<Eigen::Vector3d> a, b;
-    double s2 = 0;
-    for (std::size_t i = 0; i < scene.size(); ++i) {
-      if (nn[i].second < 0 || std::sqrt(nn[i].second) > limit) continue;
-      a.push_back(ms.samples->points[nn[i].first].cast<double>());
-      b.push_back(scene[i].cast<double>());
-      s2 += nn[i].second;
-    }
-    const auto next = horn_pose(a, b);
-    if (!next) return r;
-    s2 = 0;  // the residual at the updated pose
-    for (std::size_t k = 0; k < a.size(); ++k) s2 += (*next * a[k] - b[k]).squaredNorm();
-    const double dt = (next->translation() - r.T.translation()).norm();
-    const double dr = Eigen::AngleAxisd(next->linear() * r.T.linear().transpose()).angle();
-    r.T = *next;
-    r.iterations = it + 1;
-    r.points = static_cast<int>(a.size());
-    r.rmse = std::sqrt(s2 / static_cast<double>(a.size()));
-    r.model = std::move(a);
-    r.scene = std::move(b);
-    if (dt < 1e-4 && dr < 1e-4) {  // 0.1 mm, 0.006°: below the depth noise
-      r.converged = true;
-      break;
-    }
-  }
-  return r;
-}
-
-// Depth verification: the model's surface samples facing the camera, projected into the
-// organized cloud. Where the scene is measured behind the model surface, the model cannot be
-// there (free space seen through it); in front, something occludes it (neutral).
-struct DepthCheck {
-  int consistent = 0, violated = 0;
-  [[nodiscard]] double fraction() const {
-    return consistent + violated > 0 ? static_cast<double>(consistent) / (consistent + violated) : 0;
-  }
-};
-
-DepthCheck check_depth(const core::Cloud& cloud, const core::PinholeCamera& cam, const ModelSamples& ms,
-                       const core::Pose& T_scene_object, double base_tol, double noise_per_m2) {
-  DepthCheck d;
-  const core::Pose T_sensor_cloud = cloud.T_cloud_sensor.inverse();  // once, not per sample
-  const core::Pose T_sensor_object = T_sensor_cloud * T_scene_object;
-  const Eigen::Matrix3d R = T_sensor_object.linear();
-  for (std::size_t i = 0; i < ms.samples->points.size(); ++i) {
-    const Eigen::Vector3d x = T_sensor_object * ms.samples->points[i].cast<double>();
-    // Behind the camera, back-facing, or seen at grazing incidence (beyond ~73°): a face seen
-    // edge-on projects its many samples onto a pixel or two, where the smallest pose error puts
-    // them on the background; they would outvote the rest.
-    if (!(x.z() > 0) || (R * ms.normals[i].cast<double>()).dot(x) > -0.3 * x.norm()) continue;
-    const double u = cam.fx * x.x() / x.z() + cam.cx, v = cam.fy * x.y() / x.z() + cam.cy;
-    const auto iu = static_cast<long>(std::lround(u)), iv = static_cast<long>(std::lround(v));
-    if (iu < 0 || iv < 0 || iu >= static_cast<long>(cloud.width) || iv >= static_cast<long>(cloud.height)) continue;
-    const Eigen::Vector3f& s = cloud.positions[cloud.index(static_cast<std::size_t>(iu), static_cast<std::size_t>(iv))];
-    if (!s.allFinite()) continue;
-    const double zs = (T_sensor_cloud * s.cast<double>()).z();
-    const double tol = base_tol + noise_per_m2 * x.z() * x.z();
-    if (std::fabs(zs - x.z()) <= tol) {
-      ++d.consistent;
-    } else if (zs > x.z() + tol) {
-      ++d.violated;
-    }
-  }
-  return d;
 }
 
 }  // namespace
@@ -367,7 +249,7 @@ Recognition Recognizer::recognize(const SceneInput& in) const {
     if (p.icp && in.cloud != nullptr) {
       const std::vector<Eigen::Vector3f> near = points_near(*in.cloud, ms, h.T_scene_object, p.icp_max_distance_m,
                                                             p.icp_max_points);
-      IcpResult r = icp(near, ms, h.T_scene_object, sensor, p);
+      IcpResult r = icp(near, ms, h.T_scene_object, sensor, {.iterations = p.icp_iterations, .max_distance_m = p.icp_max_distance_m});
       // Keep the refined pose only while the verified features still agree with it.
       if (r.points >= 10 &&
           inliers_of(points[m], r.T, vp).size() * 10 >= h.inliers.size() * 8) {
