@@ -65,6 +65,7 @@ struct RecognizeParams {
 
 struct Detection {
   std::string model;
+  std::string method = "sift";  ///< "sift" (features), or "cad" (edges of the model, CadRecognizer)
   int model_index = -1;
   core::Pose T_scene_object = core::Pose::Identity();  ///< frame of the keypoints / cloud
   int matches = 0;             ///< verified feature matches (inliers of the final pose)
