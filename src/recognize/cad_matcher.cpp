@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -89,6 +90,44 @@ core::Pose pose_at(const ViewTemplate& t, const core::PinholeCamera& cam, double
   T.linear() = turn.toRotationMatrix() * t.T_camera_object.linear();
   T.translation() = turn * t.T_camera_object.translation();
   return T;
+}
+
+/// A template of a view rendered with the object origin on the optical axis, as it appears when
+/// the same view is turned onto the ray through pixel (u, v) — the pose that pose_at gives. Off
+/// the axis the image is the on-axis one under the homography K·R·K⁻¹ (R: the turn), which
+/// stretches objects toward the image corners by up to 1/cos² of the ray's angle (15 % at 23°):
+/// without it, templates match off-axis objects at the wrong distance. `level` is the pixel size
+/// of the template's level (1 full resolution, 2 half). Orientations follow the edge tangent.
+EdgeTemplate warped_to_pixel(const EdgeTemplate& tmpl, const core::PinholeCamera& cam, double u, double v,
+                             double level) {
+  const Eigen::Vector3d ray = Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1.0).normalized();
+  const Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), ray).toRotationMatrix();
+  const auto warp = [&](double dx, double dy) {  // full-resolution offset from the principal point
+    const Eigen::Vector3d d = R * Eigen::Vector3d(dx / cam.fx, dy / cam.fy, 1.0);
+    return Eigen::Vector2d(cam.fx * d.x() / d.z() + cam.cx - u, cam.fy * d.y() / d.z() + cam.cy - v);
+  };
+  constexpr double kBin = std::numbers::pi / kOrientationBins;
+  EdgeTemplate out;
+  out.features.reserve(tmpl.features.size());
+  out.min_dx = out.min_dy = std::numeric_limits<int>::max();
+  out.max_dx = out.max_dy = std::numeric_limits<int>::min();
+  for (const TemplateFeature& f : tmpl.features) {
+    const double theta = f.bin * kBin;  // gradient direction; the edge runs across it
+    const double ex = -std::sin(theta), ey = std::cos(theta);
+    const Eigen::Vector2d p = warp(f.dx * level, f.dy * level);
+    const Eigen::Vector2d q = warp(f.dx * level + 2 * ex, f.dy * level + 2 * ey);
+    const Eigen::Vector2d e = q - p;
+    double g = std::atan2(-e.x(), e.y());  // the gradient: the tangent turned by −90°
+    if (g < 0) g += std::numbers::pi;
+    const TemplateFeature w{.dx = static_cast<std::int16_t>(std::lround(p.x() / level)),
+                            .dy = static_cast<std::int16_t>(std::lround(p.y() / level)),
+                            .bin = static_cast<std::uint8_t>(std::lround(g / kBin) % kOrientationBins)};
+    out.features.push_back(w);
+    out.min_dx = std::min(out.min_dx, int{w.dx}), out.max_dx = std::max(out.max_dx, int{w.dx});
+    out.min_dy = std::min(out.min_dy, int{w.dy}), out.max_dy = std::max(out.max_dy, int{w.dy});
+  }
+  if (out.features.empty()) out.min_dx = out.max_dx = out.min_dy = out.max_dy = 0;
+  return out;
 }
 
 struct Candidate {
@@ -191,7 +230,7 @@ CadMatcher::CadMatcher(std::vector<core::Mesh> models, const CadMatchParams& par
     impl_->mesh_ids.push_back(impl_->renderer.add_mesh(plain));
   }
   impl_->meshes = std::move(models);
-  impl_->cache.models.resize(impl_->meshes.size());
+  impl_->cache = ViewCache(impl_->meshes.size());
 }
 
 CadMatcher::~CadMatcher() = default;
@@ -201,9 +240,7 @@ CadMatcher& CadMatcher::operator=(CadMatcher&&) noexcept = default;
 std::size_t CadMatcher::model_count() const { return impl_->meshes.size(); }
 const CadMatchParams& CadMatcher::params() const { return impl_->params; }
 std::size_t CadMatcher::cached_views() const { return impl_->cache.size(); }
-void CadMatcher::clear_cache() {
-  for (auto& m : impl_->cache.models) m.clear();
-}
+void CadMatcher::clear_cache() { impl_->cache.clear(); }
 
 CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const CadSearch> searches) {
   const CadMatchParams& p = impl_->params;
@@ -244,21 +281,33 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
     const segment::Roi roi = clip(search.roi.empty() ? segment::Roi{0, 0, image.width, image.height} : search.roi,
                                   image.width, image.height);
     if (roi.empty()) continue;
-    // Views: from the cache when a generated range contains this one (seed 003 §V-A).
+    // Views: base renders from the cache where an earlier search generated them (seed 003 §V-A).
     auto t0 = Clock::now();
-    ViewSet views = impl_->cache.views_for(model, search.views, scene.camera, p.views, impl_->renderer,
-                                           impl_->mesh_ids[static_cast<std::size_t>(model)],
-                                           impl_->meshes[static_cast<std::size_t>(model)], p.threads);
+    ViewCacheStats stats;
+    const std::vector<ViewTemplate> views =
+        impl_->cache.views_for(model, search.views, scene.camera, p.views, impl_->renderer,
+                               impl_->mesh_ids[static_cast<std::size_t>(model)],
+                               impl_->meshes[static_cast<std::size_t>(model)], p.threads, stats);
     result.timing.generation_ms += ms_since(t0);
-    (views.generated ? result.timing.views_generated : result.timing.views_reused) += static_cast<int>(views.indices.size());
-    if (views.indices.empty()) continue;
+    result.timing.views_generated += stats.rendered;
+    result.timing.views_reused += stats.reused;
+    if (views.empty()) continue;
     ++usable_searches;
 
     t0 = Clock::now();
     // The crop that holds every template anchored anywhere in the RoI.
     int reach = 0;
-    for (const int i : views.indices) {
-      const EdgeTemplate& t = views.templates->at(static_cast<std::size_t>(i)).full;
+    // Templates as they appear at the RoI's centre (the warp changes little across one RoI;
+    // each candidate is warped to its own pixel at full resolution below).
+    const double centre_u = roi.x + 0.5 * (roi.width - 1), centre_v = roi.y + 0.5 * (roi.height - 1);
+    std::vector<EdgeTemplate> coarse_templates(views.size());
+    core::parallel_chunks((views.size() + 63) / 64, p.threads, [&](std::size_t chunk) {
+      for (std::size_t i = chunk * 64; i < std::min(views.size(), (chunk + 1) * 64); ++i) {
+        coarse_templates[i] = warped_to_pixel(views[i].half, scene.camera, centre_u, centre_v, 2.0);
+      }
+    });
+    for (const ViewTemplate& v : views) {
+      const EdgeTemplate& t = v.full;
       reach = std::max({reach, -t.min_dx, t.max_dx, -t.min_dy, t.max_dy});
     }
     reach += p.spread_px + 2;
@@ -270,12 +319,7 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
     const core::ImageU8 full_image = crop(image, box);
     const Level full = make_level(full_image, p.views.templates.gradient, p.spread_px);
     const Level half = make_level(half_resolution(full_image), p.views.templates.gradient, std::max(1, p.spread_px / 2));
-    std::vector<EdgeTemplate> coarse_templates;
-    std::vector<int> coarse_views;
-    for (const int i : views.indices) {
-      coarse_templates.push_back(views.templates->at(static_cast<std::size_t>(i)).half);
-      coarse_views.push_back(i);
-    }
+
     MatchParams coarse = p.coarse;
     coarse.threads = p.threads;
     const segment::Roi half_roi{(roi.x - box.x) / 2, (roi.y - box.y) / 2, (roi.width + 1) / 2, (roi.height + 1) / 2};
@@ -286,8 +330,9 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
     std::vector<Candidate> candidates(matches.size());
     core::parallel_chunks(matches.size(), p.threads, [&](std::size_t k) {
       const TemplateMatch& m = matches[k];
-      const int view = coarse_views[static_cast<std::size_t>(m.template_index)];
-      const EdgeTemplate& t = views.templates->at(static_cast<std::size_t>(view)).full;
+      const int view = m.template_index;
+      const EdgeTemplate t = warped_to_pixel(views[static_cast<std::size_t>(view)].full, scene.camera,
+                                             2 * m.u + box.x, 2 * m.v + box.y, 1.0);
       Candidate best{.view = view, .u = 0, .v = 0, .score = -1};
       for (int dv = -2; dv <= 2; ++dv) {
         for (int du = -2; du <= 2; ++du) {
@@ -313,18 +358,35 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
         return std::hypot(d.u - c.u, d.v - c.v) < same_place_px;
       });
       if (taken) continue;
-      const ViewTemplate& t = views.templates->at(static_cast<std::size_t>(c.view));
+      const ViewTemplate& t = views[static_cast<std::size_t>(c.view)];
       CadDetection d;
       d.model_index = model;
       d.search_index = static_cast<int>(si);
       d.view = t.view;
       d.u = c.u, d.v = c.v;
       d.score = c.score;
-      d.edge_coverage = edge_coverage(full.orientations, t.full, c.u - box.x, c.v - box.y, 1);
+      d.edge_coverage =
+          edge_coverage(full.orientations, warped_to_pixel(t.full, scene.camera, c.u, c.v, 1.0), c.u - box.x, c.v - box.y, 1);
       if (d.edge_coverage < p.min_edge_coverage) continue;
       d.T_camera_object = pose_at(t, scene.camera, c.u, c.v);
       if (cloud) {
         if (!refine_with_depth(*cloud, scene.camera, ms, p, d)) continue;
+        // Depth fixed the distance, and with it the size the model must have in the image: a
+        // smaller model of the same shape nearer the camera matched the silhouette, but not at
+        // the measured depth. Score the view again at the refined distance and pixel.
+        const Eigen::Vector3d origin = d.T_camera_object.translation();
+        const std::optional<Eigen::Vector2d> px = scene.camera.project(origin);
+        if (!px) continue;
+        const EdgeTemplate at_depth =
+            warped_to_pixel(scaled_template(t.full, t.view.r_m / origin.norm()), scene.camera, px->x(), px->y(), 1.0);
+        const int pu = static_cast<int>(std::lround(px->x())) - box.x, pv = static_cast<int>(std::lround(px->y())) - box.y;
+        double best = 0;
+        for (int dv = -1; dv <= 1; ++dv) {
+          for (int du = -1; du <= 1; ++du) best = std::max(best, template_score(full.responses, at_depth, pu + du, pv + dv));
+        }
+        d.score = best;
+        d.edge_coverage = edge_coverage(full.orientations, at_depth, pu, pv, 1);
+        if (d.score < p.min_score || d.edge_coverage < p.min_edge_coverage) continue;
       }
       found.push_back(d);
       if (static_cast<int>(found.size()) >= p.max_detections) break;

@@ -101,9 +101,6 @@ CadRecognition CadRecognizer::recognize(const CadSceneInput& scene) {
     out.timing.views_reused += r.timing.views_reused;
     out.timing.templates_searched += r.timing.templates_searched;
     out.timing.candidates += r.timing.candidates;
-    if (r.detections.size() > static_cast<std::size_t>(impl_->params.max_per_model)) {
-      r.detections.resize(static_cast<std::size_t>(impl_->params.max_per_model));
-    }
     for (CadDetection& d : r.detections) {
       d.model_index = impl_->models[k];
       Detection det;
@@ -119,6 +116,34 @@ CadRecognition CadRecognizer::recognize(const CadSceneInput& scene) {
       out.matches.push_back(d);
     }
   }
+  // One object per place: where detections of several models overlap (the same cluster seen as
+  // a can and as a mug), the best scoring one stays (seed 003 Figs. 10-11: similar silhouettes).
+  std::vector<std::size_t> order(out.detections.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return out.detections[a].score > out.detections[b].score;
+  });
+  std::vector<Detection> kept;
+  std::vector<CadDetection> kept_matches;
+  std::vector<int> per_model(impl_->models.size(), 0);
+  for (const std::size_t i : order) {
+    const Detection& d = out.detections[i];
+    const CadDetection& m = out.matches[i];
+    const bool overlaps = std::any_of(kept_matches.begin(), kept_matches.end(), [&](const CadDetection& o) {
+      if (m.depth_agreement >= 0 && o.depth_agreement >= 0) {
+        return (d.T_scene_object.translation() - o.T_camera_object.translation()).norm() < impl_->params.same_place_m;
+      }
+      return std::hypot(m.u - o.u, m.v - o.v) < impl_->params.same_place_px;
+    });
+    const auto slot = static_cast<std::size_t>(
+        std::find(impl_->models.begin(), impl_->models.end(), d.model_index) - impl_->models.begin());
+    if (overlaps || per_model[slot] >= impl_->params.max_per_model) continue;
+    ++per_model[slot];
+    kept.push_back(d);
+    kept_matches.push_back(m);
+  }
+  out.detections = std::move(kept);
+  out.matches = std::move(kept_matches);
   out.status = out.detections.empty() ? core::StatusCode::not_found : core::StatusCode::ok;
   return out;
 }

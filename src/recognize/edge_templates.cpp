@@ -14,6 +14,9 @@
 namespace wsm::recognize {
 namespace {
 
+/// Of a template's features, the fraction that must fall inside the image for a score.
+constexpr double kMinInside = 0.5;
+
 std::size_t index_of(int u, int v, int width) {
   return static_cast<std::size_t>(v) * static_cast<std::size_t>(width) + static_cast<std::size_t>(u);
 }
@@ -258,20 +261,30 @@ EdgeTemplate make_edge_template(const core::ImageU8& image, const core::Image<st
   return out;
 }
 
-EdgeTemplate scaled_template(const EdgeTemplate& tmpl, double factor) {
-  if (!(factor > 0) || !std::isfinite(factor)) {
-    throw std::invalid_argument(core::format_message("wsm::recognize::scaled_template", "factor=", factor,
-                                                     " must be finite and > 0"));
+EdgeTemplate transformed_template(const EdgeTemplate& tmpl, double angle_rad, double factor) {
+  if (!(factor > 0) || !std::isfinite(factor) || !std::isfinite(angle_rad)) {
+    throw std::invalid_argument(core::format_message("wsm::recognize::transformed_template", "factor=", factor,
+                                                     " must be finite and > 0, angle_rad=", angle_rad, " finite"));
   }
+  const double c = std::cos(angle_rad) * factor, s = std::sin(angle_rad) * factor;
+  constexpr double kBinWidth = std::numbers::pi / kOrientationBins;
+  const long shift = std::lround(angle_rad / kBinWidth);
+  const auto bin_shift = static_cast<int>(((shift % kOrientationBins) + kOrientationBins) % kOrientationBins);
   EdgeTemplate out;
+  out.features.reserve(tmpl.features.size());
   out.min_dx = out.min_dy = std::numeric_limits<int>::max();
   out.max_dx = out.max_dy = std::numeric_limits<int>::min();
+  // Features merge when they land on one pixel (a template has at most a hundred or so).
+  std::vector<std::uint32_t> seen;
+  seen.reserve(tmpl.features.size());
   for (const TemplateFeature& f : tmpl.features) {
-    const TemplateFeature g{.dx = static_cast<std::int16_t>(std::lround(f.dx * factor)),
-                            .dy = static_cast<std::int16_t>(std::lround(f.dy * factor)), .bin = f.bin};
-    const bool taken = std::any_of(out.features.begin(), out.features.end(),
-                                   [&](const TemplateFeature& e) { return e.dx == g.dx && e.dy == g.dy; });
-    if (taken) continue;
+    const auto dx = static_cast<std::int16_t>(std::lround(c * f.dx - s * f.dy));
+    const auto dy = static_cast<std::int16_t>(std::lround(s * f.dx + c * f.dy));
+    const std::uint32_t key = (static_cast<std::uint32_t>(static_cast<std::uint16_t>(dx)) << 16) |
+                              static_cast<std::uint16_t>(dy);
+    if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
+    seen.push_back(key);
+    const TemplateFeature g{.dx = dx, .dy = dy, .bin = static_cast<std::uint8_t>((f.bin + bin_shift) % kOrientationBins)};
     out.features.push_back(g);
     out.min_dx = std::min(out.min_dx, int{g.dx}), out.max_dx = std::max(out.max_dx, int{g.dx});
     out.min_dy = std::min(out.min_dy, int{g.dy}), out.max_dy = std::max(out.max_dy, int{g.dy});
@@ -280,21 +293,31 @@ EdgeTemplate scaled_template(const EdgeTemplate& tmpl, double factor) {
   return out;
 }
 
+EdgeTemplate scaled_template(const EdgeTemplate& tmpl, double factor) {
+  if (!(factor > 0) || !std::isfinite(factor)) {
+    throw std::invalid_argument(core::format_message("wsm::recognize::scaled_template", "factor=", factor,
+                                                     " must be finite and > 0"));
+  }
+  return transformed_template(tmpl, 0.0, factor);
+}
+
 double template_score(const ResponseMaps& maps, const EdgeTemplate& tmpl, int u, int v) {
-  if (tmpl.features.empty()) return 0;
-  int sum = 0;
+  int sum = 0, inside = 0;
   for (const TemplateFeature& f : tmpl.features) {
     const int x = u + f.dx, y = v + f.dy;
     if (x < 0 || y < 0 || x >= maps.width || y >= maps.height) continue;
     sum += maps.maps[f.bin][index_of(x, y, maps.width)];
+    ++inside;
   }
-  return sum / (4.0 * static_cast<double>(tmpl.features.size()));
+  if (inside == 0 || inside < kMinInside * static_cast<double>(tmpl.features.size())) return 0;
+  return sum / (4.0 * inside);
 }
 
 double edge_coverage(const OrientationMap& map, const EdgeTemplate& tmpl, int u, int v, int radius) {
-  if (tmpl.features.empty()) return 0;
-  std::size_t found = 0;
+  std::size_t found = 0, inside = 0;
   for (const TemplateFeature& f : tmpl.features) {
+    if (u + f.dx < 0 || v + f.dy < 0 || u + f.dx >= map.width || v + f.dy >= map.height) continue;
+    ++inside;
     const auto bit = static_cast<std::uint8_t>(1u << f.bin);
     bool hit = false;
     for (int y = v + f.dy - radius; y <= v + f.dy + radius && !hit; ++y) {
@@ -304,7 +327,8 @@ double edge_coverage(const OrientationMap& map, const EdgeTemplate& tmpl, int u,
     }
     if (hit) ++found;
   }
-  return static_cast<double>(found) / static_cast<double>(tmpl.features.size());
+  if (inside == 0 || static_cast<double>(inside) < kMinInside * static_cast<double>(tmpl.features.size())) return 0;
+  return static_cast<double>(found) / static_cast<double>(inside);
 }
 
 namespace {
@@ -338,20 +362,45 @@ std::vector<TemplateMatch> match_one(const ResponseMaps& maps, const EdgeTemplat
       }
     }
   }
-  const double full = 4.0 * static_cast<double>(tmpl.features.size());
-  const auto threshold = static_cast<std::uint16_t>(std::ceil(params.min_score * full - 1e-9));
+  // Features that fall outside the maps (the object cut by the image border) are not evidence
+  // either way: an anchor's score is the mean over its features inside, when at least
+  // kMinInside of them are.
+  const auto n = static_cast<int>(tmpl.features.size());
+  const bool interior_only = roi.x + tmpl.min_dx >= 0 && roi.y + tmpl.min_dy >= 0 &&
+                             roi.x + (cols - 1) * step + tmpl.max_dx < maps.width &&
+                             roi.y + (rows - 1) * step + tmpl.max_dy < maps.height;
+  const auto inside_count = [&](int u, int v) {
+    if (interior_only || (u + tmpl.min_dx >= 0 && v + tmpl.min_dy >= 0 && u + tmpl.max_dx < maps.width &&
+                          v + tmpl.max_dy < maps.height)) {
+      return n;
+    }
+    int k = 0;
+    for (const TemplateFeature& f : tmpl.features) {
+      const int x = u + f.dx, y = v + f.dy;
+      k += (x >= 0 && y >= 0 && x < maps.width && y < maps.height) ? 1 : 0;
+    }
+    return k;
+  };
   struct Hit {
-    std::uint16_t sum;
+    double score;
     int u, v;
   };
   std::vector<Hit> hits;
+  // Cheap pre-filter: no anchor scores min_score unless its sum reaches it over the smallest
+  // admissible feature count.
+  const auto floor_sum = static_cast<std::uint16_t>(std::ceil(params.min_score * 4.0 * kMinInside * n - 1e-9));
   for (int r = 0; r < rows; ++r) {
     for (int c = 0; c < cols; ++c) {
-      const std::uint16_t s = acc[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)];
-      if (s >= threshold && s > 0) hits.push_back({s, roi.x + c * step, roi.y + r * step});
+      const std::uint16_t sum = acc[static_cast<std::size_t>(r) * static_cast<std::size_t>(cols) + static_cast<std::size_t>(c)];
+      if (sum == 0 || sum < floor_sum) continue;
+      const int u = roi.x + c * step, v = roi.y + r * step;
+      const int k = inside_count(u, v);
+      if (k < kMinInside * n || k == 0) continue;
+      const double score = sum / (4.0 * k);
+      if (score >= params.min_score) hits.push_back({score, u, v});
     }
   }
-  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.sum > b.sum; });
+  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.score > b.score; });
   const double min_d2 = params.min_distance_px * params.min_distance_px;
   for (std::size_t h = 0; h < hits.size(); ++h) {
     const Hit& hit = hits[h];
@@ -363,13 +412,13 @@ std::vector<TemplateMatch> match_one(const ResponseMaps& maps, const EdgeTemplat
     // Spreading makes the score flat over a few pixels: the anchor is the middle of the plateau
     // of equal best scores around the hit, not its first pixel.
     double su = 0, sv = 0;
-    int n = 0;
-    for (std::size_t k = h; k < hits.size() && hits[k].sum == hit.sum; ++k) {
+    int count = 0;
+    for (std::size_t k = h; k < hits.size() && hits[k].score == hit.score; ++k) {
       const double du = hits[k].u - hit.u, dv = hits[k].v - hit.v;
-      if (du * du + dv * dv <= min_d2) su += hits[k].u, sv += hits[k].v, ++n;
+      if (du * du + dv * dv <= min_d2) su += hits[k].u, sv += hits[k].v, ++count;
     }
-    out.push_back({.template_index = index, .u = static_cast<int>(std::lround(su / n)),
-                   .v = static_cast<int>(std::lround(sv / n)), .score = hit.sum / full});
+    out.push_back({.template_index = index, .u = static_cast<int>(std::lround(su / count)),
+                   .v = static_cast<int>(std::lround(sv / count)), .score = hit.score});
     if (static_cast<int>(out.size()) >= params.max_matches_per_template) break;
   }
   return out;

@@ -1,9 +1,19 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// Generation and caching of a model's view templates over a range of spherical view
-// parameters (seed 003 §IV-B.2 and §V-A). Private to recognize.
+// A model's view templates over a range of spherical view parameters (seed 003 §IV-B.2), and
+// the cache that makes their generation a one-off (seed 003 §V-A). Private to recognize.
+//
+// Only longitude and latitude change what the camera sees of the model. Roll turns the image
+// about the principal point, and distance scales it about the same point (the anchor: the
+// object origin sits on the optical axis), so one render per (longitude, latitude) cell and
+// distance octave gives the templates of every roll and distance by turning and scaling its
+// features. The seed skips generation when an earlier generated search space contains the new
+// one; here each grid cell is rendered once and reused by every later search that needs it, a
+// finer form of the same containment rule.
 
-#include <memory>
+#include <cstdint>
+#include <map>
+#include <tuple>
 #include <vector>
 
 #include "wsm/core/mesh.h"
@@ -16,50 +26,47 @@
 
 namespace wsm::recognize {
 
-/// One view of a model: where the camera was (the object origin on its optical axis, at the
-/// view's distance) and the edges it saw at full and half resolution, anchored at the origin.
+/// One view of a model for matching: where the camera is (the object origin on its optical
+/// axis) and the edges it sees at full and half resolution, anchored at the origin.
 struct ViewTemplate {
   segment::ViewParams view{};
   core::Pose T_camera_object = core::Pose::Identity();
   EdgeTemplate full, half;
 };
 
-/// The views of one generated range. The range is the requested one snapped outward to the
-/// view grid, so that the ranges of later frames, which move a little, fall inside it.
-struct GeneratedRange {
-  segment::ViewRange range{};
-  double fx = 0, fy = 0;  ///< the camera's focal lengths the templates were made for
-  std::shared_ptr<const std::vector<ViewTemplate>> templates;
+/// Distances between neighbouring octaves of base renders (templates are scaled at most by
+/// its square root, ±18 %, from the render they come from).
+inline constexpr double kOctaveRatio = 1.4;
+
+struct ViewCacheStats {
+  int rendered = 0;  ///< base views rendered by this call
+  int reused = 0;    ///< base views taken from the cache
 };
 
-/// The views that one search uses: indices into a generated range's templates.
-struct ViewSet {
-  std::shared_ptr<const std::vector<ViewTemplate>> templates;
-  std::vector<int> indices;
-  bool generated = false;  ///< rendered for this search (false: reused from the cache)
-};
-
-/// The requested range snapped outward to the grid of `grid`.
-[[nodiscard]] segment::ViewRange snapped_range(const segment::ViewRange& range, const ViewGridParams& grid);
-
-/// Renders `mesh` (uploaded as `mesh_id`, in a plain colour) at every grid view of `range` and
-/// makes its templates. Views whose edges are too few to match (degenerate) are left out.
-[[nodiscard]] std::vector<ViewTemplate> generate_views(const segment::ViewRange& range, const core::Mesh& mesh,
-                                                       const core::PinholeCamera& camera, const ViewGridParams& grid,
-                                                       render::Renderer& renderer, render::MeshId mesh_id,
-                                                       int threads);
-
-/// Per model, the ranges generated so far (at most kMaxRanges, the oldest dropped).
-struct ViewCache {
-  static constexpr std::size_t kMaxRanges = 32;
-  std::vector<std::vector<GeneratedRange>> models;
-
-  /// The views for `range`: from a cached range that contains it (same focal lengths), else
-  /// generated over the snapped range and cached.
-  [[nodiscard]] ViewSet views_for(int model, const segment::ViewRange& range, const core::PinholeCamera& camera,
-                                  const ViewGridParams& grid, render::Renderer& renderer, render::MeshId mesh_id,
-                                  const core::Mesh& mesh, int threads);
+/// Per model, the base renders made so far: (latitude index, longitude index, octave) → the
+/// templates of the view at roll 0 and the octave's distance (empty when degenerate).
+class ViewCache {
+ public:
+  explicit ViewCache(std::size_t models = 0) : models_(models) {}
+  /// The templates of every grid view of `range` (roll and distance included), rendering the
+  /// base views that are not cached yet.
+  [[nodiscard]] std::vector<ViewTemplate> views_for(int model, const segment::ViewRange& range,
+                                                    const core::PinholeCamera& camera, const ViewGridParams& grid,
+                                                    render::Renderer& renderer, render::MeshId mesh_id,
+                                                    const core::Mesh& mesh, int threads, ViewCacheStats& stats);
   [[nodiscard]] std::size_t size() const;
+  void clear();
+
+ private:
+  struct Base {
+    EdgeTemplate full, half;
+  };
+  using Key = std::tuple<int, int, int>;
+  struct ModelViews {
+    double fx = 0, fy = 0;  ///< the focal lengths the views were rendered for
+    std::map<Key, Base> views;
+  };
+  std::vector<ModelViews> models_;
 };
 
 }  // namespace wsm::recognize

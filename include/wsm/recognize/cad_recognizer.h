@@ -47,6 +47,11 @@ struct CadRecognizeParams {
   double r_min_m = 0.4, r_max_m = 1.5;
   /// Of a model's detections only the best `max_per_model` are reported.
   int max_per_model = 1;
+  /// Detections of different models this close are one object, and the best scoring one is
+  /// kept: object origins within same_place_m (with depth), or their pixels within
+  /// same_place_px (without).
+  double same_place_m = 0.04;
+  double same_place_px = 20;
 };
 
 /// The scene of one view for CadRecognizer. Depth (with the table's clusters) restricts the

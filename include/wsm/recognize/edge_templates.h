@@ -94,6 +94,13 @@ struct TemplateParams {
 /// object twice as far); features that land on the same pixel merge.
 [[nodiscard]] WSM_RECOGNIZE_EXPORT EdgeTemplate scaled_template(const EdgeTemplate& tmpl, double factor);
 
+/// The template turned about its anchor by `angle_rad` (image axes, x right and y down: a
+/// positive angle turns +x toward +y) and scaled by `factor`. Feature orientations turn with
+/// it, to the nearest bin (at most 11.25° off, within a neighbouring bin's response). Throws
+/// std::invalid_argument for a non-finite angle or a factor that is not finite and > 0.
+[[nodiscard]] WSM_RECOGNIZE_EXPORT EdgeTemplate transformed_template(const EdgeTemplate& tmpl, double angle_rad,
+                                                                     double factor);
+
 struct TemplateMatch {
   int template_index = -1;
   int u = 0, v = 0;      ///< the anchor's pixel
@@ -109,20 +116,21 @@ struct MatchParams {
 };
 
 /// Scores every template (all, or those in `subset`) at every anchor in `roi` (clipped to the
-/// maps; the whole image when empty; features that fall outside the maps score 0, so objects
-/// cut by the image border are still found), and keeps those scoring at least min_score: per template its best anchors, min_distance_px apart. Sorted by
+/// maps; the whole image when empty), and keeps those scoring at least min_score: per template its best anchors, min_distance_px apart. Sorted by
 /// score, best first (ties: template, then v, then u). Throws std::invalid_argument for a step
 /// < 1 or a min_score outside [0, 1].
 [[nodiscard]] WSM_RECOGNIZE_EXPORT std::vector<TemplateMatch> match_templates(
     const ResponseMaps& maps, const std::vector<EdgeTemplate>& templates, const segment::Roi& roi,
     const MatchParams& params = {}, const std::vector<int>* subset = nullptr);
 
-/// The score of one template at one anchor (0 outside the maps).
+/// The score of one template at one anchor: the mean response of its features that fall inside
+/// the maps, / 4, when at least half of them do (an object cut by the image border is scored on
+/// what the image shows of it), else 0. match_templates scores the same way.
 [[nodiscard]] WSM_RECOGNIZE_EXPORT double template_score(const ResponseMaps& maps, const EdgeTemplate& tmpl,
                                                          int u, int v);
 
 /// The fraction of the template's features that find their exact orientation bin within
-/// `radius` pixels in the unspread map: how much of the model's outline the image shows
+/// `radius` pixels in the unspread map, of those inside it (0 when fewer than half are): how much of the model's outline the image shows
 /// (verification of a match, seed 003 Figs. 10-11).
 [[nodiscard]] WSM_RECOGNIZE_EXPORT double edge_coverage(const OrientationMap& map, const EdgeTemplate& tmpl,
                                                         int u, int v, int radius = 1);
