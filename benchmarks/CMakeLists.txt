@@ -78,6 +78,13 @@ target_link_libraries(bench_recognize PRIVATE wsm::recognize wsm::segment wsm::s
 target_include_directories(bench_recognize PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/src)
 wsm_set_warnings(bench_recognize)
 
+# CAD matching of textureless objects (seed 003): per object and frame in the clusters' RoIs,
+# view generation cached and uncached, against the whole image.
+add_executable(bench_cad recognize/bench_cad.cpp)
+target_link_libraries(bench_cad PRIVATE wsm::recognize wsm::segment wsm::sensing wsm::sim benchmark::benchmark)
+target_include_directories(bench_cad PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+wsm_set_warnings(bench_cad)
+
 # The self filter (masking) on a simulated VGA view: whole filter, the bodies' depth span alone.
 add_executable(bench_self_filter scene/bench_self_filter.cpp)
 target_link_libraries(bench_self_filter PRIVATE wsm::scene wsm::sim benchmark::benchmark)

@@ -164,6 +164,11 @@ bool refine_with_depth(const core::Cloud& cloud, const core::PinholeCamera& cam,
     const Eigen::Vector3d ray = T.translation().normalized();
     d.T_camera_object.translation() += ray * (median / ray.z());
   }
+  // A wrong place is usually plain from the depth alone: skip its ICP.
+  if (check_depth(cloud, cam, ms, d.T_camera_object, 2 * p.depth_tolerance_m, p.noise_per_m2).fraction() <
+      0.8 * p.min_depth_agreement) {
+    return false;
+  }
   if (p.icp && p.icp_iterations > 0) {
     // Scene points within the model's bounding sphere (grown by the ICP distance), from the
     // pixels its projection can cover.
@@ -326,7 +331,8 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
     std::vector<TemplateMatch> matches = match_templates(half.responses, coarse_templates, half_roi, coarse);
     result.timing.templates_searched += static_cast<int>(coarse_templates.size());
     if (matches.size() > static_cast<std::size_t>(p.max_candidates)) matches.resize(static_cast<std::size_t>(p.max_candidates));
-    // Full resolution: the best anchor within ±2 px of the coarse one.
+    // Full resolution: the best anchor within ±4 px of the coarse one (its anchors are 4 full
+    // pixels apart).
     std::vector<Candidate> candidates(matches.size());
     core::parallel_chunks(matches.size(), p.threads, [&](std::size_t k) {
       const TemplateMatch& m = matches[k];
@@ -334,8 +340,8 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
       const EdgeTemplate t = warped_to_pixel(views[static_cast<std::size_t>(view)].full, scene.camera,
                                              2 * m.u + box.x, 2 * m.v + box.y, 1.0);
       Candidate best{.view = view, .u = 0, .v = 0, .score = -1};
-      for (int dv = -2; dv <= 2; ++dv) {
-        for (int du = -2; du <= 2; ++du) {
+      for (int dv = -4; dv <= 4; ++dv) {
+        for (int du = -4; du <= 4; ++du) {
           const int u = 2 * m.u + du, v = 2 * m.v + dv;
           const double s = template_score(full.responses, t, u, v);
           if (s > best.score) best = {.view = view, .u = u + box.x, .v = v + box.y, .score = s};

@@ -333,11 +333,59 @@ double edge_coverage(const OrientationMap& map, const EdgeTemplate& tmpl, int u,
 
 namespace {
 
+int floor_div(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+/// The response maps rearranged for anchors every `step` pixels (the "linearized memory" idea of
+/// Hinterstoisser et al.'s LINE-MOD, in our own form): per bin and phase (py, px), the pixels
+/// (px + step·i, py + step·j) stored contiguously, so that summing a feature over a row of anchors
+/// reads consecutive bytes (vectorized) instead of every step-th one.
+struct SteppedMaps {
+  int step = 1;
+  std::vector<std::vector<std::uint8_t>> store;  ///< owned when step > 1
+  std::vector<const std::uint8_t*> data;          ///< [bin · step² + phase]
+  std::vector<int> width, height;                 ///< [phase]
+};
+
+SteppedMaps stepped_maps(const ResponseMaps& maps, int step) {
+  SteppedMaps out;
+  out.step = step;
+  const int phases = step * step;
+  out.width.resize(static_cast<std::size_t>(phases));
+  out.height.resize(static_cast<std::size_t>(phases));
+  for (int py = 0; py < step; ++py) {
+    for (int px = 0; px < step; ++px) {
+      out.width[static_cast<std::size_t>(py * step + px)] = std::max(0, (maps.width - px + step - 1) / step);
+      out.height[static_cast<std::size_t>(py * step + px)] = std::max(0, (maps.height - py + step - 1) / step);
+    }
+  }
+  if (step == 1) {
+    for (const auto& m : maps.maps) out.data.push_back(m.data());
+    return out;
+  }
+  out.store.resize(static_cast<std::size_t>(kOrientationBins * phases));
+  for (int b = 0; b < kOrientationBins; ++b) {
+    const auto& m = maps.maps[static_cast<std::size_t>(b)];
+    for (int py = 0; py < step; ++py) {
+      for (int px = 0; px < step; ++px) {
+        const auto phase = static_cast<std::size_t>(py * step + px);
+        auto& d = out.store[static_cast<std::size_t>(b * phases) + phase];
+        const int w = out.width[phase], h = out.height[phase];
+        d.resize(static_cast<std::size_t>(w) * static_cast<std::size_t>(h));
+        for (int j = 0; j < h; ++j) {
+          for (int i = 0; i < w; ++i) d[index_of(i, j, w)] = m[index_of(px + step * i, py + step * j, maps.width)];
+        }
+      }
+    }
+  }
+  for (const auto& d : out.store) out.data.push_back(d.data());
+  return out;
+}
+
 /// The matches of one template: its score at every anchor on the step grid of `roi`, summed one
-/// feature at a time over the anchors (a shifted row add, which the compiler vectorizes), then
-/// the best anchors above the threshold, min_distance apart.
-std::vector<TemplateMatch> match_one(const ResponseMaps& maps, const EdgeTemplate& tmpl, int index,
-                                     const segment::Roi& roi, const MatchParams& params,
+/// feature at a time over the anchors (a row add over contiguous bytes, which the compiler
+/// vectorizes), then the best anchors above the threshold, min_distance apart.
+std::vector<TemplateMatch> match_one(const ResponseMaps& maps, const SteppedMaps& stepped, const EdgeTemplate& tmpl,
+                                     int index, const segment::Roi& roi, const MatchParams& params,
                                      std::vector<std::uint16_t>& acc) {
   std::vector<TemplateMatch> out;
   if (tmpl.features.empty()) return out;
@@ -345,21 +393,20 @@ std::vector<TemplateMatch> match_one(const ResponseMaps& maps, const EdgeTemplat
   const int cols = (roi.width + step - 1) / step, rows = (roi.height + step - 1) / step;
   acc.assign(static_cast<std::size_t>(cols) * static_cast<std::size_t>(rows), 0);
   for (const TemplateFeature& f : tmpl.features) {
-    const std::uint8_t* map = maps.maps[f.bin].data();
-    for (int r = 0; r < rows; ++r) {
-      const int y = roi.y + r * step + f.dy;
-      if (y < 0 || y >= maps.height) continue;
-      // Columns whose feature pixel lies inside the map.
-      const int c0 = std::max(0, (-(roi.x + f.dx) + step - 1) / step);
-      const int c1 = std::min(cols, (maps.width - 1 - (roi.x + f.dx)) / step + 1);
-      if (c0 >= c1) continue;
+    // The feature's pixel for anchor (c, r) is (x0 + c·step, y0 + r·step): in its phase's map,
+    // column bx + c of row by + r.
+    const int x0 = roi.x + f.dx, y0 = roi.y + f.dy;
+    const int bx = floor_div(x0, step), by = floor_div(y0, step);
+    const auto phase = static_cast<std::size_t>((y0 - by * step) * step + (x0 - bx * step));
+    const int w = stepped.width[phase], h = stepped.height[phase];
+    const std::uint8_t* map = stepped.data[static_cast<std::size_t>(f.bin) * static_cast<std::size_t>(step * step) + phase];
+    const int c0 = std::max(0, -bx), c1 = std::min(cols, w - bx);
+    const int r0 = std::max(0, -by), r1 = std::min(rows, h - by);
+    if (c0 >= c1) continue;
+    for (int r = r0; r < r1; ++r) {
       std::uint16_t* a = acc.data() + static_cast<std::size_t>(r) * static_cast<std::size_t>(cols);
-      const std::uint8_t* m = map + index_of(0, y, maps.width) + (roi.x + f.dx);
-      if (step == 1) {
-        for (int c = c0; c < c1; ++c) a[c] = static_cast<std::uint16_t>(a[c] + m[c]);
-      } else {
-        for (int c = c0; c < c1; ++c) a[c] = static_cast<std::uint16_t>(a[c] + m[c * step]);
-      }
+      const std::uint8_t* m = map + index_of(0, by + r, w) + bx;
+      for (int c = c0; c < c1; ++c) a[c] = static_cast<std::uint16_t>(a[c] + m[c]);
     }
   }
   // Features that fall outside the maps (the object cut by the image border) are not evidence
@@ -400,7 +447,14 @@ std::vector<TemplateMatch> match_one(const ResponseMaps& maps, const EdgeTemplat
       if (score >= params.min_score) hits.push_back({score, u, v});
     }
   }
-  std::stable_sort(hits.begin(), hits.end(), [](const Hit& a, const Hit& b) { return a.score > b.score; });
+  // Only the best few hundred hits can be kept (max_matches_per_template of them, apart).
+  const auto better = [](const Hit& a, const Hit& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return a.v != b.v ? a.v < b.v : a.u < b.u;
+  };
+  const std::size_t keep = std::min(hits.size(), static_cast<std::size_t>(64 * params.max_matches_per_template));
+  std::partial_sort(hits.begin(), hits.begin() + static_cast<std::ptrdiff_t>(keep), hits.end(), better);
+  hits.resize(keep);
   const double min_d2 = params.min_distance_px * params.min_distance_px;
   for (std::size_t h = 0; h < hits.size(); ++h) {
     const Hit& hit = hits[h];
@@ -458,10 +512,11 @@ std::vector<TemplateMatch> match_templates(const ResponseMaps& maps, const std::
   constexpr std::size_t kChunk = 16;
   const std::size_t chunks = (order.size() + kChunk - 1) / kChunk;
   std::vector<std::vector<TemplateMatch>> found(chunks);
+  const SteppedMaps stepped = stepped_maps(maps, params.step_px);
   core::parallel_chunks(chunks, params.threads, [&](std::size_t chunk) {
     std::vector<std::uint16_t> acc;
     for (std::size_t k = chunk * kChunk; k < std::min(order.size(), (chunk + 1) * kChunk); ++k) {
-      auto matches = match_one(maps, templates[static_cast<std::size_t>(order[k])], order[k], roi, params, acc);
+      auto matches = match_one(maps, stepped, templates[static_cast<std::size_t>(order[k])], order[k], roi, params, acc);
       found[chunk].insert(found[chunk].end(), matches.begin(), matches.end());
     }
   });

@@ -42,8 +42,9 @@ struct CadMatchParams {
   ViewGridParams views{};
   /// Orientation spreading at full resolution (pixels); the half-resolution level uses half.
   int spread_px = 4;
-  /// Coarse level: half resolution, every anchor; its best candidates go to the full level.
-  MatchParams coarse{.min_score = 0.6, .step_px = 1, .max_matches_per_template = 4, .min_distance_px = 4,
+  /// Coarse level: half resolution, anchors every 2 pixels (the spread there, 2 px, makes the
+  /// score flat over that much); its best candidates go to the full level.
+  MatchParams coarse{.min_score = 0.6, .step_px = 2, .max_matches_per_template = 4, .min_distance_px = 4,
                      .threads = 0};
   int max_candidates = 48;        ///< per search, best coarse score first
   double min_score = 0.7;         ///< at full resolution, searched ±2 px around the coarse anchor
@@ -56,7 +57,7 @@ struct CadMatchParams {
   double depth_tolerance_m = 0.015;
   double min_depth_agreement = 0.6;  ///< of the model's visible samples where depth is measured
   double noise_per_m2 = 0.004;       ///< added to the tolerance per m² of range (sensor noise)
-  int max_detections = 8;            ///< per model and search, after non-maximum suppression
+  int max_detections = 2;            ///< per model and search (a cluster holds one object, or two)
   int threads = 0;                   ///< 0: one per hardware thread; the same result at any count
 };
 
