@@ -174,6 +174,18 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_db_build_textureless PROPERTIES
     PASS_REGULAR_EXPRESSION "6 objects.*cereal_box_0 +[0-9]+ +6 .*mug_5.*textureless-ok")
+  # wsm recognize --method cad on a simulated textureless table: the target (0.8 m ahead) found
+  # by its CAD edges within 3 cm of the truth.
+  add_test(NAME cli_recognize_cad
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" db build --sim-catalog --textureless --views 6 --out \"$d/db\" -q && \"$0\" sim --textureless --seed 3 --views 1 --out \"$d/s\" -q && \"$0\" recognize \"$d/s\" --db \"$d/db\" --method cad --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_recognize_cad PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"cad\": {.*\"search\": \"clusters\".*\"detections\": \\[.*\"method\": \"cad\".*\"translation_m\": 0\\.0[0-2][0-9]*")
+  add_test(NAME cli_recognize_cad_needs_intrinsics
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; d=$(mktemp -d) && \"$0\" db build --sim-catalog --textureless --views 2 --out \"$d/db\" -q && \"$0\" recognize \"$1\" --db \"$d/db\" --method cad; rc=$?; rm -rf \"$d\"; test $rc -eq 2"
+            $<TARGET_FILE:wsm> ${mug})
+  set_tests_properties(cli_recognize_cad_needs_intrinsics PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "CAD matching needs the camera's intrinsics")
   add_test(NAME cli_db_build_textureless_needs_catalog COMMAND wsm db build --textureless --out x)
   set_tests_properties(cli_db_build_textureless_needs_catalog PROPERTIES PASS_REGULAR_EXPRESSION "--textureless requires --sim-catalog")
   add_test(NAME cli_db_build_needs_models COMMAND wsm db build --out x)

@@ -2,9 +2,9 @@
 // CAD matching on simulated textureless tables with known poses (seed 003 §IV-B).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
-#include <string>
+#include <stdexcept>
 
 #include "../support/cad_eval.h"
 
@@ -22,9 +22,7 @@ TEST(CadMatcherSim, TexturelessTablesWithClusters) {
   CadRecognizer rec(db, {}, {});
   test::CadOutcome out;
   double gen = 0, search = 0, verify = 0;
-  const char* only = std::getenv("WSM_SEED");
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
-    if (only && std::to_string(seed) != only) continue;
     const sim::Scene scene = sim::generate_scene({.seed = seed, .known_objects = 3, .clutter_objects = 3, .textureless = true});
     render::Renderer renderer;
     sim::SceneRenderer sr(renderer, scene);
@@ -38,60 +36,140 @@ TEST(CadMatcherSim, TexturelessTablesWithClusters) {
     std::printf("seed %d: %zu clusters, %zu detections, generated %d reused %d, gen %.0f search %.0f verify %.0f ms\n",
                 static_cast<int>(seed), tc.scene.clusters.size(), r.detections.size(), r.timing.views_generated,
                 r.timing.views_reused, r.timing.generation_ms, r.timing.search_ms, r.timing.verify_ms);
-    for (const Detection& d : r.detections) {
-      std::printf("   %s score %.2f t %.3f %.3f %.3f\n", d.model.c_str(), d.score, d.T_scene_object.translation().x(),
-                  d.T_scene_object.translation().y(), d.T_scene_object.translation().z());
-    }
-    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-      const auto gt = v.frame.T_world_camera.inverse() * scene.objects[i].T_world_object;
-      std::printf("   truth %s vis %.2f t %.3f %.3f %.3f\n", scene.objects[i].model.c_str(), v.visible[i],
-                  gt.translation().x(), gt.translation().y(), gt.translation().z());
-    }
   }
   std::printf("detected %d of %d, false positives %d, median t %.4f upright %.2f deg\n", out.detected, out.objects,
               out.false_positives, test::median_of(out.t_err), test::median_of(out.upright_err_deg));
-  EXPECT_GE(out.detected, out.objects * 7 / 10);
+  // 8 known objects at least half visible in the 4 views; 7 were found when this was written
+  // (the miss: a can seen at 55 cm). The catalog's two cans differ by 4 mm in radius and 1 mm
+  // in height, and the clutter holds plain cylinders: a can found in place of the other, or on
+  // a cylinder, counts as a false positive here.
+  ASSERT_GE(out.objects, 6);
+  EXPECT_GE(out.detected, out.objects * 3 / 4) << out.detected << " of " << out.objects;
+  EXPECT_LE(out.false_positives, 3);
+  EXPECT_LT(test::median_of(out.t_err), 0.005);
+  EXPECT_LT(test::median_of(out.upright_err_deg), 3.0);
 }
 
-}  // namespace
-}  // namespace wsm::recognize
+// A simulated view and its cluster searches, once for the tests below.
+struct OneView {
+  sim::Scene scene = sim::generate_scene({.seed = 3, .known_objects = 3, .clutter_objects = 3, .textureless = true});
+  test::EvalView view;
+  std::vector<CadSearch> searches;
+  OneView() {
+    render::Renderer renderer;
+    sim::SceneRenderer sr(renderer, scene);
+    view = test::simulate_eval_view(sr, scene, view_of(scene, 3, 0.8), sim::SensorKind::rgbd, 3);
+    const test::TableClusters tc = test::table_clusters(view);
+    searches = cluster_searches(tc.scene.clusters, *tc.table, core::Pose::Identity(), view.frame.camera);
+  }
+};
+const OneView& one_view() {
+  static const OneView v;
+  return v;
+}
 
-namespace wsm::recognize {
-namespace {
-TEST(CadMatcherSim, DebugScale) {
-  const sim::Scene scene = sim::generate_scene({.seed = 4, .known_objects = 3, .clutter_objects = 3, .textureless = true});
-  render::Renderer renderer;
-  sim::SceneRenderer sr(renderer, scene);
-  const test::EvalView v = test::simulate_eval_view(sr, scene, view_of(scene, 4, 0.8), sim::SensorKind::rgbd, 4);
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const auto& o = scene.objects[i];
-    int u0 = 9999, u1 = -1, v0 = 9999, v1 = -1;
-    for (int y = 0; y < 480; ++y) for (int x = 0; x < 640; ++x) if (v.frame.labels.at(x, y) == o.label()) { u0 = std::min(u0, x); u1 = std::max(u1, x); v0 = std::min(v0, y); v1 = std::max(v1, y); }
-    const auto gt = v.frame.T_world_camera.inverse() * o.T_world_object;
-    const auto vp = segment::view_from_camera(gt.inverse());
-    const auto px = v.frame.camera.project(gt.translation());
-    if (o.known) {
-      const auto& mesh = sim::textureless_catalog()[0].mesh;  // placeholder, replaced below
-      (void)mesh;
-      for (const auto& m : sim::textureless_catalog()) {
-        if (m.name != o.model) continue;
-        render::Renderer r2;
-        const auto id = r2.add_mesh(m.mesh);
-        core::PinholeCamera cam = v.frame.camera;
-        const render::Instance inst{.mesh = id, .T_world_object = core::Pose::Identity(), .label = 1, .outline = false};
-        const auto rr = r2.render({.camera = cam, .T_world_camera = gt.inverse()}, std::span(&inst, 1), {});
-        int a0 = 9999, a1 = -1, b0 = 9999, b1 = -1;
-        for (int y = 0; y < 480; ++y) for (int x = 0; x < 640; ++x) if (rr.labels.at(x, y)) { a0 = std::min(a0, x); a1 = std::max(a1, x); b0 = std::min(b0, y); b1 = std::max(b1, y); }
-        const auto Tv = segment::camera_from_view(vp.lon_rad, vp.lat_rad, vp.roll_rad, vp.r_m);
-        cam.cx = 320; cam.cy = 240;
-        const auto rv = r2.render({.camera = cam, .T_world_camera = Tv}, std::span(&inst, 1), {});
-        int c0 = 9999, c1 = -1, d0 = 9999, d1 = -1;
-        for (int y = 0; y < 480; ++y) for (int x = 0; x < 640; ++x) if (rv.labels.at(x, y)) { c0 = std::min(c0, x); c1 = std::max(c1, x); d0 = std::min(d0, y); d1 = std::max(d1, y); }
-        std::printf("   alone at gt: u %d-%d v %d-%d; from view params on axis: w %d h %d\n", a0, a1, b0, b1, c1 - c0, d1 - d0);
-      }
-    }
-    std::printf("%s box u %d-%d v %d-%d (w %d h %d) origin px %.1f %.1f view lon %.2f lat %.2f roll %.2f r %.3f\n", o.model.c_str(), u0, u1, v0, v1, u1 - u0, v1 - v0, px ? px->x() : -1, px ? px->y() : -1, vp.lon_rad, vp.lat_rad, vp.roll_rad, vp.r_m);
+const core::Mesh& target_mesh(const OneView& v) {
+  for (const sim::ObjectModel& m : sim::textureless_catalog()) {
+    if (m.name == v.scene.target().model) return m.mesh;
+  }
+  throw std::logic_error("target not in the catalog");
+}
+
+TEST(CadMatcher, FindsTheTargetInItsClusterAndReusesViews) {
+  const OneView& v = one_view();
+  ASSERT_FALSE(v.searches.empty());
+  CadMatcher matcher({target_mesh(v)});
+  const CadScene scene{.image = &v.view.frame.color, .depth = &v.view.frame.depth, .camera = v.view.frame.camera};
+  const CadResult first = matcher.detect(scene, 0, v.searches);
+  ASSERT_EQ(first.status, core::StatusCode::ok);
+  EXPECT_GT(first.timing.views_generated, 0);
+  // The target (a mug) stands 0.8 m in front of the camera on its axis (view_of looks at it).
+  // Its origin is the centre of its footprint, handle included, so a yaw error of a quarter
+  // turn (the handle mostly hidden behind the body) moves it by 2 cm: the evaluation's 3 cm.
+  const core::Pose gt = v.view.frame.T_world_camera.inverse() * v.scene.target().T_world_object;
+  EXPECT_LT((first.detections.front().T_camera_object.translation() - gt.translation()).norm(), 0.03);
+  const Eigen::Vector3d up = first.detections.front().T_camera_object.linear().col(2);
+  EXPECT_GT(up.dot(gt.linear().col(2)), std::cos(3.0 * 3.14159265 / 180));
+  EXPECT_GT(first.detections.front().depth_agreement, 0.8);
+  // The same searches again: every view comes from the cache, and the result is the same.
+  const CadResult second = matcher.detect(scene, 0, v.searches);
+  EXPECT_EQ(second.timing.views_generated, 0);
+  EXPECT_GT(second.timing.views_reused, 0);
+  ASSERT_EQ(second.detections.size(), first.detections.size());
+  EXPECT_TRUE(second.detections.front().T_camera_object.isApprox(first.detections.front().T_camera_object, 1e-9));
+  // Without depth: the same place from the edges alone, within the template grid's accuracy.
+  const CadResult no_depth = matcher.detect({.image = &v.view.frame.color, .depth = nullptr, .camera = v.view.frame.camera},
+                                            0, v.searches);
+  ASSERT_EQ(no_depth.status, core::StatusCode::ok);
+  EXPECT_LT((no_depth.detections.front().T_camera_object.translation() - gt.translation()).norm(), 0.06);
+  EXPECT_EQ(no_depth.detections.front().depth_agreement, -1);
+}
+
+TEST(CadMatcher, SameResultAtAnyThreadCount) {
+  const OneView& v = one_view();
+  const CadScene scene{.image = &v.view.frame.color, .depth = &v.view.frame.depth, .camera = v.view.frame.camera};
+  CadMatchParams one, two;
+  one.threads = 1;
+  two.threads = 2;
+  CadMatcher a({target_mesh(v)}, one), b({target_mesh(v)}, two);
+  const CadResult ra = a.detect(scene, 0, v.searches), rb = b.detect(scene, 0, v.searches);
+  ASSERT_EQ(ra.detections.size(), rb.detections.size());
+  for (std::size_t i = 0; i < ra.detections.size(); ++i) {
+    EXPECT_TRUE(ra.detections[i].T_camera_object.isApprox(rb.detections[i].T_camera_object, 1e-12));
+    EXPECT_EQ(ra.detections[i].score, rb.detections[i].score);
   }
 }
+
+TEST(CadMatcher, BadAndDegenerateInput) {
+  const OneView& v = one_view();
+  const CadScene scene{.image = &v.view.frame.color, .depth = &v.view.frame.depth, .camera = v.view.frame.camera};
+  CadMatcher matcher({target_mesh(v)});
+  // An RoI entirely outside the image, and an empty one: nothing to search.
+  CadSearch outside = v.searches.front();
+  outside.roi = {700, 500, 40, 40};
+  EXPECT_EQ(matcher.detect(scene, 0, std::vector<CadSearch>{outside}).status, core::StatusCode::too_few_points);
+  EXPECT_EQ(matcher.detect(scene, 0, std::vector<CadSearch>{}).status, core::StatusCode::too_few_points);
+  // An RoI reaching past the image border is clipped, not an error.
+  CadSearch border = v.searches.front();
+  border.roi = {-50, -50, 200, 200};
+  EXPECT_NO_THROW((void)matcher.detect(scene, 0, std::vector<CadSearch>{border}));
+  // Depth that is missing everywhere: no detection can pass the depth check, and no crash.
+  core::ImageF32 no_depth(v.view.frame.depth.width, v.view.frame.depth.height, 1, std::nanf(""));
+  const CadResult r = matcher.detect({.image = &v.view.frame.color, .depth = &no_depth, .camera = v.view.frame.camera},
+                                     0, v.searches);
+  EXPECT_TRUE(r.detections.empty());
+  EXPECT_EQ(r.status, core::StatusCode::not_found);
+  // Bad arguments.
+  EXPECT_THROW((void)matcher.detect(scene, 1, v.searches), std::invalid_argument);
+  EXPECT_THROW((void)matcher.detect({.image = nullptr, .depth = nullptr, .camera = v.view.frame.camera}, 0, v.searches),
+               std::invalid_argument);
+  core::ImageF32 small(10, 10, 1, 1.0f);
+  EXPECT_THROW((void)matcher.detect({.image = &v.view.frame.color, .depth = &small, .camera = v.view.frame.camera}, 0,
+                                    v.searches),
+               std::invalid_argument);
+  CadSearch inverted = v.searches.front();
+  std::swap(inverted.views.r_min_m, inverted.views.r_max_m);
+  EXPECT_THROW((void)matcher.detect(scene, 0, std::vector<CadSearch>{inverted}), std::invalid_argument);
+  EXPECT_THROW(CadMatcher({core::Mesh{}}), std::invalid_argument);
+  CadMatchParams bad;
+  bad.views.scale_step = 1.0;
+  EXPECT_THROW(CadMatcher({target_mesh(v)}, bad), std::invalid_argument);
+  EXPECT_THROW((void)whole_image_search(1.0, 0.5), std::invalid_argument);
+}
+
+TEST(CadMatcher, ModelWithoutEdgesFromAnyView) {
+  // A triangle of 0.1 mm: under a pixel from every view, so no view has edges to match.
+  const OneView& v = one_view();
+  core::Mesh speck;
+  speck.vertices = {{0, 0, 0}, {0.0001f, 0, 0}, {0, 0, 0.0001f}};
+  speck.triangles = {{0, 1, 2}};
+  CadMatcher matcher({speck});
+  const CadResult r = matcher.detect({.image = &v.view.frame.color, .depth = &v.view.frame.depth,
+                                      .camera = v.view.frame.camera}, 0, v.searches);
+  EXPECT_EQ(r.status, core::StatusCode::too_few_points);
+  EXPECT_TRUE(r.detections.empty());
+}
+
 }  // namespace
 }  // namespace wsm::recognize
+
