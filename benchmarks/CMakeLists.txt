@@ -70,6 +70,20 @@ target_link_libraries(eval_recognition PRIVATE wsm::recognize wsm::segment wsm::
 target_include_directories(eval_recognition PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 wsm_set_warnings(eval_recognition)
 
+# CAD matching of textureless objects side by side with OpenCV's LINE / LINEMOD (rgbd) and
+# point pair features (surface_matching), against the simulator's ground truth (prints the
+# table). Both modules are in Debian's OpenCV contrib (libopencv-contrib-dev, which
+# libopencv-dev pulls in); OpenCV's config imports every installed module's target.
+if(TARGET opencv_rgbd AND TARGET opencv_surface_matching)
+  add_executable(eval_cad_peers recognize/eval_cad_peers.cpp)
+  target_link_libraries(eval_cad_peers PRIVATE wsm::recognize wsm::segment wsm::sim wsm::sensing opencv_core
+                                               opencv_imgproc opencv_rgbd opencv_surface_matching)
+  target_include_directories(eval_cad_peers PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  wsm_set_warnings(eval_cad_peers)
+else()
+  message(STATUS "wsm: OpenCV's rgbd or surface_matching missing (apt install libopencv-contrib-dev): no eval_cad_peers")
+endif()
+
 # Recognition timings (Google Benchmark): keypoints, recognizer, search space, kd-forest against
 # OpenCV's FLANN. The private kd-forest header lives in src/recognize.
 add_executable(bench_recognize recognize/bench_recognize.cpp)
@@ -84,6 +98,11 @@ add_executable(bench_cad recognize/bench_cad.cpp)
 target_link_libraries(bench_cad PRIVATE wsm::recognize wsm::segment wsm::sensing wsm::sim benchmark::benchmark)
 target_include_directories(bench_cad PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 wsm_set_warnings(bench_cad)
+# ... and on LINEMOD-Occluded's real images with ground-truth poses (no depth: the whole image).
+add_executable(eval_cad_lmo recognize/eval_cad_lmo.cpp)
+target_link_libraries(eval_cad_lmo PRIVATE wsm::recognize wsm::io nlohmann_json::nlohmann_json)
+target_compile_definitions(eval_cad_lmo PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
+wsm_set_warnings(eval_cad_lmo)
 
 # The self filter (masking) on a simulated VGA view: whole filter, the bodies' depth span alone.
 add_executable(bench_self_filter scene/bench_self_filter.cpp)
