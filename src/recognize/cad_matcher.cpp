@@ -214,6 +214,7 @@ struct CadMatcher::Impl {
   render::Renderer renderer;
   std::vector<render::MeshId> mesh_ids;
   ViewCache cache;
+  std::vector<int> lon_periods;  ///< per model, its symmetry about +z in longitude cells
 };
 
 CadMatcher::CadMatcher(std::vector<core::Mesh> models, const CadMatchParams& params) : impl_(std::make_unique<Impl>()) {
@@ -225,6 +226,7 @@ CadMatcher::CadMatcher(std::vector<core::Mesh> models, const CadMatchParams& par
     }
     m.check_consistent("wsm::recognize::CadMatcher");
     impl_->samples.push_back(sample_model(m));
+    impl_->lon_periods.push_back(recognize::longitude_period(m, params.views));
     // Rendered in one plain colour: the templates hold the model's shape (silhouette and
     // creases under the camera's light), not its print, which textureless objects lack.
     core::Mesh plain;
@@ -243,6 +245,7 @@ CadMatcher::CadMatcher(CadMatcher&&) noexcept = default;
 CadMatcher& CadMatcher::operator=(CadMatcher&&) noexcept = default;
 
 std::size_t CadMatcher::model_count() const { return impl_->meshes.size(); }
+int CadMatcher::longitude_period(int model) const { return impl_->lon_periods.at(static_cast<std::size_t>(model)); }
 const CadMatchParams& CadMatcher::params() const { return impl_->params; }
 std::size_t CadMatcher::cached_views() const { return impl_->cache.size(); }
 void CadMatcher::clear_cache() { impl_->cache.clear(); }
@@ -292,7 +295,8 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
     const std::vector<ViewTemplate> views =
         impl_->cache.views_for(model, search.views, scene.camera, p.views, impl_->renderer,
                                impl_->mesh_ids[static_cast<std::size_t>(model)],
-                               impl_->meshes[static_cast<std::size_t>(model)], p.threads, stats);
+                               impl_->meshes[static_cast<std::size_t>(model)],
+                               impl_->lon_periods[static_cast<std::size_t>(model)], p.threads, stats);
     result.timing.generation_ms += ms_since(t0);
     result.timing.views_generated += stats.rendered;
     result.timing.views_reused += stats.reused;

@@ -6,6 +6,7 @@
 #include <numbers>
 #include <set>
 
+#include "model_samples.h"
 #include "wsm/core/parallel.h"
 
 namespace wsm::recognize {
@@ -43,10 +44,51 @@ int octave_of(double r, double reach) {
 
 }  // namespace
 
+int longitude_period(const core::Mesh& mesh, const ViewGridParams& grid) {
+  const int n = longitude_cells(grid.lon_step_rad);
+  // Dense samples (a few millimetres apart on household objects), so that a 10° turn of a
+  // box's corners or a mug's handle stands out against the sampling's own spacing.
+  const ModelSamples samples = sample_model(mesh, 20000);
+  const std::vector<Eigen::Vector3f>& pts = samples.samples->points;
+  if (pts.size() < 20) return n;
+  // Half the samples against the other half: the distances a symmetric turn gives, since the
+  // turned samples land between the unturned ones as samples of the same surface do.
+  SamplePoints others;
+  std::vector<Eigen::Vector3f> probe;
+  for (std::size_t i = 0; i < pts.size(); ++i) (i % 2 == 0 ? probe : others.points).push_back(pts[i]);
+  SampleTree tree(3, others, nanoflann::KDTreeSingleIndexAdaptorParams(10));
+  tree.buildIndex();
+  // The 99th percentile: a mug's handle is a few percent of its surface.
+  const auto p99 = [&](const Eigen::Matrix3f& R) {
+    std::vector<float> d(probe.size());
+    for (std::size_t i = 0; i < probe.size(); ++i) {
+      const Eigen::Vector3f x = R * probe[i];
+      std::uint32_t k = 0;
+      float d2 = 0;
+      nanoflann::KNNResultSet<float, std::uint32_t> rs(1);
+      rs.init(&k, &d2);
+      tree.findNeighbors(rs, x.data(), nanoflann::SearchParams(8));
+      d[i] = std::sqrt(d2);
+    }
+    const std::size_t q = d.size() * 99 / 100;
+    std::nth_element(d.begin(), d.begin() + static_cast<long>(q), d.end());
+    return d[q];
+  };
+  const float baseline = p99(Eigen::Matrix3f::Identity());
+  for (int k = 1; k < n; ++k) {
+    if (n % k != 0) continue;  // the period divides the circle of cells
+    const Eigen::Matrix3f R =
+        Eigen::AngleAxisf(static_cast<float>(2 * kPi * k / n), Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    if (p99(R) <= 1.5f * baseline + 0.001f) return k;
+  }
+  return n;
+}
+
 std::vector<ViewTemplate> ViewCache::views_for(int model, const segment::ViewRange& range,
                                                const core::PinholeCamera& camera, const ViewGridParams& grid,
                                                render::Renderer& renderer, render::MeshId mesh_id,
-                                               const core::Mesh& mesh, int threads, ViewCacheStats& stats) {
+                                               const core::Mesh& mesh, int lon_period, int threads,
+                                               ViewCacheStats& stats) {
   ModelViews& mv = models_[static_cast<std::size_t>(model)];
   if (mv.fx != camera.fx || mv.fy != camera.fy) {  // templates are in pixels of one focal length
     mv.views.clear();
@@ -56,16 +98,18 @@ std::vector<ViewTemplate> ViewCache::views_for(int model, const segment::ViewRan
   // The grid of the range.
   const int lon_n = longitude_cells(grid.lon_step_rad);
   const double lon_step = 2 * kPi / lon_n;
-  std::vector<int> lons;
+  // A model that turns into itself about +z every `period` cells looks the same from longitude
+  // k and k + period: only the first period is rendered and searched.
+  const int period = std::clamp(lon_period, 1, lon_n);
+  std::set<int> lon_set;
   if (range.lon_max_rad - range.lon_min_rad >= 2 * kPi - 0.5 * lon_step) {
-    for (int k = 0; k < lon_n; ++k) lons.push_back(k);
+    for (int k = 0; k < lon_n; ++k) lon_set.insert(k % period);
   } else {
-    std::set<int> ks;
     for (const long k : covering(range.lon_min_rad, range.lon_max_rad, lon_step)) {
-      ks.insert(static_cast<int>(((k % lon_n) + lon_n) % lon_n));
+      lon_set.insert(static_cast<int>(((k % lon_n) + lon_n) % lon_n) % period);
     }
-    lons.assign(ks.begin(), ks.end());
   }
+  const std::vector<int> lons(lon_set.begin(), lon_set.end());
   std::vector<long> lats;
   const auto lat_limit = static_cast<long>(std::floor(kPi / 2 / grid.lat_step_rad + 1e-9));
   for (const long k : covering(range.lat_min_rad, range.lat_max_rad, grid.lat_step_rad)) {

@@ -34,6 +34,13 @@ struct ViewTemplate {
   EdgeTemplate full, half;
 };
 
+/// The model's rotational symmetry about its +z axis, in longitude cells of `grid`: the
+/// smallest k (dividing the circle's cells) such that turning the model by k cells maps its
+/// surface samples onto its surface (99 % of them as close to it as samples of the surface are
+/// to each other); the number of cells when there is none. A can: 1; a box: half the circle; a
+/// mug: the whole circle.
+[[nodiscard]] int longitude_period(const core::Mesh& mesh, const ViewGridParams& grid);
+
 /// Distances between neighbouring octaves of base renders (templates are scaled at most by
 /// its square root, ±18 %, from the render they come from).
 inline constexpr double kOctaveRatio = 1.4;
@@ -49,11 +56,12 @@ class ViewCache {
  public:
   explicit ViewCache(std::size_t models = 0) : models_(models) {}
   /// The templates of every grid view of `range` (roll and distance included), rendering the
-  /// base views that are not cached yet.
+  /// base views that are not cached yet; longitudes modulo `lon_period` cells.
   [[nodiscard]] std::vector<ViewTemplate> views_for(int model, const segment::ViewRange& range,
                                                     const core::PinholeCamera& camera, const ViewGridParams& grid,
                                                     render::Renderer& renderer, render::MeshId mesh_id,
-                                                    const core::Mesh& mesh, int threads, ViewCacheStats& stats);
+                                                    const core::Mesh& mesh, int lon_period, int threads,
+                                                    ViewCacheStats& stats);
   [[nodiscard]] std::size_t size() const;
   void clear();
 

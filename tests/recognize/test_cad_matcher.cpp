@@ -157,6 +157,19 @@ TEST(CadMatcher, BadAndDegenerateInput) {
   EXPECT_THROW((void)whole_image_search(1.0, 0.5), std::invalid_argument);
 }
 
+TEST(CadMatcher, RotationalSymmetryAboutUp) {
+  // The catalog in order: cereal box, can, mug, cereal box, can, mug. A box turns into itself
+  // every half turn (18 of the 36 ten-degree cells), a can at every cell, a mug (its handle)
+  // only after a whole turn.
+  std::vector<core::Mesh> meshes;
+  for (const sim::ObjectModel& m : sim::textureless_catalog()) meshes.push_back(m.mesh);
+  const CadMatcher matcher(meshes);
+  const std::vector<int> expected{18, 1, 36, 18, 1, 36};
+  for (std::size_t i = 0; i < meshes.size(); ++i) {
+    EXPECT_EQ(matcher.longitude_period(static_cast<int>(i)), expected[i]) << sim::textureless_catalog()[i].name;
+  }
+}
+
 TEST(CadMatcher, ModelWithoutEdgesFromAnyView) {
   // A triangle of 0.1 mm: under a pixel from every view, so no view has edges to match.
   const OneView& v = one_view();

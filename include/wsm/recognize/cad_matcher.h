@@ -119,6 +119,10 @@ class WSM_RECOGNIZE_EXPORT CadMatcher {
   [[nodiscard]] CadResult detect(const CadScene& scene, int model, std::span<const CadSearch> searches);
 
   [[nodiscard]] std::size_t model_count() const;
+  /// The model's rotational symmetry about its +z axis, in longitude cells of the view grid:
+  /// views repeat every this many cells, so only those are rendered and searched (a can: 1; a
+  /// box: half the circle; a mug: all). The yaw of a detection is then known up to it.
+  [[nodiscard]] int longitude_period(int model) const;
   [[nodiscard]] const CadMatchParams& params() const;
   /// Generated views held in the cache, over all models.
   [[nodiscard]] std::size_t cached_views() const;
