@@ -98,6 +98,11 @@ add_executable(bench_cad recognize/bench_cad.cpp)
 target_link_libraries(bench_cad PRIVATE wsm::recognize wsm::segment wsm::sensing wsm::sim benchmark::benchmark)
 target_include_directories(bench_cad PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 wsm_set_warnings(bench_cad)
+# ... its detection rate with and without the clusters' RoIs on simulated tables (seed 003 Table I),
+add_executable(eval_cad recognize/eval_cad.cpp)
+target_link_libraries(eval_cad PRIVATE wsm::recognize wsm::segment wsm::sensing wsm::sim)
+target_include_directories(eval_cad PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+wsm_set_warnings(eval_cad)
 # ... and on LINEMOD-Occluded's real images with ground-truth poses (no depth: the whole image).
 add_executable(eval_cad_lmo recognize/eval_cad_lmo.cpp)
 target_link_libraries(eval_cad_lmo PRIVATE wsm::recognize wsm::io nlohmann_json::nlohmann_json)
