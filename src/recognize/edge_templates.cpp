@@ -39,19 +39,26 @@ RawGradients raw_gradients(const core::ImageU8& image, const GradientParams& par
                                                      params.min_magnitude, " must be >= 0"));
   }
   const int w = image.width, h = image.height, c = image.channels;
-  // 3 × 3 box blur per channel (sums, ×9), clamped at the borders.
-  std::vector<float> blurred(image.data.size());
+  // 3 × 3 box blur per channel, clamped at the borders: a row pass, then a column pass (the
+  // sums of integers are exact in float, so this is the 2D sum).
+  const auto cs = static_cast<std::size_t>(c);
+  std::vector<float> rows(image.data.size());
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
-      for (int ch = 0; ch < c; ++ch) {
-        float sum = 0;
-        for (int dv = -1; dv <= 1; ++dv) {
-          for (int du = -1; du <= 1; ++du) {
-            sum += image.at(std::clamp(u + du, 0, w - 1), std::clamp(v + dv, 0, h - 1), ch);
-          }
-        }
-        blurred[index_of(u, v, w) * static_cast<std::size_t>(c) + static_cast<std::size_t>(ch)] = sum / 9.0f;
+      const std::size_t l = index_of(std::max(0, u - 1), v, w) * cs, m = index_of(u, v, w) * cs,
+                        r = index_of(std::min(w - 1, u + 1), v, w) * cs;
+      for (std::size_t ch = 0; ch < cs; ++ch) {
+        rows[m + ch] = static_cast<float>(image.data[l + ch]) + static_cast<float>(image.data[m + ch]) +
+                       static_cast<float>(image.data[r + ch]);
       }
+    }
+  }
+  std::vector<float> blurred(image.data.size());
+  for (int v = 0; v < h; ++v) {
+    const std::size_t up = index_of(0, std::max(0, v - 1), w) * cs, mid = index_of(0, v, w) * cs,
+                      down = index_of(0, std::min(h - 1, v + 1), w) * cs;
+    for (std::size_t k = 0; k < static_cast<std::size_t>(w) * cs; ++k) {
+      blurred[mid + k] = (rows[up + k] + rows[mid + k] + rows[down + k]) / 9.0f;
     }
   }
   const auto at = [&](int u, int v, int ch) {
