@@ -327,7 +327,8 @@ struct Fields<scene::PipelineParams> {
                                           field("locality", &S::locality),
                                           field("registration", &S::registration),
                                           field("use_camera_poses", &S::use_camera_poses),
-                                          field("kinematics_gate_m", &S::kinematics_gate_m)};
+                                          field("kinematics_gate_m", &S::kinematics_gate_m),
+                                          field("cad_matching", &S::cad_matching)};
 };
 
 template <>

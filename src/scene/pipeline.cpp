@@ -50,6 +50,7 @@ struct ModelBuilder::Impl {
   TargetChoice target;
   int target_model = -1;
   std::unique_ptr<recognize::Recognizer> recognizer;
+  std::unique_ptr<recognize::CadRecognizer> cad;  ///< the database's textureless models, when any
   std::unique_ptr<render::Renderer> renderer;
   std::unique_ptr<SelfFilter> filter;
   std::vector<render::MeshId> meshes;  ///< database meshes in the renderer
@@ -88,6 +89,10 @@ struct ModelBuilder::Impl {
       }
     }
     for (const auto& e : db.objects) object_height_m = std::max(object_height_m, e.height_m + 0.02);
+    const std::vector<int> featureless = recognize::featureless_models(db);
+    if (params.cad_matching && !featureless.empty()) {
+      cad = std::make_unique<recognize::CadRecognizer>(db, featureless);
+    }
     if (!db.objects.empty()) recognizer = std::make_unique<recognize::Recognizer>(std::move(db), params.recognition);
   }
 
@@ -237,6 +242,35 @@ struct ModelBuilder::Impl {
       const recognize::Recognition rec = recognizer->recognize({&pv.keypoints, &search, &pv.cloud, pv.camera});
       detections = rec.detections;
       r.timing.recognition_ms = ms_since(t0);
+    }
+    // Textureless known objects by their CAD edges inside the table's object clusters (seed 003
+    // §IV-B); a model SIFT found at the same place (3 cm) is not reported twice.
+    if (cad && pv.camera && pv.cloud.is_organized() && r.table >= 0 && !v.image.empty()) {
+      t0 = Clock::now();
+      segment::TableSceneParams tp;
+      tp.table = params.table;
+      if (world_is_input && !tp.table.up) tp.table.up = T_world_view.linear().transpose() * Eigen::Vector3d::UnitZ();
+      const segment::TableScene ts = segment::segment_table_scene(pv.cloud, pv.planes, tp, &*pv.camera);
+      if (ts.table.index >= 0) {
+        core::ImageF32 depth(static_cast<int>(pv.cloud.width), static_cast<int>(pv.cloud.height), 1,
+                             std::numeric_limits<float>::quiet_NaN());
+        for (std::size_t i = 0; i < pv.cloud.positions.size(); ++i) {
+          if (pv.cloud.positions[i].allFinite()) depth.data[i] = pv.cloud.positions[i].z();  // camera frame
+        }
+        const recognize::CadRecognition found =
+            cad->recognize({.image = &v.image, .depth = &depth, .camera = *pv.camera, .clusters = &ts.clusters,
+                            .table = pv.planes[static_cast<std::size_t>(ts.table.index)].plane});
+        const std::size_t sift = detections.size();
+        for (const recognize::Detection& d : found.detections) {
+          const bool twice = std::any_of(detections.begin(), detections.begin() + static_cast<std::ptrdiff_t>(sift),
+                                         [&](const recognize::Detection& s) {
+                                           return s.model_index == d.model_index &&
+                                                  core::translation_error_m(s.T_scene_object, d.T_scene_object) < 0.03;
+                                         });
+          if (!twice) detections.push_back(d);
+        }
+      }
+      r.timing.recognition_ms += ms_since(t0);
     }
 
     // Masking (seed 002 §V-B): what the recognized objects and the planes explain gives no

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "support/cad_eval.h"
 #include "support/recognition_eval.h"
 #include "support/test_support.h"
 #include "wsm/core/depth_to_cloud.h"
@@ -311,6 +312,36 @@ PipelineView wall_view(const std::string& name) {
   v.camera = kSmallCam;
   v.T_world_camera = core::Pose::Identity();
   return v;
+}
+
+TEST(PipelineSim, TexturelessTargetByItsCadEdges) {
+  // The default table of seed 2 with its known objects unprinted, and a database of their
+  // meshes without SIFT features: the target can only be found by CAD matching in the table's
+  // clusters; the arm's poses place the views.
+  sim::SceneParams sp;
+  sp.seed = 2;
+  sp.textureless = true;
+  const sim::Scene scene = sim::generate_scene(sp);
+  render::Renderer renderer;
+  sim::SceneRenderer sr(renderer, scene);
+  const std::vector<sim::SensorFrame> frames = sim::target_views(sr, scene, 2, sim::SensorParams{}, 0.75, sp.seed);
+  const std::size_t ti = target_index(scene);
+  ASSERT_LT(ti, scene.objects.size());
+  ModelBuilder builder(test::textureless_database(), TargetChoice{scene.objects[ti].model, std::nullopt});
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    (void)builder.add_view(pipeline_view(frames[i], "view_" + std::to_string(i)));
+  }
+  FinishReport fr;
+  const WorkspaceModel model = builder.finish(&fr);
+  const ModelObject* found = nullptr;
+  for (const ModelObject& o : model.objects) {
+    if (o.target) found = &o;
+  }
+  ASSERT_NE(found, nullptr) << "the textureless target " << scene.objects[ti].model << " was not recognized ("
+                            << model.objects.size() << " objects)";
+  EXPECT_EQ(found->name, scene.objects[ti].model);
+  EXPECT_LT((found->T_world_object.translation() - scene.objects[ti].T_world_object.translation()).norm(), 0.03);
+  EXPECT_EQ(found->provenance.source, "recognized");
 }
 
 TEST(PipelineInputs, TargetNotInTheDatabaseIsNamed) {

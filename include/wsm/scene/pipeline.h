@@ -26,6 +26,7 @@
 #include "wsm/octree/build.h"
 #include "wsm/octree/locality.h"
 #include "wsm/planes/extract_planes.h"
+#include "wsm/recognize/cad_recognizer.h"
 #include "wsm/recognize/recognizer.h"
 #include "wsm/registration/model_registrar.h"
 #include "wsm/scene/export.h"
@@ -75,6 +76,10 @@ struct PipelineParams {
   /// otherwise win with a transform tens of centimetres away (seen: 32 cm on a two-view sim
   /// scene). 0 keeps every match.
   double kinematics_gate_m = 0.1;
+  /// Database models with fewer SIFT features than recognize::kMinSiftFeatures (textureless
+  /// objects) are found by their CAD edges inside the view's table clusters (seed 003 §IV-B,
+  /// recognize::CadRecognizer with its defaults); their detections join the SIFT ones.
+  bool cad_matching = true;
 };
 
 /// One view as the pipeline takes it. Exactly one of: `depth` given through `cloud` (an
