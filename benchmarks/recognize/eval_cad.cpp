@@ -3,7 +3,7 @@
 // the search space of the 3D clusters (seed 003 Table I and Figs. 8-9): simulated RGB-D views of
 // textureless tables, few and many objects; detection rate, false positives, pose error, and
 // the time of view generation (first frame, nothing cached) against search.
-//   eval_cad [--scenes N] [--threads T]
+//   eval_cad [--scenes N] [--threads T] [--clusters-only]
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -34,15 +34,18 @@ void print(const char* name, const Run& r) {
               name, o.detected, o.objects, o.objects ? 1.0 * o.detected / o.objects : 0.0, o.false_positives,
               1e3 * test::median_of(o.t_err), test::median_of(o.upright_err_deg), test::median_of(r.generation_ms),
               test::median_of(r.search_ms), test::median_of(r.verify_ms), test::median_of(r.frame_ms));
+  for (const std::string& m : o.missed) std::printf("      missed: %s\n", m.c_str());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   int scenes = 6, threads = 0;
-  for (int i = 1; i + 1 < argc; ++i) {
-    if (std::strcmp(argv[i], "--scenes") == 0) scenes = std::atoi(argv[i + 1]);
-    if (std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
+  bool whole_image = true;
+  for (int i = 1; i < argc; ++i) {
+    if (i + 1 < argc && std::strcmp(argv[i], "--scenes") == 0) scenes = std::atoi(argv[i + 1]);
+    if (i + 1 < argc && std::strcmp(argv[i], "--threads") == 0) threads = std::atoi(argv[i + 1]);
+    if (std::strcmp(argv[i], "--clusters-only") == 0) whole_image = false;  // skip the slow whole-image runs
   }
   const recognize::ObjectDatabase db = test::textureless_database();
   struct Config {
@@ -63,6 +66,7 @@ int main(int argc, char** argv) {
                                                         sim::SensorKind::rgbd, static_cast<std::uint64_t>(seed));
       const test::TableClusters tc = test::table_clusters(v);
       for (const bool clusters : {true, false}) {
+        if (!clusters && !whole_image) continue;
         // A fresh recognizer per frame: the generation time is that of a first frame.
         recognize::CadRecognizeParams params;
         params.match.threads = threads;
@@ -85,7 +89,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "\n");
     std::printf("%s, %d scenes, 6 textureless models, RGB-D at 0.8 m:\n", config.name, scenes);
     print("with cluster RoIs", with);
-    print("whole image", without);
+    if (whole_image) print("whole image", without);
   }
   return 0;
 }

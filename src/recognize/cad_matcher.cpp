@@ -375,27 +375,28 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
       d.view = t.view;
       d.u = c.u, d.v = c.v;
       d.score = c.score;
+      // Within 2 px: the nearest grid view is up to half a step (5°) off the object's.
       d.edge_coverage =
-          edge_coverage(full.orientations, warped_to_pixel(t.full, scene.camera, c.u, c.v, 1.0), c.u - box.x, c.v - box.y, 1);
+          edge_coverage(full.orientations, warped_to_pixel(t.full, scene.camera, c.u, c.v, 1.0), c.u - box.x, c.v - box.y, 2);
       if (d.edge_coverage < p.min_edge_coverage) continue;
       d.T_camera_object = pose_at(t, scene.camera, c.u, c.v);
       if (cloud) {
         if (!refine_with_depth(*cloud, scene.camera, ms, p, d)) continue;
-        // Depth fixed the distance, and with it the size the model must have in the image: a
+        // Depth fixed the distance, and with it the size the model must have in the image (a
         // smaller model of the same shape nearer the camera matched the silhouette, but not at
-        // the measured depth. Score the view again at the refined distance and pixel.
-        const Eigen::Vector3d origin = d.T_camera_object.translation();
-        const std::optional<Eigen::Vector2d> px = scene.camera.project(origin);
-        if (!px) continue;
-        const EdgeTemplate at_depth =
-            warped_to_pixel(scaled_template(t.full, t.view.r_m / origin.norm()), scene.camera, px->x(), px->y(), 1.0);
-        const int pu = static_cast<int>(std::lround(px->x())) - box.x, pv = static_cast<int>(std::lround(px->y())) - box.y;
-        double best = 0;
-        for (int dv = -1; dv <= 1; ++dv) {
-          for (int du = -1; du <= 1; ++du) best = std::max(best, template_score(full.responses, at_depth, pu + du, pv + dv));
-        }
-        d.score = best;
-        d.edge_coverage = edge_coverage(full.orientations, at_depth, pu, pv, 1);
+        // the measured depth), and ICP the turn between grid views (10° of yaw moves a box's
+        // edges by several pixels). Render the model at the refined pose and score its edges
+        // there, exactly.
+        Eigen::Vector2d anchor;
+        const EdgeTemplate at_pose =
+            render_template(impl_->renderer, impl_->mesh_ids[static_cast<std::size_t>(model)],
+                            impl_->meshes[static_cast<std::size_t>(model)], scene.camera, d.T_camera_object,
+                            p.views.templates, true, anchor);
+        if (at_pose.features.empty()) continue;
+        const int pu = static_cast<int>(std::lround(anchor.x())) - box.x;
+        const int pv = static_cast<int>(std::lround(anchor.y())) - box.y;
+        d.score = template_score(full.responses, at_pose, pu, pv);
+        d.edge_coverage = edge_coverage(full.orientations, at_pose, pu, pv, 1);
         if (d.score < p.min_score || d.edge_coverage < p.min_edge_coverage) continue;
       }
       found.push_back(d);

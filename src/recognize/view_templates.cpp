@@ -44,6 +44,43 @@ int octave_of(double r, double reach) {
 
 }  // namespace
 
+EdgeTemplate render_template(render::Renderer& renderer, render::MeshId mesh_id, const core::Mesh& mesh,
+                             const core::PinholeCamera& camera, const core::Pose& T_camera_object,
+                             const TemplateParams& params, bool clip, Eigen::Vector2d& anchor) {
+  const core::Bounds3 bounds = mesh.bounds();
+  double u0 = 1e18, u1 = -1e18, v0 = 1e18, v1 = -1e18, z_min = 1e18, z_max = 0;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner((c & 1) ? bounds.max.x() : bounds.min.x(), (c & 2) ? bounds.max.y() : bounds.min.y(),
+                                 (c & 4) ? bounds.max.z() : bounds.min.z());
+    const Eigen::Vector3d x = T_camera_object * corner;
+    if (!(x.z() > 0.01)) return {};
+    const double u = camera.fx * x.x() / x.z() + camera.cx, v = camera.fy * x.y() / x.z() + camera.cy;
+    u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    z_min = std::min(z_min, x.z()), z_max = std::max(z_max, x.z());
+  }
+  const Eigen::Vector3d o = T_camera_object.translation();
+  if (!(o.z() > 0)) return {};
+  anchor = {camera.fx * o.x() / o.z() + camera.cx, camera.fy * o.y() / o.z() + camera.cy};
+  // The silhouette's gradients reach a pixel or two outside it.
+  constexpr int kMargin = 4, kMaxSide = 1200;
+  int x0 = static_cast<int>(std::floor(u0)) - kMargin, x1 = static_cast<int>(std::ceil(u1)) + kMargin;
+  int y0 = static_cast<int>(std::floor(v0)) - kMargin, y1 = static_cast<int>(std::ceil(v1)) + kMargin;
+  if (clip) {
+    x0 = std::max(x0, 0), y0 = std::max(y0, 0);
+    x1 = std::min(x1, camera.width - 1), y1 = std::min(y1, camera.height - 1);
+  }
+  if (x1 <= x0 || y1 <= y0 || x1 - x0 > kMaxSide || y1 - y0 > kMaxSide) return {};
+  core::PinholeCamera cam = camera;
+  cam.cx -= x0, cam.cy -= y0;
+  cam.width = x1 - x0 + 1, cam.height = y1 - y0 + 1;
+  cam.near_m = std::max(0.01, 0.9 * z_min), cam.far_m = 1.1 * z_max + 0.01;
+  const render::Instance instance{.mesh = mesh_id, .T_world_object = core::Pose::Identity(), .label = 1,
+                                  .outline = false};
+  const render::RenderResult rr = renderer.render({.camera = cam, .T_world_camera = T_camera_object.inverse()},
+                                                  std::span(&instance, 1), {.background = {0, 0, 0}, .shading = true});
+  return make_edge_template(rr.color, rr.labels, anchor.x() - x0, anchor.y() - y0, params);
+}
+
 int longitude_period(const core::Mesh& mesh, const ViewGridParams& grid) {
   const int n = longitude_cells(grid.lon_step_rad);
   // Dense samples (a few millimetres apart on household objects), so that a 10° turn of a

@@ -41,6 +41,14 @@ struct ViewTemplate {
 /// mug: the whole circle.
 [[nodiscard]] int longitude_period(const core::Mesh& mesh, const ViewGridParams& grid);
 
+/// A template of `mesh` (uploaded as `mesh_id`) rendered at T_camera_object by `camera` over the
+/// projection of its bounding box (clipped to the image when `clip`), anchored at the projection
+/// of the object origin: `anchor` receives that pixel. Empty when the origin is behind the
+/// camera, the box leaves the image or the view has too few edges.
+[[nodiscard]] EdgeTemplate render_template(render::Renderer& renderer, render::MeshId mesh_id, const core::Mesh& mesh,
+                                           const core::PinholeCamera& camera, const core::Pose& T_camera_object,
+                                           const TemplateParams& params, bool clip, Eigen::Vector2d& anchor);
+
 /// Distances between neighbouring octaves of base renders (templates are scaled at most by
 /// its square root, ±18 %, from the render they come from).
 inline constexpr double kOctaveRatio = 1.4;

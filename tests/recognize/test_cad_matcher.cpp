@@ -39,12 +39,12 @@ TEST(CadMatcherSim, TexturelessTablesWithClusters) {
   }
   std::printf("detected %d of %d, false positives %d, median t %.4f upright %.2f deg\n", out.detected, out.objects,
               out.false_positives, test::median_of(out.t_err), test::median_of(out.upright_err_deg));
-  // 8 known objects at least half visible in the 4 views; 7 were found when this was written
-  // (the miss: a can seen at 55 cm). The catalog's two cans differ by 4 mm in radius and 1 mm
+  // 8 known objects at least half visible in the 4 views; all 8 were found when this was written,
+  // with 2 false positives. The catalog's two cans differ by 4 mm in radius and 1 mm
   // in height, and the clutter holds plain cylinders: a can found in place of the other, or on
   // a cylinder, counts as a false positive here.
   ASSERT_GE(out.objects, 6);
-  EXPECT_GE(out.detected, out.objects * 3 / 4) << out.detected << " of " << out.objects;
+  EXPECT_GE(out.detected, out.objects * 7 / 8) << out.detected << " of " << out.objects;
   EXPECT_LE(out.false_positives, 3);
   EXPECT_LT(test::median_of(out.t_err), 0.005);
   EXPECT_LT(test::median_of(out.upright_err_deg), 3.0);

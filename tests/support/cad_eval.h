@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 #include <vector>
 
 #include "recognition_eval.h"
@@ -48,6 +50,7 @@ inline TableClusters table_clusters(const EvalView& v) {
 struct CadOutcome {
   int objects = 0, detected = 0, false_positives = 0;
   std::vector<double> t_err, upright_err_deg;
+  std::vector<std::string> missed;  ///< "model (visible fraction, distance)" of each object not found
 };
 
 /// Scores detections of the camera frame against the scene's known objects that are at least
@@ -63,6 +66,7 @@ inline void score_cad(const sim::Scene& scene, const EvalView& v, const std::vec
     if (!o.known || v.visible[i] < 0.5 || v.pixels[i] < 1000) continue;
     ++out.objects;
     const core::Pose gt = T_camera_world * o.T_world_object;
+    const int before = out.detected;
     for (std::size_t d = 0; d < dets.size(); ++d) {
       if (used[d] || dets[d].model != o.model) continue;
       const double t = (dets[d].T_scene_object.translation() - gt.translation()).norm();
@@ -74,6 +78,11 @@ inline void score_cad(const sim::Scene& scene, const EvalView& v, const std::vec
         out.upright_err_deg.push_back(std::acos(std::clamp(za.dot(zb), -1.0, 1.0)) * 180 / 3.14159265358979);
         break;
       }
+    }
+    if (out.detected == before) {
+      char what[160];
+      std::snprintf(what, sizeof what, "%s (visible %.2f, %.2f m)", o.model.c_str(), v.visible[i], gt.translation().norm());
+      out.missed.emplace_back(what);
     }
   }
   for (std::size_t d = 0; d < dets.size(); ++d) {
