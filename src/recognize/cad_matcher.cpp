@@ -358,16 +358,32 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
     result.timing.candidates += static_cast<int>(candidates.size());
     result.timing.search_ms += ms_since(t0);
 
-    // Verification, best first; a candidate at an accepted detection's place is the same object.
+    // Verification, best first; a candidate at an accepted detection's place is the same object,
+    // and a place that failed kMaxTries times is not tried again with further views (each try
+    // costs an ICP and a render).
     t0 = Clock::now();
     std::vector<CadDetection> found;
     const double same_place_px = std::max(4.0, p.coarse.min_distance_px * 2);
+    constexpr int kMaxTries = 3;
+    struct Place {
+      int u, v, tries;
+    };
+    std::vector<Place> tried;
     for (const Candidate& c : candidates) {
       if (c.score < p.min_score) break;
       const bool taken = std::any_of(found.begin(), found.end(), [&](const CadDetection& d) {
         return std::hypot(d.u - c.u, d.v - c.v) < same_place_px;
       });
       if (taken) continue;
+      auto place = std::find_if(tried.begin(), tried.end(), [&](const Place& q) {
+        return std::hypot(q.u - c.u, q.v - c.v) < same_place_px;
+      });
+      if (place == tried.end()) {
+        tried.push_back({c.u, c.v, 0});
+        place = tried.end() - 1;
+      }
+      if (place->tries >= kMaxTries) continue;
+      ++place->tries;
       const ViewTemplate& t = views[static_cast<std::size_t>(c.view)];
       CadDetection d;
       d.model_index = model;
