@@ -43,6 +43,8 @@ void check_params(const CadMatchParams& p) {
   require(p.min_score >= 0 && p.min_score <= 1, "min_score", p.min_score, "in [0, 1]");
   require(p.min_edge_coverage >= 0 && p.min_edge_coverage <= 1, "min_edge_coverage", p.min_edge_coverage,
           "in [0, 1]");
+  require(p.min_refined_coverage >= 0 && p.min_refined_coverage <= 1, "min_refined_coverage", p.min_refined_coverage,
+          "in [0, 1]");
   require(p.icp_iterations >= 0, "icp_iterations", p.icp_iterations, ">= 0");
   require(p.icp_max_distance_m > 0, "icp_max_distance_m", p.icp_max_distance_m, "> 0");
   require(p.depth_tolerance_m > 0, "depth_tolerance_m", p.depth_tolerance_m, "> 0");
@@ -413,7 +415,7 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
         const int pv = static_cast<int>(std::lround(anchor.y())) - box.y;
         d.score = template_score(full.responses, at_pose, pu, pv);
         d.edge_coverage = edge_coverage(full.orientations, at_pose, pu, pv, 1);
-        if (d.score < p.min_score || d.edge_coverage < p.min_edge_coverage) continue;
+        if (d.score < p.min_score || d.edge_coverage < p.min_refined_coverage) continue;
       }
       found.push_back(d);
       if (static_cast<int>(found.size()) >= p.max_detections) break;

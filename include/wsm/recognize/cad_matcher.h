@@ -48,7 +48,12 @@ struct CadMatchParams {
                      .threads = 0};
   int max_candidates = 48;        ///< per search, best coarse score first
   double min_score = 0.7;         ///< at full resolution, searched ±2 px around the coarse anchor
-  double min_edge_coverage = 0.5; ///< template features with their exact orientation within 1 px
+  /// Template features with their exact orientation within 2 px (the grid view may be 5° off
+  /// the object's).
+  double min_edge_coverage = 0.5;
+  /// With depth, of the model rendered at the refined pose: features with their exact
+  /// orientation within 1 px (a box's faces under similar light leave some creases faint).
+  double min_refined_coverage = 0.45;
   // With depth (seed 003 §IV: the TOF cloud): distance from the depth under the match, ICP on the
   // points near the model, and the depth consistency check.
   bool icp = true;
