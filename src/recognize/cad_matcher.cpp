@@ -336,7 +336,9 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
     const segment::Roi half_roi{(roi.x - box.x) / 2, (roi.y - box.y) / 2, (roi.width + 1) / 2, (roi.height + 1) / 2};
     std::vector<TemplateMatch> matches = match_templates(half.responses, coarse_templates, half_roi, coarse);
     result.timing.templates_searched += static_cast<int>(coarse_templates.size());
-    if (matches.size() > static_cast<std::size_t>(p.max_candidates)) matches.resize(static_cast<std::size_t>(p.max_candidates));
+    const auto budget = static_cast<std::size_t>(
+        p.max_candidates * std::max(1.0, static_cast<double>(roi.width) * roi.height / 1e4));
+    if (matches.size() > budget) matches.resize(budget);
     // Full resolution: the best anchor within ±4 px of the coarse one (its anchors are 4 full
     // pixels apart).
     std::vector<Candidate> candidates(matches.size());

@@ -46,7 +46,9 @@ struct CadMatchParams {
   /// score flat over that much); its best candidates go to the full level.
   MatchParams coarse{.min_score = 0.6, .step_px = 2, .max_matches_per_template = 4, .min_distance_px = 4,
                      .threads = 0};
-  int max_candidates = 48;        ///< per search, best coarse score first
+  /// Coarse candidates kept per search, best first: this many per 100 × 100 pixels of its RoI
+  /// (at least this many), so that a whole-image search is not left with the clutter's best.
+  int max_candidates = 48;
   double min_score = 0.7;         ///< at full resolution, searched ±2 px around the coarse anchor
   /// Template features with their exact orientation within 2 px (the grid view may be 5° off
   /// the object's).
