@@ -251,7 +251,7 @@ std::vector<ViewTemplate> ViewCache::views_for(int model, const segment::ViewRan
         const double factor = std::pow(kOctaveRatio, octave) / r;
         for (const double roll : rolls) {
           ViewTemplate t;
-          t.view = {.lon_rad = lon_k * lon_step, .lat_rad = lat_k * grid.lat_step_rad, .roll_rad = roll, .r_m = r};
+          t.view = {.lon_rad = lon_k * lon_step, .lat_rad = static_cast<double>(lat_k) * grid.lat_step_rad, .roll_rad = roll, .r_m = r};
           t.T_camera_object = segment::camera_from_view(t.view.lon_rad, t.view.lat_rad, roll, r).inverse();
           // Rolling the camera by γ turns the image by −γ about the principal point.
           t.full = transformed_template(base.full, -roll, factor);

@@ -100,8 +100,12 @@ TEST(EdgeTemplates, TemplateLiesOnTheOutline) {
     const bool vertical_side = (u >= 18 && u <= 21) || (u >= 58 && u <= 61);
     const bool horizontal_side = (v >= 13 && v <= 16) || (v >= 43 && v <= 46);
     EXPECT_TRUE(vertical_side || horizontal_side) << u << "," << v;
-    if (vertical_side && !horizontal_side) EXPECT_EQ(f.bin, 0);
-    if (horizontal_side && !vertical_side) EXPECT_EQ(f.bin, 4);
+    if (vertical_side && !horizontal_side) {
+      EXPECT_EQ(f.bin, 0);
+    }
+    if (horizontal_side && !vertical_side) {
+      EXPECT_EQ(f.bin, 4);
+    }
   }
   // Features are spread over all four sides, not bunched on one.
   int left = 0, right = 0, top = 0, bottom = 0;
