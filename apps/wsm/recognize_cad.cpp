@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "wsm/core/depth_to_cloud.h"
 #include "wsm/planes/extract_planes.h"
 #include "wsm/segment/table_scene.h"
 
@@ -19,16 +20,10 @@ CadRun run_cad(const recognize::ObjectDatabase& db, const std::vector<int>& mode
   std::vector<segment::ObjectCluster> clusters;
   std::optional<core::Plane> table;
   if (has_depth) {
-    // Depth along the camera's +z, from the organized cloud (camera frame or not).
     auto stage = timer.scope("cad_clusters");
-    depth = core::ImageF32(image.width, image.height, 1, std::numeric_limits<float>::quiet_NaN());
-    const core::Pose T_sensor_cloud = cloud.T_cloud_sensor.inverse();
-    for (std::size_t i = 0; i < cloud.positions.size(); ++i) {
-      const Eigen::Vector3f& p = cloud.positions[i];
-      if (p.allFinite()) depth.data[i] = static_cast<float>((T_sensor_cloud * p.cast<double>()).z());
-    }
+    depth = core::depth_from_cloud(cloud);
     if (!options.whole_image) {
-      const core::Cloud in_camera = core::transformed(cloud, T_sensor_cloud);
+      const core::Cloud in_camera = core::transformed(cloud, cloud.T_cloud_sensor.inverse());
       const planes::PlaneExtraction ex = planes::extract_planes(in_camera, {}, {});
       segment::TableSceneParams tp;
       tp.threads = options.threads;

@@ -154,4 +154,21 @@ std::optional<PinholeCamera> fit_pinhole(const Cloud& cloud, double max_rms_px) 
   return cam;
 }
 
+ImageF32 depth_from_cloud(const Cloud& cloud) {
+  if (!cloud.is_organized()) {
+    throw std::invalid_argument(format_message("wsm::core::depth_from_cloud", "the cloud of ", cloud.size(),
+                                               " points is not organized"));
+  }
+  ImageF32 depth(static_cast<int>(cloud.width), static_cast<int>(cloud.height), 1,
+                 std::numeric_limits<float>::quiet_NaN());
+  const bool sensor_frame = cloud.T_cloud_sensor.matrix() == Eigen::Matrix4d::Identity();
+  const Eigen::Isometry3d T_sensor_cloud = cloud.T_cloud_sensor.inverse();
+  for (std::size_t i = 0; i < cloud.positions.size(); ++i) {
+    const Eigen::Vector3f& p = cloud.positions[i];
+    if (!p.allFinite()) continue;
+    depth.data[i] = sensor_frame ? p.z() : static_cast<float>((T_sensor_cloud * p.cast<double>()).z());
+  }
+  return depth;
+}
+
 }  // namespace wsm::core

@@ -243,6 +243,8 @@ struct ModelBuilder::Impl {
       detections = rec.detections;
       r.timing.recognition_ms = ms_since(t0);
     }
+    // The view's depth image (camera frame), for CAD matching and masking: made once.
+    std::optional<core::ImageF32> view_depth;
     // Textureless known objects by their CAD edges inside the table's object clusters (seed 003
     // §IV-B); a model SIFT found at the same place (3 cm) is not reported twice.
     if (cad && pv.camera && pv.cloud.is_organized() && r.table >= 0 && !v.image.empty()) {
@@ -252,13 +254,9 @@ struct ModelBuilder::Impl {
       if (world_is_input && !tp.table.up) tp.table.up = T_world_view.linear().transpose() * Eigen::Vector3d::UnitZ();
       const segment::TableScene ts = segment::segment_table_scene(pv.cloud, pv.planes, tp, &*pv.camera);
       if (ts.table.index >= 0) {
-        core::ImageF32 depth(static_cast<int>(pv.cloud.width), static_cast<int>(pv.cloud.height), 1,
-                             std::numeric_limits<float>::quiet_NaN());
-        for (std::size_t i = 0; i < pv.cloud.positions.size(); ++i) {
-          if (pv.cloud.positions[i].allFinite()) depth.data[i] = pv.cloud.positions[i].z();  // camera frame
-        }
+        if (!view_depth) view_depth = core::depth_from_cloud(pv.cloud);
         const recognize::CadRecognition found =
-            cad->recognize({.image = &v.image, .depth = &depth, .camera = *pv.camera, .clusters = &ts.clusters,
+            cad->recognize({.image = &v.image, .depth = &*view_depth, .camera = *pv.camera, .clusters = &ts.clusters,
                             .table = pv.planes[static_cast<std::size_t>(ts.table.index)].plane});
         const std::size_t sift = detections.size();
         for (const recognize::Detection& d : found.detections) {
@@ -289,10 +287,8 @@ struct ModelBuilder::Impl {
         bodies.push_back({MaskBody::Kind::object, static_cast<std::uint32_t>(i), T_world_view * d.T_scene_object,
                           meshes[static_cast<std::size_t>(d.model_index)]});
       }
-      core::ImageF32 depth(pv.camera->width, pv.camera->height, 1, std::numeric_limits<float>::quiet_NaN());
-      for (std::size_t i = 0; i < pv.cloud.size(); ++i) {
-        if (pv.cloud.is_finite(i)) depth.data[i] = pv.cloud.positions[i].z();
-      }
+      if (!view_depth) view_depth = core::depth_from_cloud(pv.cloud);
+      const core::ImageF32& depth = *view_depth;
       std::vector<std::uint8_t> plane_inliers(keep.size());
       for (std::size_t i = 0; i < keep.size(); ++i) plane_inliers[i] = keep[i] == 0 ? 1 : 0;
       SelfFilterResult f = filter->filter(depth, *pv.camera, T_world_view, bodies, &plane_inliers);

@@ -104,5 +104,32 @@ TEST(DepthToCloud, FitPinholeRecoversTheCamera) {
   EXPECT_FALSE(fit_pinhole(Cloud::unorganized(500)));
 }
 
+TEST(DepthToCloud, DepthFromCloudInvertsCloudFromDepth) {
+  // A ramp of depths with holes: back-projected, then read back as depth, in the camera frame
+  // and after moving the cloud (its sensor pose moves with it, so the depths stay).
+  const PinholeCamera cam{100, 100, 15.5, 11.5, 32, 24, 0.1, 10};
+  ImageF32 depth(32, 24, 1);
+  for (int v = 0; v < 24; ++v) {
+    for (int u = 0; u < 32; ++u) depth.at(u, v) = (u + v) % 7 == 0 ? std::nanf("") : 0.5f + 0.01f * static_cast<float>(u + v);
+  }
+  const Cloud cloud = cloud_from_depth(depth, cam);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(0.2, -0.1, 1.0);
+  for (const Cloud& c : {cloud, transformed(cloud, T)}) {
+    const ImageF32 back = depth_from_cloud(c);
+    ASSERT_EQ(back.width, 32);
+    ASSERT_EQ(back.height, 24);
+    for (std::size_t i = 0; i < depth.data.size(); ++i) {
+      if (std::isnan(depth.data[i])) {
+        EXPECT_TRUE(std::isnan(back.data[i])) << i;
+      } else {
+        EXPECT_NEAR(back.data[i], depth.data[i], 1e-5) << i;
+      }
+    }
+  }
+  EXPECT_THROW((void)depth_from_cloud(Cloud::unorganized(10)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace wsm::core

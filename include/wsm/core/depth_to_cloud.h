@@ -24,6 +24,12 @@ namespace wsm::core {
 [[nodiscard]] WSM_CORE_EXPORT Cloud cloud_from_depth(const ImageF32& depth,
                                                      const PinholeCamera& camera);
 
+/// The depth image of an organized cloud (width × height of the cloud): each point's depth along
+/// its sensor's +z (the cloud's points taken into the frame of T_cloud_sensor), NaN where the
+/// point is not finite; the inverse of cloud_from_depth. Throws std::invalid_argument for an
+/// unorganized cloud.
+[[nodiscard]] WSM_CORE_EXPORT ImageF32 depth_from_cloud(const Cloud& cloud);
+
 /// As `cloud_from_depth`, with per-point colours from an RGB image registered to the depth
 /// image (same size). Throws std::invalid_argument when `color` is not 3-channel or its size
 /// differs from the depth image's.
