@@ -256,14 +256,8 @@ EdgeTemplate make_edge_template(const core::ImageU8& image, const core::Image<st
   }
   if (static_cast<int>(kept.size()) < params.min_features) return out;
   const int au = static_cast<int>(std::lround(anchor_u)), av = static_cast<int>(std::lround(anchor_v));
-  out.min_dx = out.min_dy = std::numeric_limits<int>::max();
-  out.max_dx = out.max_dy = std::numeric_limits<int>::min();
   for (const Candidate* k : kept) {
-    const TemplateFeature f{.dx = static_cast<std::int16_t>(k->u - au), .dy = static_cast<std::int16_t>(k->v - av),
-                            .bin = k->bin};
-    out.features.push_back(f);
-    out.min_dx = std::min(out.min_dx, int{f.dx}), out.max_dx = std::max(out.max_dx, int{f.dx});
-    out.min_dy = std::min(out.min_dy, int{f.dy}), out.max_dy = std::max(out.max_dy, int{f.dy});
+    out.add({.dx = static_cast<std::int16_t>(k->u - au), .dy = static_cast<std::int16_t>(k->v - av), .bin = k->bin});
   }
   return out;
 }
@@ -279,8 +273,6 @@ EdgeTemplate transformed_template(const EdgeTemplate& tmpl, double angle_rad, do
   const auto bin_shift = static_cast<int>(((shift % kOrientationBins) + kOrientationBins) % kOrientationBins);
   EdgeTemplate out;
   out.features.reserve(tmpl.features.size());
-  out.min_dx = out.min_dy = std::numeric_limits<int>::max();
-  out.max_dx = out.max_dy = std::numeric_limits<int>::min();
   // Features merge when they land on one pixel (a template has at most a hundred or so).
   std::vector<std::uint32_t> seen;
   seen.reserve(tmpl.features.size());
@@ -291,12 +283,8 @@ EdgeTemplate transformed_template(const EdgeTemplate& tmpl, double angle_rad, do
                               static_cast<std::uint16_t>(dy);
     if (std::find(seen.begin(), seen.end(), key) != seen.end()) continue;
     seen.push_back(key);
-    const TemplateFeature g{.dx = dx, .dy = dy, .bin = static_cast<std::uint8_t>((f.bin + bin_shift) % kOrientationBins)};
-    out.features.push_back(g);
-    out.min_dx = std::min(out.min_dx, int{g.dx}), out.max_dx = std::max(out.max_dx, int{g.dx});
-    out.min_dy = std::min(out.min_dy, int{g.dy}), out.max_dy = std::max(out.max_dy, int{g.dy});
+    out.add({.dx = dx, .dy = dy, .bin = static_cast<std::uint8_t>((f.bin + bin_shift) % kOrientationBins)});
   }
-  if (out.features.empty()) out.min_dx = out.max_dx = out.min_dy = out.max_dy = 0;
   return out;
 }
 

@@ -9,6 +9,7 @@
 // orientations found within a few pixels ("spreading"); per orientation a response map holds
 // how well the best of them agrees, so scoring a template is a sum of look-ups.
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -71,6 +72,16 @@ struct TemplateFeature {
 struct EdgeTemplate {
   std::vector<TemplateFeature> features;
   int min_dx = 0, max_dx = 0, min_dy = 0, max_dy = 0;
+  /// Appends a feature and grows the box to hold it.
+  void add(const TemplateFeature& f) {
+    if (features.empty()) {
+      min_dx = max_dx = f.dx, min_dy = max_dy = f.dy;
+    } else {
+      min_dx = std::min(min_dx, int{f.dx}), max_dx = std::max(max_dx, int{f.dx});
+      min_dy = std::min(min_dy, int{f.dy}), max_dy = std::max(max_dy, int{f.dy});
+    }
+    features.push_back(f);
+  }
 };
 
 struct TemplateParams {
