@@ -111,8 +111,6 @@ EdgeTemplate warped_to_pixel(const EdgeTemplate& tmpl, const core::PinholeCamera
   constexpr double kBin = std::numbers::pi / kOrientationBins;
   EdgeTemplate out;
   out.features.reserve(tmpl.features.size());
-  out.min_dx = out.min_dy = std::numeric_limits<int>::max();
-  out.max_dx = out.max_dy = std::numeric_limits<int>::min();
   for (const TemplateFeature& f : tmpl.features) {
     const double theta = f.bin * kBin;  // gradient direction; the edge runs across it
     const double ex = -std::sin(theta), ey = std::cos(theta);
@@ -121,14 +119,10 @@ EdgeTemplate warped_to_pixel(const EdgeTemplate& tmpl, const core::PinholeCamera
     const Eigen::Vector2d e = q - p;
     double g = std::atan2(-e.x(), e.y());  // the gradient: the tangent turned by −90°
     if (g < 0) g += std::numbers::pi;
-    const TemplateFeature w{.dx = static_cast<std::int16_t>(std::lround(p.x() / level)),
-                            .dy = static_cast<std::int16_t>(std::lround(p.y() / level)),
-                            .bin = static_cast<std::uint8_t>(std::lround(g / kBin) % kOrientationBins)};
-    out.features.push_back(w);
-    out.min_dx = std::min(out.min_dx, int{w.dx}), out.max_dx = std::max(out.max_dx, int{w.dx});
-    out.min_dy = std::min(out.min_dy, int{w.dy}), out.max_dy = std::max(out.max_dy, int{w.dy});
+    out.add({.dx = static_cast<std::int16_t>(std::lround(p.x() / level)),
+             .dy = static_cast<std::int16_t>(std::lround(p.y() / level)),
+             .bin = static_cast<std::uint8_t>(std::lround(g / kBin) % kOrientationBins)});
   }
-  if (out.features.empty()) out.min_dx = out.max_dx = out.min_dy = out.max_dy = 0;
   return out;
 }
 
@@ -407,14 +401,18 @@ CadResult CadMatcher::detect(const CadScene& scene, int model, std::span<const C
         // the measured depth), and ICP the turn between grid views (10° of yaw moves a box's
         // edges by several pixels). Render the model at the refined pose and score its edges
         // there, exactly.
-        Eigen::Vector2d anchor;
+        const ModelRender mr = render_model(impl_->renderer, impl_->mesh_ids[static_cast<std::size_t>(model)],
+                                            impl_->meshes[static_cast<std::size_t>(model)], scene.camera,
+                                            d.T_camera_object, true);
+        if (!mr.ok) continue;
         const EdgeTemplate at_pose =
-            render_template(impl_->renderer, impl_->mesh_ids[static_cast<std::size_t>(model)],
-                            impl_->meshes[static_cast<std::size_t>(model)], scene.camera, d.T_camera_object,
-                            p.views.templates, true, anchor);
+            make_edge_template(mr.image.color, mr.image.labels, mr.anchor.x(), mr.anchor.y(), p.views.templates);
         if (at_pose.features.empty()) continue;
-        const int pu = static_cast<int>(std::lround(anchor.x())) - box.x;
-        const int pv = static_cast<int>(std::lround(anchor.y())) - box.y;
+        // The origin's image pixel: the render's anchor plus the render's offset in the image.
+        const auto origin_px = scene.camera.project(d.T_camera_object.translation());
+        if (!origin_px) continue;
+        const int pu = static_cast<int>(std::lround(origin_px->x())) - box.x;
+        const int pv = static_cast<int>(std::lround(origin_px->y())) - box.y;
         d.score = template_score(full.responses, at_pose, pu, pv);
         d.edge_coverage = edge_coverage(full.orientations, at_pose, pu, pv, 1);
         if (d.score < p.min_score || d.edge_coverage < p.min_refined_coverage) continue;

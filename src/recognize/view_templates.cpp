@@ -44,23 +44,22 @@ int octave_of(double r, double reach) {
 
 }  // namespace
 
-EdgeTemplate render_template(render::Renderer& renderer, render::MeshId mesh_id, const core::Mesh& mesh,
-                             const core::PinholeCamera& camera, const core::Pose& T_camera_object,
-                             const TemplateParams& params, bool clip, Eigen::Vector2d& anchor) {
+ModelRender render_model(render::Renderer& renderer, render::MeshId mesh_id, const core::Mesh& mesh,
+                         const core::PinholeCamera& camera, const core::Pose& T_camera_object, bool clip) {
+  ModelRender out;
   const core::Bounds3 bounds = mesh.bounds();
   double u0 = 1e18, u1 = -1e18, v0 = 1e18, v1 = -1e18, z_min = 1e18, z_max = 0;
   for (int c = 0; c < 8; ++c) {
     const Eigen::Vector3d corner((c & 1) ? bounds.max.x() : bounds.min.x(), (c & 2) ? bounds.max.y() : bounds.min.y(),
                                  (c & 4) ? bounds.max.z() : bounds.min.z());
     const Eigen::Vector3d x = T_camera_object * corner;
-    if (!(x.z() > 0.01)) return {};
+    if (!(x.z() > 0.01)) return out;
     const double u = camera.fx * x.x() / x.z() + camera.cx, v = camera.fy * x.y() / x.z() + camera.cy;
     u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
     z_min = std::min(z_min, x.z()), z_max = std::max(z_max, x.z());
   }
   const Eigen::Vector3d o = T_camera_object.translation();
-  if (!(o.z() > 0)) return {};
-  anchor = {camera.fx * o.x() / o.z() + camera.cx, camera.fy * o.y() / o.z() + camera.cy};
+  if (!(o.z() > 0)) return out;
   // The silhouette's gradients reach a pixel or two outside it.
   constexpr int kMargin = 4, kMaxSide = 1200;
   int x0 = static_cast<int>(std::floor(u0)) - kMargin, x1 = static_cast<int>(std::ceil(u1)) + kMargin;
@@ -69,16 +68,18 @@ EdgeTemplate render_template(render::Renderer& renderer, render::MeshId mesh_id,
     x0 = std::max(x0, 0), y0 = std::max(y0, 0);
     x1 = std::min(x1, camera.width - 1), y1 = std::min(y1, camera.height - 1);
   }
-  if (x1 <= x0 || y1 <= y0 || x1 - x0 > kMaxSide || y1 - y0 > kMaxSide) return {};
+  if (x1 <= x0 || y1 <= y0 || x1 - x0 > kMaxSide || y1 - y0 > kMaxSide) return out;
   core::PinholeCamera cam = camera;
   cam.cx -= x0, cam.cy -= y0;
   cam.width = x1 - x0 + 1, cam.height = y1 - y0 + 1;
   cam.near_m = std::max(0.01, 0.9 * z_min), cam.far_m = 1.1 * z_max + 0.01;
   const render::Instance instance{.mesh = mesh_id, .T_world_object = core::Pose::Identity(), .label = 1,
                                   .outline = false};
-  const render::RenderResult rr = renderer.render({.camera = cam, .T_world_camera = T_camera_object.inverse()},
-                                                  std::span(&instance, 1), {.background = {0, 0, 0}, .shading = true});
-  return make_edge_template(rr.color, rr.labels, anchor.x() - x0, anchor.y() - y0, params);
+  out.image = renderer.render({.camera = cam, .T_world_camera = T_camera_object.inverse()}, std::span(&instance, 1),
+                              {.background = {0, 0, 0}, .shading = true});
+  out.anchor = {camera.fx * o.x() / o.z() + cam.cx, camera.fy * o.y() / o.z() + cam.cy};
+  out.ok = true;
+  return out;
 }
 
 int longitude_period(const core::Mesh& mesh, const ViewGridParams& grid) {
@@ -183,44 +184,23 @@ std::vector<ViewTemplate> ViewCache::views_for(int model, const segment::ViewRan
   stats.reused += static_cast<int>(needed.size() - missing.size());
   if (!missing.empty()) {
     // Render one after another (one GL context), make the templates in parallel.
-    std::vector<render::RenderResult> renders(missing.size());
-    std::vector<Eigen::Vector2i> anchors(missing.size());
-    const render::Instance instance{.mesh = mesh_id, .T_world_object = core::Pose::Identity(), .label = 1,
-                                    .outline = false};
-    const render::RenderParams shaded{.background = {0, 0, 0}, .shading = true};
-    const core::Bounds3 bounds = mesh.bounds();
+    // The camera with the object origin on its axis at pixel (0, 0); the render covers the
+    // model's box around it.
+    core::PinholeCamera axis_camera = camera;
+    axis_camera.cx = axis_camera.cy = 0;
+    std::vector<ModelRender> renders(missing.size());
     for (std::size_t i = 0; i < missing.size(); ++i) {
       const auto [lat_k, lon_k, octave] = missing[i];
       const double r = std::pow(kOctaveRatio, octave);
       const core::Pose T_object_camera =
           segment::camera_from_view(lon_k * lon_step, lat_k * grid.lat_step_rad, 0.0, r);
-      // The viewport: the projection of the model's bounding box, a few pixels wider (the
-      // silhouette's gradients reach one pixel outside), with the origin at (cx, cy).
-      const core::Pose T_camera_object = T_object_camera.inverse();
-      double u0 = 0, u1 = 0, v0 = 0, v1 = 0;
-      for (int c = 0; c < 8; ++c) {
-        const Eigen::Vector3d corner((c & 1) ? bounds.max.x() : bounds.min.x(), (c & 2) ? bounds.max.y() : bounds.min.y(),
-                                     (c & 4) ? bounds.max.z() : bounds.min.z());
-        const Eigen::Vector3d x = T_camera_object * corner;
-        const double u = camera.fx * x.x() / x.z(), v = camera.fy * x.y() / x.z();
-        u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
-      }
-      constexpr int kMargin = 4;
-      const int left = std::min(600, static_cast<int>(std::ceil(-u0)) + kMargin);
-      const int top = std::min(600, static_cast<int>(std::ceil(-v0)) + kMargin);
-      core::PinholeCamera cam = camera;
-      cam.cx = left, cam.cy = top;
-      cam.width = left + std::min(600, static_cast<int>(std::ceil(u1)) + kMargin) + 1;
-      cam.height = top + std::min(600, static_cast<int>(std::ceil(v1)) + kMargin) + 1;
-      cam.near_m = std::max(0.01, r - 1.2 * reach);
-      cam.far_m = r + 1.2 * reach;
-      renders[i] = renderer.render({.camera = cam, .T_world_camera = T_object_camera}, std::span(&instance, 1), shaded);
-      anchors[i] = {left, top};
+      renders[i] = render_model(renderer, mesh_id, mesh, axis_camera, T_object_camera.inverse(), false);
     }
     std::vector<Base> bases(missing.size());
     core::parallel_chunks(missing.size(), threads, [&](std::size_t i) {
-      const Eigen::Vector2i a = anchors[i];
-      const render::RenderResult& rr = renders[i];
+      if (!renders[i].ok) return;  // too close to render whole: degenerate
+      const Eigen::Vector2d a = renders[i].anchor;
+      const render::RenderResult& rr = renders[i].image;
       bases[i].full = make_edge_template(rr.color, rr.labels, a.x(), a.y(), grid.templates);
       if (bases[i].full.features.empty()) return;  // degenerate: too few edges from here
       // The half level: the same render at half resolution; full pixel x is half pixel (x − 0.5) / 2.

@@ -41,13 +41,18 @@ struct ViewTemplate {
 /// mug: the whole circle.
 [[nodiscard]] int longitude_period(const core::Mesh& mesh, const ViewGridParams& grid);
 
-/// A template of `mesh` (uploaded as `mesh_id`) rendered at T_camera_object by `camera` over the
-/// projection of its bounding box (clipped to the image when `clip`), anchored at the projection
-/// of the object origin: `anchor` receives that pixel. Empty when the origin is behind the
-/// camera, the box leaves the image or the view has too few edges.
-[[nodiscard]] EdgeTemplate render_template(render::Renderer& renderer, render::MeshId mesh_id, const core::Mesh& mesh,
-                                           const core::PinholeCamera& camera, const core::Pose& T_camera_object,
-                                           const TemplateParams& params, bool clip, Eigen::Vector2d& anchor);
+/// `mesh` (uploaded as `mesh_id`) alone, rendered shaded on black at T_camera_object by `camera`
+/// over the projection of its bounding box grown by a few pixels (clipped to the image when
+/// `clip`), with `anchor`: the pixel of the object origin in the render. `ok` is false when the
+/// model is behind the camera, outside the image or larger than 1200 pixels across.
+struct ModelRender {
+  render::RenderResult image;
+  Eigen::Vector2d anchor = Eigen::Vector2d::Zero();
+  bool ok = false;
+};
+[[nodiscard]] ModelRender render_model(render::Renderer& renderer, render::MeshId mesh_id, const core::Mesh& mesh,
+                                       const core::PinholeCamera& camera, const core::Pose& T_camera_object,
+                                       bool clip);
 
 /// Distances between neighbouring octaves of base renders (templates are scaled at most by
 /// its square root, ±18 %, from the render they come from).
