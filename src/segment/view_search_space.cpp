@@ -55,16 +55,6 @@ bool arc_contains(double lo, double hi, double olo, double ohi, double tol) {
   return shift + other <= width + tol;
 }
 
-// The shortest arc holding both arcs: it starts where one of them starts.
-Arc merge_arcs(double a_lo, double a_hi, double b_lo, double b_hi) {
-  const double wa = a_hi - a_lo, wb = b_hi - b_lo;
-  if (wa >= kFullArc || wb >= kFullArc) return kFullCircle;
-  const double from_a = std::max(wa, positive(b_lo - a_lo) + wb);
-  const double from_b = std::max(wb, positive(a_lo - b_lo) + wa);
-  return from_a <= from_b ? normalized_arc(a_lo, a_lo + from_a)
-                          : normalized_arc(b_lo, b_lo + from_b);
-}
-
 // view_from_camera without the input checks (the poses built here are rigid to rounding).
 ViewParams view_of(const core::Pose& T_object_camera) {
   const Eigen::Vector3d p = T_object_camera.translation();
@@ -317,30 +307,6 @@ ViewSearchSpace view_search_space(const ObjectCluster& cluster, const core::Plan
                         params.roi_margin_px);
   out.status = out.roi.empty() ? core::StatusCode::not_found : core::StatusCode::ok;
   return out;
-}
-
-Roi merged(const Roi& a, const Roi& b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  const int x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y);
-  const int x1 = std::max(a.x + a.width, b.x + b.width),
-            y1 = std::max(a.y + a.height, b.y + b.height);
-  return {.x = x0, .y = y0, .width = x1 - x0, .height = y1 - y0};
-}
-
-ViewRange merged(const ViewRange& a, const ViewRange& b) {
-  if (!a.valid()) return b;
-  if (!b.valid()) return a;
-  const Arc lon = merge_arcs(a.lon_min_rad, a.lon_max_rad, b.lon_min_rad, b.lon_max_rad);
-  const Arc roll = merge_arcs(a.roll_min_rad, a.roll_max_rad, b.roll_min_rad, b.roll_max_rad);
-  return {.lon_min_rad = lon.lo,
-          .lon_max_rad = lon.hi,
-          .lat_min_rad = std::min(a.lat_min_rad, b.lat_min_rad),
-          .lat_max_rad = std::max(a.lat_max_rad, b.lat_max_rad),
-          .roll_min_rad = roll.lo,
-          .roll_max_rad = roll.hi,
-          .r_min_m = std::min(a.r_min_m, b.r_min_m),
-          .r_max_m = std::max(a.r_max_m, b.r_max_m)};
 }
 
 }  // namespace wsm::segment

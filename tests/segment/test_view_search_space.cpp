@@ -412,42 +412,5 @@ TEST(ViewSearchSpaceRange, ContainsAcrossTheWrap) {
   EXPECT_FALSE(range(3.5, 4.0).valid());         // starts past π
 }
 
-TEST(ViewSearchSpaceRange, Merged) {
-  const Roi r{.x = 20, .y = 5, .width = 5, .height = 10};
-  const Roi m = merged(Roi{}, r);
-  EXPECT_EQ(m.x, 20);
-  EXPECT_EQ(m.width, 5);
-  const Roi both = merged(Roi{.x = 0, .y = 0, .width = 10, .height = 10}, r);
-  EXPECT_EQ(both.x, 0);
-  EXPECT_EQ(both.y, 0);
-  EXPECT_EQ(both.width, 25);
-  EXPECT_EQ(both.height, 15);
-  EXPECT_EQ(merged(r, Roi{}).height, 10);
-
-  ViewRange a = range(-1, 0), b = range(2, 2.5);
-  b.lat_max_rad = 0.9, b.r_min_m = 0.3;
-  const ViewRange ab = merged(a, b);  // from −1 over 0 to 2.5 (3.5 wide) rather than 4.3
-  EXPECT_DOUBLE_EQ(ab.lon_min_rad, -1);
-  EXPECT_DOUBLE_EQ(ab.lon_max_rad, 2.5);
-  EXPECT_EQ(ab.lat_max_rad, 0.9);
-  EXPECT_EQ(ab.r_min_m, 0.3);
-  EXPECT_TRUE(ab.contains(a));
-  EXPECT_TRUE(ab.contains(b));
-  // Across the wrap: [−3.1, −3] and [3, 3.1] lie on the arc from 3 over π to −3 + 2π.
-  const ViewRange c = merged(range(-3.1, -3.0), range(3.0, 3.1));
-  EXPECT_DOUBLE_EQ(c.lon_min_rad, 3.0);
-  EXPECT_NEAR(c.lon_max_rad, 2 * kPi - 3.0, 1e-12);
-  EXPECT_TRUE(c.contains(range(-3.1, -3.0)) && c.contains(range(3.0, 3.1)) &&
-              c.contains(range(kPi, kPi)));
-  const ViewRange full = merged(a, range(-kPi, kPi));
-  EXPECT_EQ(full.lon_min_rad, -kPi);
-  EXPECT_EQ(full.lon_max_rad, kPi);
-  // Two halves that need the whole circle.
-  const ViewRange round = merged(range(-kPi, 0.1), range(0, kPi));
-  EXPECT_EQ(round.lon_max_rad - round.lon_min_rad, 2 * kPi);
-  EXPECT_TRUE(merged(ViewRange{}, a).contains(a) && a.contains(merged(ViewRange{}, a)));
-  EXPECT_TRUE(merged(a, ViewRange{}).contains(a) && a.contains(merged(a, ViewRange{})));
-}
-
 }  // namespace
 }  // namespace wsm::segment

@@ -105,11 +105,4 @@ struct ViewSearchSpace {
     const ObjectCluster& cluster, const core::Plane& table, const core::Pose& T_camera_cloud,
     const core::PinholeCamera& camera, const ViewSearchParams& params = {});
 
-/// Bounding rectangle of two regions; an empty one is ignored (empty + b = b).
-[[nodiscard]] WSM_SEGMENT_EXPORT Roi merged(const Roi& a, const Roi& b);
-
-/// The smallest range holding both: lat and r spans, and for longitude and roll the shortest arc
-/// covering both arcs (the full circle when they need it). An invalid range is ignored.
-[[nodiscard]] WSM_SEGMENT_EXPORT ViewRange merged(const ViewRange& a, const ViewRange& b);
-
 }  // namespace wsm::segment
