@@ -288,14 +288,6 @@ EdgeTemplate transformed_template(const EdgeTemplate& tmpl, double angle_rad, do
   return out;
 }
 
-EdgeTemplate scaled_template(const EdgeTemplate& tmpl, double factor) {
-  if (!(factor > 0) || !std::isfinite(factor)) {
-    throw std::invalid_argument(core::format_message("wsm::recognize::scaled_template", "factor=", factor,
-                                                     " must be finite and > 0"));
-  }
-  return transformed_template(tmpl, 0.0, factor);
-}
-
 double template_score(const ResponseMaps& maps, const EdgeTemplate& tmpl, int u, int v) {
   int sum = 0, inside = 0;
   for (const TemplateFeature& f : tmpl.features) {

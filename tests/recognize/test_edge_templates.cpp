@@ -195,12 +195,12 @@ TEST(EdgeTemplates, PartialOcclusionAndTheImageBorder) {
 TEST(EdgeTemplates, ScalingAndBadInput) {
   const EdgeTemplate t =
       make_edge_template(square_image(80, 60, 20, 15, 60, 45), square_mask(80, 60, 20, 15, 60, 45), 40, 30);
-  const EdgeTemplate big = scaled_template(t, 2.0);
+  const EdgeTemplate big = transformed_template(t, 0.0, 2.0);
   EXPECT_NEAR(big.max_dx, 2 * t.max_dx, 1);
   EXPECT_NEAR(big.min_dy, 2 * t.min_dy, 1);
-  EXPECT_LE(scaled_template(t, 0.1).features.size(), t.features.size());  // merged
-  EXPECT_THROW((void)scaled_template(t, 0), std::invalid_argument);
-  EXPECT_THROW((void)scaled_template(t, std::nan("")), std::invalid_argument);
+  EXPECT_LE(transformed_template(t, 0.0, 0.1).features.size(), t.features.size());  // merged
+  EXPECT_THROW((void)transformed_template(t, 0.0, 0), std::invalid_argument);
+  EXPECT_THROW((void)transformed_template(t, 0.0, std::nan("")), std::invalid_argument);
   EXPECT_THROW((void)image_orientations(core::ImageU8{}), std::invalid_argument);
   EXPECT_THROW((void)image_orientations(core::ImageU8(10, 10, 2)), std::invalid_argument);
   EXPECT_THROW((void)image_orientations(core::ImageU8(10, 10, 1), {.min_magnitude = std::nan("")}),

@@ -101,14 +101,11 @@ struct TemplateParams {
                                                                    double anchor_u, double anchor_v,
                                                                    const TemplateParams& params = {});
 
-/// The template scaled about its anchor by `factor` (0.5: the same view at half the size, or the
-/// object twice as far); features that land on the same pixel merge.
-[[nodiscard]] WSM_RECOGNIZE_EXPORT EdgeTemplate scaled_template(const EdgeTemplate& tmpl, double factor);
-
 /// The template turned about its anchor by `angle_rad` (image axes, x right and y down: a
-/// positive angle turns +x toward +y) and scaled by `factor`. Feature orientations turn with
-/// it, to the nearest bin (at most 11.25° off, within a neighbouring bin's response). Throws
-/// std::invalid_argument for a non-finite angle or a factor that is not finite and > 0.
+/// positive angle turns +x toward +y) and scaled by `factor` (0.5: the same view at half the
+/// size, or the object twice as far); features that land on the same pixel merge. Feature
+/// orientations turn with it, to the nearest bin (at most 11.25° off, within a neighbouring
+/// bin's response). Throws std::invalid_argument for a non-finite angle or a factor that is not finite and > 0.
 [[nodiscard]] WSM_RECOGNIZE_EXPORT EdgeTemplate transformed_template(const EdgeTemplate& tmpl, double angle_rad,
                                                                      double factor);
 
