@@ -22,9 +22,10 @@ macro(wsm_find_dependencies)
   find_package(assimp QUIET)
   wsm_require(assimp_FOUND libassimp-dev "Assimp")
 
-  # features2d: SIFT; flann: descriptor kd-trees; calib3d: StereoSGBM (sensing, features, recognize).
-  find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs features2d flann calib3d)
-  wsm_require(OpenCV_FOUND libopencv-dev "OpenCV 4 (core, imgproc, imgcodecs, features2d, flann, calib3d)")
+  # features2d: SIFT; flann: descriptor kd-trees; calib3d: StereoSGBM and calibration (sensing,
+  # features, recognize); aruco (contrib, which libopencv-dev depends on): ChArUco boards.
+  find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs features2d flann calib3d aruco)
+  wsm_require(OpenCV_FOUND libopencv-dev "OpenCV 4 (core, imgproc, imgcodecs, features2d, flann, calib3d, aruco)")
 
   find_package(OpenGL QUIET COMPONENTS OpenGL EGL)
   wsm_require(OpenGL_EGL_FOUND "libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri"
