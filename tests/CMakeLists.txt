@@ -26,7 +26,7 @@ wsm_add_test(test_core
 wsm_add_test(test_io
   SOURCES io/test_pcd.cpp io/test_ply.cpp io/test_mesh_io.cpp io/test_image_io.cpp
           io/test_intrinsics.cpp io/test_dataset.cpp io/test_file_access.cpp io/test_lzf_decode.cpp
-          io/test_gltf.cpp
+          io/test_gltf.cpp io/test_pose_list.cpp
   LIBS wsm::io liblzf::liblzf assimp::assimp nlohmann_json::nlohmann_json)
 # White-box tests of the io module's private helpers (the LZF decoder).
 target_include_directories(test_io PRIVATE ${PROJECT_SOURCE_DIR}/src)
