@@ -15,6 +15,7 @@
 #include "wsm/sensing/depth_color_calibration.h"
 #include "wsm/sensing/hand_eye.h"
 #include "wsm/sensing/stereo_calibration.h"
+#include "wsm/sensing/transform_file.h"
 
 namespace wsm::sensing {
 namespace {
@@ -376,6 +377,39 @@ TEST(CalibrateDepthToColor, BothMethodsRecoverTheExtrinsics) {
   wrong[0].depth_m = core::ImageF32(10, 10, 1);
   EXPECT_THROW((void)calibrate_depth_to_color(wrong, spec, color, tof), std::invalid_argument);
   EXPECT_THROW((void)parse_depth_color_method("guess"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace wsm::sensing
+
+namespace wsm::sensing {
+namespace {
+
+TEST(TransformFile, WritesAndReadsBackAndRejectsBadFiles) {
+  TransformRecord record;
+  record.parent_frame = "gripper";
+  record.child_frame = "camera";
+  record.T_parent_child = test::pose_from(Eigen::Vector3d(0.2, -0.5, 0.9), {0.05, -0.03, 0.08});
+  record.method = "park";
+  record.rms_error = 0.25;
+  record.rms_error_unit = "px";
+  const auto path = std::filesystem::temp_directory_path() / "wsm_test_transform.yaml";
+  write_transform(path, record);
+  const auto back = read_transform(path);
+  EXPECT_TRUE(back.T_parent_child.isApprox(record.T_parent_child, 1e-12));
+  EXPECT_EQ(back.parent_frame, "gripper");
+  EXPECT_EQ(back.child_frame, "camera");
+  EXPECT_EQ(back.method, "park");
+  EXPECT_DOUBLE_EQ(back.rms_error, 0.25);
+  io::write_file_atomic(path, "%YAML:1.0\nparent_frame: gripper\n");
+  EXPECT_THROW((void)read_transform(path), io::FileError);
+  io::write_file_atomic(path, "%YAML:1.0\nT: !!opencv-matrix\n  rows: 4\n  cols: 4\n  dt: d\n  data: [2, 0, 0, 0, 0, 1, 0, 0, "
+                              "0, 0, 1, 0, 0, 0, 0, 1]\n");
+  EXPECT_THROW((void)read_transform(path), io::FileError);
+  io::write_file_atomic(path, "{{{{");
+  EXPECT_THROW((void)read_transform(path), io::FileError);
+  std::filesystem::remove(path);
+  EXPECT_THROW((void)read_transform(path), io::FileError);
 }
 
 }  // namespace
