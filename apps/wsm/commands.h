@@ -31,5 +31,6 @@ void add_robot_command(CLI::App& app, const GlobalOptions& global);
 void add_view_command(CLI::App& app, const GlobalOptions& global);
 void add_config_command(CLI::App& app, const GlobalOptions& global);
 void add_demo_command(CLI::App& app, const GlobalOptions& global);
+void add_calibrate_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli
