@@ -85,11 +85,16 @@ core::ImageF32 apply_rgbd_noise(const core::ImageF32& depth, const core::Pinhole
 }
 
 core::ImageF32 apply_tof_noise(const core::ImageF32& depth, const TofNoise& n, Random& rng) {
+  return apply_tof_noise_with_flying(depth, n, rng).depth;
+}
+
+TofNoiseOutput apply_tof_noise_with_flying(const core::ImageF32& depth, const TofNoise& n, Random& rng) {
   if (depth.channels != 1 || n.sigma_m < 0 || n.sigma_per_m < 0 || !(n.edge_jump_m > 0)) {
     throw std::invalid_argument("[wsm::sim::apply_tof_noise] needs 1-channel depth and non-negative noise");
   }
   const int w = depth.width, h = depth.height;
-  core::ImageF32 out(w, h, 1, kNaN);
+  TofNoiseOutput result{core::ImageF32(w, h, 1, kNaN), core::ImageU8(w, h, 1, 0), 0};
+  core::ImageF32& out = result.depth;
   for (int v = 0; v < h; ++v) {
     for (int u = 0; u < w; ++u) {
       const float z = depth.at(u, v);
@@ -104,12 +109,18 @@ core::ImageF32 apply_tof_noise(const core::ImageF32& depth, const TofNoise& n, R
         }
       }
       double value = z;
-      if (hi - lo > n.edge_jump_m) value = lo + rng.uniform() * (hi - lo);  // a flying pixel
+      const bool flying = hi - lo > n.edge_jump_m;
+      if (flying) value = lo + rng.uniform() * (hi - lo);
       value += rng.normal(0, n.sigma_m + n.sigma_per_m * value);
-      if (value > 0) out.at(u, v) = static_cast<float>(value);
+      if (value <= 0) continue;
+      out.at(u, v) = static_cast<float>(value);
+      if (flying) {
+        result.flying.at(u, v) = 1;
+        ++result.flying_count;
+      }
     }
   }
-  return out;
+  return result;
 }
 
 SensorFrame simulate_view(SceneRenderer& scene, const core::PinholeCamera& camera, const core::Pose& T_world_camera,

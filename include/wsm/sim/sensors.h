@@ -94,6 +94,17 @@ class WSM_SIM_EXPORT SceneRenderer {
 [[nodiscard]] WSM_SIM_EXPORT core::ImageF32 apply_tof_noise(const core::ImageF32& depth, const TofNoise& noise,
                                                             Random& rng);
 
+/// Noisy time-of-flight depth with the ground truth of its flying pixels.
+struct TofNoiseOutput {
+  core::ImageF32 depth;  ///< as apply_tof_noise returns it (the same draws for the same rng)
+  core::ImageU8 flying;  ///< 1 where `depth` holds a flying pixel's depth, else 0 (size of depth)
+  std::size_t flying_count = 0;  ///< pixels set in `flying`
+};
+
+/// apply_tof_noise, also marking the flying pixels it made (the truth for jump-edge filters).
+[[nodiscard]] WSM_SIM_EXPORT TofNoiseOutput apply_tof_noise_with_flying(const core::ImageF32& depth,
+                                                                        const TofNoise& noise, Random& rng);
+
 /// Camera poses for `count` views of `target` from `distance_m`, looking at it with world +z
 /// up, `elevation_rad` above the horizontal, azimuths spread evenly over `spread_rad` centred
 /// on the direction from the target toward `toward` (seed 000 §3.4: views around the target's
