@@ -20,6 +20,7 @@
 #include "wsm/io/pcd.h"
 #include "wsm/io/ply.h"
 #include "wsm/sensing/stereo.h"
+#include "wsm/sensing/stereo_calibration.h"
 
 namespace wsm::cli {
 
@@ -30,6 +31,7 @@ struct StereoOptions {
   std::size_t view = 0;
   std::string intrinsics;
   double baseline_m = 0;
+  std::string rig;  ///< a calibrated rig (wsm calibrate stereo): the pair is raw and rectified here
   double min_depth_m = 0.3;
   double max_depth_m = 3.0;
   int min_disparity = 0;
@@ -46,8 +48,8 @@ using StereoInput = StereoPairInput;
 StereoInput load_stereo_input(const StereoOptions& opt) {
   StereoInput in;
   if (opt.inputs.size() == 1) {
-    if (!opt.intrinsics.empty() || opt.baseline_m > 0) {
-      throw std::invalid_argument("--intrinsics and --baseline are for LEFT RIGHT image pairs; a view folder has its own");
+    if (!opt.intrinsics.empty() || opt.baseline_m > 0 || !opt.rig.empty()) {
+      throw std::invalid_argument("--intrinsics, --baseline and --rig are for LEFT RIGHT image pairs; a view folder has its own");
     }
     const auto dataset = io::open_dataset(opt.inputs[0]);
     if (opt.view >= dataset->size()) {
@@ -64,7 +66,21 @@ StereoInput load_stereo_input(const StereoOptions& opt) {
     in.camera = f.camera;
     in.baseline_m = f.baseline_m;
   } else {
-    in = read_stereo_pair(opt.inputs[0], opt.inputs[1], opt.intrinsics, opt.baseline_m);
+    if (!opt.rig.empty()) {
+      if (!opt.intrinsics.empty() || opt.baseline_m > 0) {
+        throw std::invalid_argument("--rig holds the intrinsics and the baseline; drop --intrinsics / --baseline");
+      }
+      // A raw pair of a calibrated rig: undistort and rectify, then match as any rectified pair.
+      in = read_stereo_pair(opt.inputs[0], opt.inputs[1], "", 0);
+      const sensing::StereoRectifier rectifier(sensing::read_stereo_rig(opt.rig));
+      auto pair = rectifier.rectify(in.left, in.right);
+      in.left = std::move(pair.left);
+      in.right = std::move(pair.right);
+      in.camera = rectifier.rig().rectified;
+      in.baseline_m = rectifier.rig().baseline_m;
+    } else {
+      in = read_stereo_pair(opt.inputs[0], opt.inputs[1], opt.intrinsics, opt.baseline_m);
+    }
   }
   return in;
 }
@@ -150,6 +166,9 @@ void add_stereo_command(CLI::App& app, const GlobalOptions& global) {
       ->expected(1, 2);
   cmd->add_option("--view", opt->view, "Which view of a wsm sim output folder")->capture_default_str();
   cmd->add_option("--intrinsics", opt->intrinsics, "Left camera intrinsics of a LEFT RIGHT pair (any format wsm info reads)");
+  cmd->add_option("--rig", opt->rig, "A calibrated rig (wsm calibrate stereo) for a RAW pair: the images are undistorted "
+                                     "and rectified first; the cloud is in the rectified left camera's frame")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--baseline", opt->baseline_m, "Baseline of a LEFT RIGHT pair, metres (the right camera along +x)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--min-depth", opt->min_depth_m, "Nearest depth searched, metres (sets the largest disparity)")
@@ -170,11 +189,13 @@ void add_stereo_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--out", opt->out, "Write the organized, coloured cloud (.pcd or .ply; needs a calibration)");
   cmd->add_option("--disparity", opt->disparity_out, "Write the disparity as a 16-bit PNG, pixels x 256, 0 = none");
   cmd->footer(
-      "The pair must be rectified: pixel (u, v) of the left image matches (u - d, v) of the\n"
-      "right one. Depth z = fx * baseline / d; the cloud is in the left camera's frame.\n"
+      "The pair must be rectified (pixel (u, v) of the left image matches (u - d, v) of the\n"
+      "right one), or raw with --rig. Depth z = fx * baseline / d; the cloud is in the (rectified)\n"
+      "left camera's frame.\n"
       "Examples:\n"
       "  wsm sim --out /tmp/stereo --sensor stereo --views 1 && wsm stereo /tmp/stereo/view_00 --out cloud.pcd\n"
       "  wsm stereo left.png right.png --intrinsics left.yaml --baseline 0.12 --min-depth 0.5 --max-depth 5\n"
+      "  wsm stereo raw_left.png raw_right.png --rig rig.yaml --out cloud.pcd   # rig from wsm calibrate stereo\n"
       "  wsm stereo left.png right.png --num-disparities 64 --disparity d.png   # no calibration: disparity only");
   cmd->callback([opt, &global] {
     if (opt->inputs.size() == 2 && opt->inputs[0] == opt->inputs[1]) {
@@ -188,7 +209,7 @@ void add_stereo_command(CLI::App& app, const GlobalOptions& global) {
     const StereoInput in = load_stereo_input(*opt);
     load.stop();
     if (!opt->out.empty() && !in.camera) {
-      throw std::invalid_argument("--out needs a calibration: a view folder, or --intrinsics with --baseline");
+      throw std::invalid_argument("--out needs a calibration: a view folder, --rig, or --intrinsics with --baseline");
     }
     const sensing::StereoParams params = stereo_params(*opt, in);
 

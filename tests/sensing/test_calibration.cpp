@@ -13,6 +13,7 @@
 #include "wsm/io/file_error.h"
 #include "wsm/sensing/camera_calibration.h"
 #include "wsm/sensing/depth_color_calibration.h"
+#include "wsm/sensing/depth_registration.h"
 #include "wsm/sensing/hand_eye.h"
 #include "wsm/sensing/stereo_calibration.h"
 #include "wsm/sensing/transform_file.h"
@@ -410,6 +411,73 @@ TEST(TransformFile, WritesAndReadsBackAndRejectsBadFiles) {
   EXPECT_THROW((void)read_transform(path), io::FileError);
   std::filesystem::remove(path);
   EXPECT_THROW((void)read_transform(path), io::FileError);
+}
+
+}  // namespace
+}  // namespace wsm::sensing
+
+namespace wsm::sensing {
+namespace {
+
+TEST(RegisterDepthToColor, AnalyticPlaneLandsAtItsDepthInTheColourCamera) {
+  const auto color = webcam_truth();
+  io::CameraInfo tof;
+  tof.camera.fx = tof.camera.fy = 260;
+  tof.camera.cx = 160;
+  tof.camera.cy = 120;
+  tof.camera.width = 320;
+  tof.camera.height = 240;
+  tof.distortion_model = "plumb_bob";
+  tof.distortion = {-0.05, 0.01, 0, 0, 0};
+  const core::Pose T_color_depth = pose_from(Eigen::Vector3d(0.01, -0.02, 0.005), {0.025, 0.002, -0.001});
+  // A plane 0.8 m ahead of the colour camera, tilted 20° about x.
+  const Eigen::Vector3d n_color = Eigen::AngleAxisd(20 * kDeg, Eigen::Vector3d::UnitX()) * Eigen::Vector3d::UnitZ();
+  const double d_color = 0.8;  // n · p = d in the colour frame
+  // The depth camera's image of it: distorted pixels, ray through the undistorted point.
+  core::ImageF32 depth(320, 240, 1);
+  const Eigen::Vector3d n_depth = T_color_depth.linear().transpose() * n_color;
+  const double d_depth = d_color - n_color.dot(T_color_depth.translation());
+  std::vector<Eigen::Vector2d> px;
+  for (int v = 0; v < 240; ++v) {
+    for (int u = 0; u < 320; ++u) px.emplace_back(u, v);
+  }
+  const auto ideal = undistort_pixels(px, tof);
+  for (std::size_t k = 0; k < px.size(); ++k) {
+    const Eigen::Vector3d ray((ideal[k].x() - 160) / 260, (ideal[k].y() - 120) / 260, 1);
+    depth.at(static_cast<int>(px[k].x()), static_cast<int>(px[k].y())) = static_cast<float>(d_depth / n_depth.dot(ray));
+  }
+  const auto reg = register_depth_to_color(depth, tof, color, T_color_depth);
+  EXPECT_EQ(reg.source_valid, 320u * 240u);
+  std::vector<Eigen::Vector2d> cpx;
+  for (int v = 0; v < 480; ++v) {
+    for (int u = 0; u < 640; ++u) cpx.emplace_back(u, v);
+  }
+  const auto cideal = undistort_pixels(cpx, color);
+  std::size_t inside = 0, covered = 0;
+  double worst = 0;
+  for (std::size_t k = 0; k < cpx.size(); ++k) {
+    const Eigen::Vector3d ray((cideal[k].x() - color.camera.cx) / color.camera.fx,
+                              (cideal[k].y() - color.camera.cy) / color.camera.fy, 1);
+    const double z = d_color / n_color.dot(ray);
+    // Is this point seen by the depth camera (well inside its image)?
+    const Eigen::Vector3d q = T_color_depth.inverse() * (ray * z);
+    const double u = 260 * q.x() / q.z() + 160, v = 260 * q.y() / q.z() + 120;
+    if (u < 20 || v < 20 || u > 300 || v > 220) continue;
+    ++inside;
+    const float r = reg.depth.at(static_cast<int>(cpx[k].x()), static_cast<int>(cpx[k].y()));
+    if (!std::isfinite(r)) continue;
+    ++covered;
+    worst = std::max(worst, std::abs(r - z));
+  }
+  ASSERT_GT(inside, 100000u);
+  EXPECT_GT(static_cast<double>(covered) / static_cast<double>(inside), 0.99);
+  EXPECT_LT(worst, 0.004);  // a splat spans ~2 colour pixels of a tilted plane
+  EXPECT_THROW((void)register_depth_to_color(core::ImageF32(10, 10, 1), tof, color, T_color_depth), std::invalid_argument);
+  core::Pose skew = T_color_depth;
+  skew.linear() *= 2;
+  EXPECT_THROW((void)register_depth_to_color(depth, tof, color, skew), std::invalid_argument);
+  const auto empty = register_depth_to_color(core::ImageF32(320, 240, 1, std::nanf("")), tof, color, T_color_depth);
+  EXPECT_EQ(empty.source_valid, 0u);
 }
 
 }  // namespace
