@@ -124,7 +124,8 @@ wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/te
              LIBS wsm::segment wsm::io wsm::sim)
 wsm_add_test(test_sensing SOURCES sensing/test_stereo.cpp LIBS wsm::sensing wsm::io wsm::sim)
 wsm_add_test(test_sensing_depth SOURCES sensing/test_depth_filter.cpp LIBS wsm::sensing wsm::io wsm::sim)
-wsm_add_test(test_calibration SOURCES sensing/test_calibration.cpp LIBS wsm::sensing wsm::io opencv_core opencv_calib3d)
+wsm_add_test(test_calibration SOURCES sensing/test_calibration.cpp sensing/test_calibration_sim.cpp
+             LIBS wsm::sensing wsm::io wsm::sim opencv_core opencv_calib3d)
 
 # Recognition: the simulator catalog's database is rendered once by a fixture and loaded by
 # every test process (WSM_TEST_CATALOG_DB), instead of once per test.
