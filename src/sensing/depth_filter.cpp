@@ -121,7 +121,8 @@ void check_input(const core::ImageF32& depth, const core::PinholeCamera& camera)
 }
 
 /// The jump test of DepthFilterParams, with the lateral spacing of every offset in a window
-/// tabulated once.
+/// tabulated once. The noise part comes per pixel (Grid::noise, tabulated by filter_depth):
+/// σ grows with depth (its coefficients are >= 0), so σ of the nearer depth is the smaller σ.
 class JumpTest {
  public:
   JumpTest(const DepthFilterParams& p, const core::PinholeCamera& camera)
@@ -129,20 +130,23 @@ class JumpTest {
     const double tan_incidence = std::tan(p.max_incidence_rad);
     for (int dv = -kMaxSmoothingRadius; dv <= kMaxSmoothingRadius; ++dv) {
       for (int du = -kMaxSmoothingRadius; du <= kMaxSmoothingRadius; ++du) {
-        slope_[index(du, dv)] = std::hypot(du / camera.fx, dv / camera.fy) * tan_incidence;
+        slope_[index(du, dv)] = static_cast<float>(std::hypot(du / camera.fx, dv / camera.fy) * tan_incidence);
       }
     }
   }
 
-  /// The largest depth difference of two pixels (du, dv) apart on one surface; z the nearer.
-  [[nodiscard]] double threshold(double z, int du, int dv) const {
-    return noise_factor_ * noise_.sigma_at(z) + z * slope_[index(du, dv)];
+  /// jump_sigmas · √2 · σ(z): the noise part of the threshold at depth z.
+  [[nodiscard]] float noise_threshold(double z) const {
+    return static_cast<float>(noise_factor_ * noise_.sigma_at(z));
   }
-  /// The noise part alone (two pixels on one surface facing the camera).
-  [[nodiscard]] double noise_threshold(double z) const { return noise_factor_ * noise_.sigma_at(z); }
-
-  [[nodiscard]] bool across(float a, float b, int du, int dv) const {
-    return std::abs(a - b) > threshold(std::min(a, b), du, dv);
+  /// The largest depth difference of two pixels (du, dv) apart on one surface, for the nearer
+  /// depth z and its noise threshold tn.
+  [[nodiscard]] float threshold(float z, float tn, int du, int dv) const {
+    return tn + z * slope_[index(du, dv)];
+  }
+  /// Whether depths a, b (noise thresholds ta, tb) (du, dv) apart are across a jump.
+  [[nodiscard]] bool across(float a, float ta, float b, float tb, int du, int dv) const {
+    return a <= b ? b - a > threshold(a, ta, du, dv) : a - b > threshold(b, tb, du, dv);
   }
 
  private:
@@ -151,16 +155,18 @@ class JumpTest {
   }
   DepthNoiseModel noise_;
   double noise_factor_;
-  std::array<double, kTable * kTable> slope_{};
+  std::array<float, kTable * kTable> slope_{};
 };
 
 /// Row-major access with NaN outside the image.
 struct Grid {
   const std::vector<float>& z;
+  const std::vector<float>& noise;  ///< JumpTest::noise_threshold of each pixel
   int w, h;
   [[nodiscard]] float at(int u, int v) const {
     return u < 0 || v < 0 || u >= w || v >= h ? kNaN : z[static_cast<std::size_t>(v) * w + u];
   }
+  [[nodiscard]] float noise_at(int u, int v) const { return noise[index(u, v)]; }
   [[nodiscard]] std::size_t index(int u, int v) const { return static_cast<std::size_t>(v) * w + u; }
   [[nodiscard]] bool inside(int u, int v) const { return u >= 0 && v >= 0 && u < w && v < h; }
 };
@@ -180,14 +186,14 @@ void for_rows(int height, int threads, const Row& row) {
 // Rules (a) and (b): a pixel with a neighbour across a jump that is mostly surrounded by jumps,
 // or that lies between a nearer and a farther surface of its 5 × 5 window.
 bool mixed(const Grid& g, const JumpTest& jump, int u, int v) {
-  const float z = g.at(u, v);
+  const float z = g.at(u, v), tz = g.noise_at(u, v);
   int support = 0, jumps = 0;
   for (int dv = -1; dv <= 1; ++dv) {
     for (int du = -1; du <= 1; ++du) {
       if (du == 0 && dv == 0) continue;
       const float q = g.at(u + du, v + dv);
       if (std::isnan(q)) continue;
-      if (jump.across(z, q, du, dv)) ++jumps;
+      if (jump.across(z, tz, q, g.noise_at(u + du, v + dv), du, dv)) ++jumps;
       else ++support;
     }
   }
@@ -198,9 +204,8 @@ bool mixed(const Grid& g, const JumpTest& jump, int u, int v) {
     for (int du = -kEdgeRadius; du <= kEdgeRadius; ++du) {
       const float q = g.at(u + du, v + dv);
       if (std::isnan(q)) continue;
-      const double t = jump.threshold(std::min(z, q), du, dv);
-      nearer = nearer || q < z - t;
-      farther = farther || q > z + t;
+      if (q < z) nearer = nearer || z - q > jump.threshold(q, g.noise_at(u + du, v + dv), du, dv);
+      else farther = farther || q - z > jump.threshold(z, tz, du, dv);
     }
   }
   return nearer && farther;
@@ -219,12 +224,12 @@ bool edge_band(const Grid& g, const std::vector<std::uint8_t>& mixed_flag, const
     }
   }
   if (!touches) return false;
-  const float z = g.at(u, v);
+  const float z = g.at(u, v), tz = g.noise_at(u, v);
   for (int dv = -kEdgeRadius; dv <= kEdgeRadius; ++dv) {
     for (int du = -kEdgeRadius; du <= kEdgeRadius; ++du) {
       const float q = g.at(u + du, v + dv);
       if (std::isnan(q) || mixed_flag[g.index(u + du, v + dv)]) continue;
-      if (jump.across(z, q, du, dv)) return true;
+      if (jump.across(z, tz, q, g.noise_at(u + du, v + dv), du, dv)) return true;
     }
   }
   return false;
@@ -251,8 +256,7 @@ float pseudo_depth(const Grid& g, const std::vector<std::uint8_t>& flying, const
   if (scratch.empty()) return kNaN;
   const auto [lo_it, hi_it] = std::minmax_element(scratch.begin(), scratch.end());
   const float lo = *lo_it, hi = *hi_it;
-  const float t_lo = static_cast<float>(jump.noise_threshold(lo));
-  const float t_hi = static_cast<float>(jump.noise_threshold(hi));
+  const float t_lo = jump.noise_threshold(lo), t_hi = jump.noise_threshold(hi);
   std::vector<float> near, far;
   for (const float q : scratch) {
     if (q <= lo + t_lo) near.push_back(q);
@@ -280,8 +284,10 @@ DepthFilterResult filter_depth(const core::ImageF32& depth, const core::PinholeC
     z[i] = valid ? d : kNaN;
     result.input_valid += valid ? 1 : 0;
   }
-  const Grid g{z, w, h};
   const JumpTest jump(params, camera);
+  std::vector<float> noise(n, 0.0f);
+  for (std::size_t i = 0; i < n; ++i) noise[i] = std::isnan(z[i]) ? 0.0f : jump.noise_threshold(z[i]);
+  const Grid g{z, noise, w, h};
 
   // Rules (a), (b), then (c) on their result: each pass reads only the one before.
   std::vector<std::uint8_t> mixed_flag(n, 0), flying(n, 0);
@@ -336,17 +342,20 @@ DepthFilterResult filter_depth(const core::ImageF32& depth, const core::PinholeC
       // Weighted plane fit z − z_p = a + b·du + c·dv over the window (centred sums).
       const double sigma_r = params.range_sigmas * params.noise.sigma_at(zp);
       const double inv_2sr2 = 1.0 / (2 * sigma_r * sigma_r);
+      const float tp = noise[i];
       double sw = 1.0, su = 0, sv = 0, sz = 0, suu = 0, suv = 0, svv = 0, suz = 0, svz = 0;
       int neighbours = 0;
       for (int dv = -r; dv <= r; ++dv) {
         const int y = v + dv;
         if (y < 0 || y >= h) continue;
+        const float* zrow = z.data() + g.index(0, y);
+        const float* nrow = noise.data() + g.index(0, y);
+        const std::uint8_t* frow = flying.data() + g.index(0, y);
         for (int du = -r; du <= r; ++du) {
           const int x = u + du;
           if ((du == 0 && dv == 0) || x < 0 || x >= w) continue;
-          const std::size_t j = g.index(x, y);
-          const float q = z[j];
-          if (std::isnan(q) || flying[j] || jump.across(zp, q, du, dv)) continue;
+          const float q = zrow[x];
+          if (std::isnan(q) || frow[x] || jump.across(zp, tp, q, nrow[x], du, dv)) continue;
           const double dz = static_cast<double>(q) - zp;
           const double wq = spatial[(dv + r) * kTable + du + r] * range_weight(dz * dz * inv_2sr2);
           if (wq <= 0) continue;
