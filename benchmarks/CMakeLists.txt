@@ -20,6 +20,10 @@ target_link_libraries(bench_stereo PRIVATE wsm::sensing wsm::sim wsm::io benchma
 target_compile_definitions(bench_stereo PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
 wsm_set_warnings(bench_stereo)
 
+add_executable(bench_calibration sensing/bench_calibration.cpp)
+target_link_libraries(bench_calibration PRIVATE wsm::sensing wsm::sim benchmark::benchmark)
+wsm_set_warnings(bench_calibration)
+
 # Side-by-side with PCL, built only when scripts/install-peers has installed it. PCL's config
 # pulls in VTK, whose MPI part needs the C language enabled.
 # WSM_BENCH_PEERS=OFF skips them (the test suite does: PCL's headers are most of a build's time).
