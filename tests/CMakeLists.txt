@@ -68,6 +68,13 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_sim_textureless PROPERTIES
     PASS_REGULAR_EXPRESSION "wrote [^\n]*: 3 objects \\(target [a-z_0-9]+\\), 1 rgbd views, known objects textureless.*textureless-ok")
+  # wsm sim --calibration camera: three chessboard views and their ground truth (ok is echoed
+  # only when the three images and truth.json with the camera and the poses exist).
+  add_test(NAME cli_sim_calibration_camera
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --calibration camera --views 3 --out \"$d\" && test -s \"$d/view_000.png\" && test -s \"$d/view_002.png\" && test ! -e \"$d/view_003.png\" && grep -q '\"distortion_model\": \"plumb_bob\"' \"$d/truth.json\" && grep -q '\"T_board_camera\"' \"$d/truth.json\" && echo calibration-ok; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_sim_calibration_camera PROPERTIES
+    PASS_REGULAR_EXPRESSION "wrote [^\n]*: camera calibration data set, 3 views, 4 files \\(view_000.png ... view_002.png, truth.json\\).*calibration-ok")
   add_test(NAME cli_planes_mug_scene
     COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" planes \"$1\" --json"
             $<TARGET_FILE:wsm> ${mug})

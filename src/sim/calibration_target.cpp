@@ -411,8 +411,8 @@ std::vector<core::Pose> calibration_views(const ChessboardSpec& spec, std::span<
       const double tilt = p.max_tilt_rad * view_rng.uniform(0.3, 1.0);
       const double roll = view_rng.uniform(-p.max_roll_rad, p.max_roll_rad);
       const double distance = view_rng.uniform(p.min_distance_m, p.max_distance_m);
-      const double u0 = first.cx + view_rng.uniform(-0.25, 0.25) * first.width;
-      const double v0 = first.cy + view_rng.uniform(-0.25, 0.25) * first.height;
+      const double u0 = first.cx + view_rng.uniform(-0.4, 0.4) * first.width;
+      const double v0 = first.cy + view_rng.uniform(-0.4, 0.4) * first.height;
       // Upright (camera axes = board axes, looking along board +z), rolled about the optical axis,
       // then tilted about the in-plane axis.
       const Eigen::Matrix3d R =

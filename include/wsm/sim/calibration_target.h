@@ -109,7 +109,8 @@ struct RigCamera {
 /// tilts the board by an angle in [0.3, 1]·max_tilt_rad about an axis in the board plane at
 /// azimuth 2π(k + u)/count (u uniform in [0, 1): every view about a different axis), rolls it
 /// about the optical axis by up to ±max_roll_rad, puts it at a distance in [min_distance_m,
-/// max_distance_m] and its centre on a ray through the middle half of the image. A draw is kept
+/// max_distance_m] and its centre on a ray through the central 80 % of the image (corners near the
+/// image border constrain the distortion). A draw is kept
 /// when every inner corner projects (with distortion) at least min_margin_px inside the image
 /// and the squares' outer corners inside it (cv::findChessboardCorners needs the outer squares),
 /// in front of the camera with the printed face toward it; else it is drawn again. Roll and the
