@@ -344,6 +344,11 @@ if(WSM_BUILD_CLI)
   set_tests_properties(cli_model_sim PROPERTIES
     PASS_REGULAR_EXPRESSION "\"registration\": {[^}]*\"max_m\": ${below_2cm}[^}]*\"median_m\": ${below_1cm}[^}]*\"views\": 3"
     FAIL_REGULAR_EXPRESSION "\"registered\": false")
+  # An eye-in-hand camera: the views start at arm pose x hand-eye (an identity calibration on the
+  # simulator's camera poses), so the model stays near the true poses; a short pose list is refused.
+  add_test(NAME cli_model_arm_poses COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/model_arm_poses.sh $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_model_arm_poses PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"registration\": {[^}]*\"max_m\": ${below_2cm}[^}]*\"views\": 2.*1 gripper poses for 2 views.*exit status 2")
   # Repeated texture: the table's print is tiled 4 x 4 (a ~0.3 m period) and these views are 60
   # degrees apart; the transform one tile off has more keypoint matches than the true one, and
   # the points must choose (it was registered 0.36 m off before sequential RANSAC kept all

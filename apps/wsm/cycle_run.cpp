@@ -119,6 +119,10 @@ cycle::CycleRecord run_cycle(const CycleRequest& rq, const GlobalOptions& global
   // A real-time cycle keeps its freed memory (core/memory_policy.h: 3x faster keypoints), with
   // the heap grown once to what a 640 x 480 cycle uses.
   core::retain_freed_memory(std::size_t{256} << 20);
+  if (rq.T_gripper_camera && rq.T_base_gripper.size() != rq.views.size()) {
+    throw std::invalid_argument("the arm poses give " + std::to_string(rq.T_base_gripper.size()) + " gripper poses for " +
+                                std::to_string(rq.views.size()) + " views: give one per view, in view order");
+  }
   cycle::CycleRecord record;
   record.input = rq.input;
   recognize::ObjectDatabase db;
@@ -145,6 +149,7 @@ cycle::CycleRecord run_cycle(const CycleRequest& rq, const GlobalOptions& global
     } else {
       all_posed = false;
     }
+    if (rq.T_gripper_camera) rv.view.T_world_camera = rq.T_base_gripper.at(i) * *rq.T_gripper_camera;
     if (i > 0 && rv.view.T_world_camera && (rq.pose_noise_m > 0 || rq.pose_noise_rad > 0)) {
       rv.view.T_world_camera = perturbed(*rv.view.T_world_camera, rq.pose_noise_m, rq.pose_noise_rad, rng);
     }

@@ -51,6 +51,10 @@ struct CycleRequest {
   double pose_noise_m = 0, pose_noise_rad = 0;
   std::uint64_t seed = 1;
   std::optional<std::string> truth;   ///< a `wsm sim` folder: evaluate against its ground truth
+  /// An eye-in-hand camera: each view's camera pose is the arm's gripper pose (one per view, in
+  /// view order, robot base = world) times the hand-eye calibration T_gripper_camera.
+  std::vector<core::Pose> T_base_gripper;
+  std::optional<core::Pose> T_gripper_camera;
 };
 
 /// Runs the cycle; prints progress on stderr when it is a terminal (not with --quiet / --json).

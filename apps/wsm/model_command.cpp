@@ -9,7 +9,9 @@
 #include <memory>
 
 #include "cycle_run.h"
+#include "wsm/io/pose_list.h"
 #include "wsm/registration/register_views.h"
+#include "wsm/sensing/transform_file.h"
 
 namespace wsm::cli {
 
@@ -24,6 +26,8 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
     std::vector<double> target_at;
     std::string out;
     std::string config;
+    std::string arm_poses;
+    std::string hand_eye;
     std::string robot;
     std::string method;
     bool guess = false;
@@ -51,6 +55,12 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
                                       "view's camera frame is the world");
   cmd->add_option("--method", opt->method, "Registration: features, icp or features+icp (default)")
       ->check(CLI::IsMember({"features", "icp", "features+icp"}));
+  cmd->add_option("--arm-poses", opt->arm_poses,
+                  "Eye-in-hand camera: the gripper's pose in the robot base frame at each view, in view order (lines "
+                  "NAME x y z qx qy qz qw); with --hand-eye, the views start from these camera poses (as --guess)")
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--hand-eye", opt->hand_eye, "The camera on the gripper, T_gripper_camera (wsm calibrate hand-eye)")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--config", opt->config, "Configuration file (wsm config --print-defaults); options override it");
   cmd->add_option("--robot", opt->robot, "The arm's URDF (default: the built-in 7-joint arm)");
   cmd->add_flag("--no-plan", opt->no_plan, "Model only: no accessibility analysis, no pick plan");
@@ -86,6 +96,19 @@ void add_model_command(CLI::App& app, const GlobalOptions& global) {
     rq.robot = opt->robot;
     rq.plan = !opt->no_plan;
     rq.views = list_views(opt->inputs, opt->frames);
+    if (opt->arm_poses.empty() != opt->hand_eye.empty()) {
+      throw std::invalid_argument("--arm-poses and --hand-eye go together: the camera pose is gripper pose x hand-eye");
+    }
+    if (!opt->hand_eye.empty()) {
+      const sensing::TransformRecord X = sensing::read_transform(opt->hand_eye);
+      if (X.parent_frame != "gripper" || X.child_frame != "camera") {
+        throw std::invalid_argument(opt->hand_eye + " holds " + X.parent_frame + " -> " + X.child_frame +
+                                    ", not gripper -> camera (write it with wsm calibrate hand-eye)");
+      }
+      rq.T_gripper_camera = X.T_parent_child;
+      for (const auto& p : io::read_pose_list(opt->arm_poses)) rq.T_base_gripper.push_back(p.pose);
+      rq.config.model.use_camera_poses = true;
+    }
     rq.input = opt->inputs.front() + (opt->inputs.size() > 1 ? " (+" + std::to_string(opt->inputs.size() - 1) + ")" : "");
     if (opt->inputs.size() == 1 && fs::exists(fs::path(opt->inputs.front()) / "scene.json")) rq.truth = opt->inputs.front();
     const cycle::CycleRecord record = run_cycle(rq, global);
