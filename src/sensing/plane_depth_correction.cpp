@@ -32,6 +32,10 @@ constexpr double kMinPixelSpread = 0.02;
 constexpr double kMinScale = 1e-6;
 // A fitted scale error beyond ±50 % is not a sensor's; the fit is redone without it.
 constexpr double kMaxScale = 0.5;
+// Residuals of plane pixels are the sensor's noise, a small part of the selection band; when
+// their robust σ exceeds this fraction of the band's half-width, the pixels are not on the
+// planes (uniform over the band gives 0.74 of it, noise of 1 % of 1 m in a ±8 cm band 0.08).
+constexpr double kMaxBandScatter = 0.25;
 
 int monomial_count(int degree) { return (degree + 1) * (degree + 2) / 2; }
 
@@ -376,6 +380,21 @@ DepthCorrectionFit fit_depth_correction(std::span<const PlaneDepthFrame> frames,
   }
   if (!sol.theta.allFinite()) {
     fit.status = {core::StatusCode::not_converged, "the least-squares system is singular"};
+    return fit;
+  }
+
+  // Pixels of a known plane fit within the sensor's noise; pixels that only cross the band
+  // (a plane given in the wrong frame, or not in the scene) scatter over all of it.
+  std::vector<double> plane_depths;
+  plane_depths.reserve(samples.size());
+  for (const Sample& smp : samples) plane_depths.push_back(smp.z_plane);
+  const double typical_depth = median_of(plane_depths);
+  const double band = params.select_tolerance_m + params.select_tolerance_per_m * typical_depth;
+  if (sol.sigma > kMaxBandScatter * band) {
+    fit.status = {core::StatusCode::not_found,
+                  format_message("", "the selected pixels scatter over the selection band (robust sigma ",
+                                 1e3 * sol.sigma, " mm of a +-", 1e3 * band, " mm band at ", typical_depth,
+                                 " m): the known planes do not match the depth (wrong frame or pose?)")};
     return fit;
   }
 

@@ -216,10 +216,26 @@ TEST(PlaneDepthCorrection, NoPlanePixelsIsReportedNotFitted) {
   EXPECT_EQ(fit_depth_correction(empty, cam).status.code, core::StatusCode::too_few_points);
 }
 
+TEST(PlaneDepthCorrection, PlanesThatDoNotMatchTheDepthAreReported) {
+  // The floor-and-wall scene given a plane it does not hold (fronto-parallel at 2 m): the
+  // pixels whose depth happens to lie within its band (where the floor and the wall cross 2 m)
+  // scatter over the whole band instead of fitting it within noise. The fit says so rather
+  // than return a correction of centimetres.
+  const core::PinholeCamera cam = vga();
+  const core::ImageF32 depth = render_planes(cam, floor_and_wall());
+  const std::vector<core::Plane> wrong{core::Plane::from_point_normal({0, 0, 2}, {0, 0, -1})};
+  const DepthCorrectionFit fit = fit_depth_correction(std::vector<PlaneDepthFrame>{{depth, wrong}}, cam);
+  EXPECT_GT(fit.candidates, 1000u);
+  EXPECT_EQ(fit.status.code, core::StatusCode::not_found) << fit.status.detail;
+  EXPECT_NE(fit.status.detail.find("do not match the depth"), std::string::npos);
+  EXPECT_EQ(fit.model.coefficients, std::vector<double>{0.0});
+  EXPECT_EQ(fit.model.scale, 0);
+}
+
 TEST(PlaneDepthCorrection, GrazingRaysAreNotUsed) {
   // A plane parallel to the optical axis (x = 0.4 m) is met by the rays of the right image
-  // half at incidences from 90° down to 58° at the border (x̂ = 0.61): those beyond 80° are
-  // left out, so fewer pixels are candidates than the plane covers.
+  // half at incidences from 90° down to 58° at the border (x̂ = 0.61): those beyond 80°
+  // (max_incidence_rad) are left out, so fewer pixels are candidates than the plane covers.
   const core::PinholeCamera cam = vga();
   const std::vector<core::Plane> side{core::Plane::from_point_normal({0.4, 0, 0}, {-1, 0, 0})};
   const core::ImageF32 truth = render_planes(cam, side);
@@ -229,7 +245,7 @@ TEST(PlaneDepthCorrection, GrazingRaysAreNotUsed) {
       if (!std::isfinite(truth.at(u, v))) continue;
       ++covered;
       const Eigen::Vector3d ray((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1);
-      within += std::abs(ray.normalized().x()) >= std::cos(1.4) ? 1 : 0;
+      within += std::abs(ray.normalized().x()) >= std::cos(80 * std::numbers::pi / 180) ? 1 : 0;
     }
   }
   const DepthCorrectionFit fit = fit_depth_correction(std::vector<PlaneDepthFrame>{{truth, side}}, cam);

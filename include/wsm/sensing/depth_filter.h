@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 #include <string_view>
 
 #include "wsm/core/image.h"
@@ -62,7 +63,7 @@ struct DepthFilterParams {
   /// jump-edge filters). > 0.
   double jump_sigmas = 3.0;
   /// In [0, π/2): surfaces steeper than this to the line of sight may lose pixels; 75°.
-  double max_incidence_rad = 1.309;
+  double max_incidence_rad = 75 * std::numbers::pi / 180;
   FlyingPixelAction flying = FlyingPixelAction::remove;
   /// Edge-preserving smoothing of the pixels that are not flying: over a (2r + 1)² window,
   /// neighbours weighted as by a bilateral filter (spatial σ `smoothing_sigma_px`, range σ

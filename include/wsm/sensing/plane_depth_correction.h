@@ -7,6 +7,7 @@
 // to later frames.
 
 #include <cstddef>
+#include <numbers>
 #include <span>
 #include <string>
 #include <vector>
@@ -51,7 +52,7 @@ struct DepthCorrectionParams {
   double select_tolerance_per_m = 0.03;
   /// Rays that meet a plane at more than this angle from its normal are not used (the predicted
   /// depth is ill-conditioned there, and a plane parallel to the rays gives none). [0, π/2).
-  double max_incidence_rad = 1.4;  // 80 degrees
+  double max_incidence_rad = 80 * std::numbers::pi / 180;
   /// Bounded planes (core::Plane::has_bounds) take only pixels whose ray meets them inside
   /// their hull.
   bool use_bounds = true;
@@ -82,8 +83,10 @@ struct PlaneSupport {
 };
 
 struct DepthCorrectionFit {
-  DepthCorrectionModel model;  ///< the identity when the status is not ok
+  DepthCorrectionModel model;  ///< the identity unless the status is ok or not_converged
   /// ok; too_few_points (fewer than min_pixels selected, or too few to fit the model);
+  /// not_found (the selected pixels scatter over the selection band instead of fitting the
+  /// planes within noise: robust σ above a quarter of the band, e.g. planes in the wrong frame);
   /// not_converged (the IRLS stopped at max_iterations; the model is its last iterate).
   core::Status status;
   bool scale_fitted = false;   ///< false: s was not asked for or was dropped (see `notes`)
