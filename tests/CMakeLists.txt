@@ -125,6 +125,38 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm> ${cones})
   set_tests_properties(cli_stereo_cones_disparity PROPERTIES SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "450x375x1.*disparities 0 \\.\\.\\. 63 px.*disparity: 8[0-9]\\.[0-9] % of pixels valid")
+  # wsm depth filter on a simulated time-of-flight view: about 1 % of the pixels flying (the
+  # simulator's jump edges), most smoothed; the depth and the class mask written.
+  add_test(NAME cli_depth_filter_sim_tof
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --sensor tof --views 1 -q && \"$0\" depth filter \"$d/view_00\" --out \"$d/f.png\" --json && test -s \"$d/f.png\" && test -s \"$d/f.classes.png\" && echo filter-ok; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_depth_filter_sim_tof PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"flying_fraction\": 0\\.0[0-2][0-9]*,.*\"input_valid\": [0-9]+,.*\"smoothed_fraction\": 0\\.9.*filter-ok")
+  # A real Kinect frame (organized PCD, depth = z): a few flying pixels along the outlines.
+  set(kinect_frame "${WSM_TEST_DATA_DIR}/pcl_kinect_grabber_frames/frame_20121214T142255.814212.pcd")
+  add_test(NAME cli_depth_filter_kinect_frame
+    COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" depth filter \"$1\" --sensor kinect"
+            $<TARGET_FILE:wsm> ${kinect_frame})
+  set_tests_properties(cli_depth_filter_kinect_frame PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "valid: +2[0-9][0-9][0-9][0-9][0-9] pixels.*flying: +[0-9]+ \\([0-2]\\.[0-9]+ % of valid\\), removed")
+  # wsm depth correct with the sim folder's known planes (table, floor, wall) and the views'
+  # poses: fitted on one view, applied to the other. The simulator's depth has no bias, so the
+  # correction stays below a centimetre everywhere.
+  add_test(NAME cli_depth_correct_sim_planes
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --sensor tof --views 2 -q && \"$0\" depth correct --workspace \"$d\" --fit \"$d/view_00\" --apply \"$d/view_01\" --out \"$d/c\" --json && test -s \"$d/c/view_01.depth.png\" && \"$0\" depth correct --model \"$d/c/correction.json\" --apply \"$d/view_00\" --out \"$d/c2\" -q && test -s \"$d/c2/view_00.depth.png\" && echo correct-ok; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_depth_correct_sim_planes PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"max_abs_correction_mm\": [0-9]\\.[0-9]*,.*\"name\": \"table\".*\"name\": \"floor\".*\"name\": \"wall\".*\"status\": \"ok\".*\"model\": {.*\"degree\": 1.*correct-ok")
+  # Bad input exits 2 with the reason: an undecodable depth image, and a fit without planes.
+  add_test(NAME cli_depth_filter_bad_image
+    COMMAND sh -c "d=$(mktemp -d) && printf 'not an image' > \"$d/bad.png\" && \"$0\" depth filter \"$d/bad.png\"; rc=$?; rm -rf \"$d\"; echo \"exit $rc\""
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_depth_filter_bad_image PROPERTIES
+    PASS_REGULAR_EXPRESSION "bad\\.png: cannot be decoded as an image.*exit 2")
+  add_test(NAME cli_depth_correct_needs_planes
+    COMMAND sh -c "\"$0\" depth correct --fit depth.png; echo \"exit $?\"" $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_depth_correct_needs_planes PROPERTIES
+    PASS_REGULAR_EXPRESSION "--fit needs the known planes: --plane A B C D \\(camera frame\\) or --workspace DIR.*exit 2")
 endif()
 wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/test_table_scene.cpp
              segment/test_view_search_space.cpp

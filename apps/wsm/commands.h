@@ -32,5 +32,6 @@ void add_view_command(CLI::App& app, const GlobalOptions& global);
 void add_config_command(CLI::App& app, const GlobalOptions& global);
 void add_demo_command(CLI::App& app, const GlobalOptions& global);
 void add_calibrate_command(CLI::App& app, const GlobalOptions& global);
+void add_depth_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli

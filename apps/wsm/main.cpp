@@ -31,6 +31,7 @@ int run(int argc, char** argv) {
   wsm::cli::add_recognize_command(app, global);
   wsm::cli::add_stereo_command(app, global);
   wsm::cli::add_calibrate_command(app, global);
+  wsm::cli::add_depth_command(app, global);
   wsm::cli::add_octree_command(app, global);
   wsm::cli::add_register_command(app, global);
   wsm::cli::add_model_command(app, global);
