@@ -24,6 +24,10 @@ add_executable(bench_calibration sensing/bench_calibration.cpp)
 target_link_libraries(bench_calibration PRIVATE wsm::sensing wsm::sim benchmark::benchmark)
 wsm_set_warnings(bench_calibration)
 
+add_executable(bench_depth_filter sensing/bench_depth_filter.cpp)
+target_link_libraries(bench_depth_filter PRIVATE wsm::sensing wsm::sim benchmark::benchmark)
+wsm_set_warnings(bench_depth_filter)
+
 # Side-by-side with PCL, built only when scripts/install-peers has installed it. PCL's config
 # pulls in VTK, whose MPI part needs the C language enabled.
 # WSM_BENCH_PEERS=OFF skips them (the test suite does: PCL's headers are most of a build's time).
