@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "info_calibration.h"
 #include "json_out.h"
 #include "load_input.h"
 #include "wsm/core/stage_timer.h"
@@ -100,20 +101,29 @@ void print_text(const nlohmann::json& j) {
 }  // namespace
 
 void add_info_command(CLI::App& app, const GlobalOptions& global) {
-  auto* cmd = app.add_subcommand("info", "Describe a point cloud, mesh, RGB-D pair or dataset folder");
+  auto* cmd = app.add_subcommand("info", "Describe a point cloud, mesh, RGB-D pair, dataset folder or calibration file");
   struct Options {
     std::string input;
     RgbdOptions rgbd;
   };
   auto opt = std::make_shared<Options>();
-  cmd->add_option("INPUT", opt->input, "A .pcd or .ply file, a mesh (.obj .stl .dae .gltf ...), or a dataset folder");
+  cmd->add_option("INPUT", opt->input, "A .pcd or .ply file, a mesh (.obj .stl .dae .gltf ...), a dataset folder, or a "
+                                       "calibration file (intrinsics, stereo rig or transform of wsm calibrate)");
   opt->rgbd.add_to(*cmd);
   cmd->footer(
       "Examples:\n"
       "  wsm info scan.pcd --json\n"
       "  wsm info --depth d.png --color c.png --intrinsics camera.yaml\n"
-      "  wsm info path/to/7scenes/redkitchen");
+      "  wsm info path/to/7scenes/redkitchen\n"
+      "  wsm info K.yaml   # intrinsics, a stereo rig or a transform (wsm calibrate)");
   cmd->callback([opt, &global] {
+    if (!opt->rgbd.given()) {
+      if (const auto cal = describe_calibration(opt->input)) {
+        if (global.json) std::cout << cal->dump(2) << '\n';
+        else if (!global.quiet) print_calibration(*cal);
+        return;
+      }
+    }
     core::StageTimer timer;
     auto load_stage = timer.scope("load");
     const LoadedInput in = load_input(opt->input, opt->rgbd);
