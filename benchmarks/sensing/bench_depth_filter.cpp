@@ -17,7 +17,7 @@ using namespace wsm;
 
 struct View {
   core::PinholeCamera camera;
-  core::ImageF32 depth;                           // time-of-flight noise and flying pixels
+  core::ImageF32 depth;                          // time-of-flight noise and flying pixels
   std::vector<sensing::PlaneDepthFrame> frames;  // the depth with a bias, and the known planes
 };
 
@@ -50,7 +50,8 @@ const View& view() {
       }
     }
     out.frames.push_back({biased,
-                          {in_camera(scene.table_plane, f.T_world_camera), in_camera(scene.wall_plane, f.T_world_camera),
+                          {in_camera(scene.table_plane, f.T_world_camera),
+                           in_camera(scene.wall_plane, f.T_world_camera),
                            in_camera(scene.floor_plane, f.T_world_camera)}});
     return out;
   }();
@@ -88,7 +89,8 @@ BENCHMARK(BM_FitDepthCorrection)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_ApplyDepthCorrection(benchmark::State& state) {
   const View& v = view();
-  const sensing::DepthCorrectionModel model = sensing::fit_depth_correction(v.frames, v.camera).model;
+  const sensing::DepthCorrectionModel model =
+      sensing::fit_depth_correction(v.frames, v.camera).model;
   for (auto _ : state) {
     sensing::CorrectedDepth c = sensing::apply_depth_correction(v.frames[0].depth, model);
     benchmark::DoNotOptimize(c.depth.data.data());

@@ -17,19 +17,26 @@ namespace wsm::sensing {
 
 std::string_view to_string(FlyingPixelAction action) {
   switch (action) {
-    case FlyingPixelAction::remove: return "remove";
-    case FlyingPixelAction::pseudo: return "pseudo";
+    case FlyingPixelAction::remove:
+      return "remove";
+    case FlyingPixelAction::pseudo:
+      return "pseudo";
   }
   return "unknown";
 }
 
 std::string_view to_string(DepthClass c) {
   switch (c) {
-    case DepthClass::invalid: return "invalid";
-    case DepthClass::kept: return "kept";
-    case DepthClass::smoothed: return "smoothed";
-    case DepthClass::flying_removed: return "flying_removed";
-    case DepthClass::pseudo: return "pseudo";
+    case DepthClass::invalid:
+      return "invalid";
+    case DepthClass::kept:
+      return "kept";
+    case DepthClass::smoothed:
+      return "smoothed";
+    case DepthClass::flying_removed:
+      return "flying_removed";
+    case DepthClass::pseudo:
+      return "pseudo";
   }
   return "unknown";
 }
@@ -53,7 +60,8 @@ constexpr double kMinPlaneDet = 1e-2;
 class RangeWeight {
  public:
   RangeWeight() {
-    for (std::size_t i = 0; i < table_.size(); ++i) table_[i] = std::exp(-static_cast<double>(i) / kSteps);
+    for (std::size_t i = 0; i < table_.size(); ++i)
+      table_[i] = std::exp(-static_cast<double>(i) / kSteps);
   }
   [[nodiscard]] double operator()(double t) const {
     if (!(t < kMax)) return 0.0;
@@ -65,7 +73,7 @@ class RangeWeight {
 
  private:
   static constexpr double kSteps = 256, kMax = 16;
-  std::array<double, static_cast<std::size_t>(kMax * kSteps) + 2> table_{};
+  std::array<double, static_cast<std::size_t>(kMax* kSteps) + 2> table_{};
 };
 
 void check_params(const DepthFilterParams& p) {
@@ -106,13 +114,13 @@ void check_params(const DepthFilterParams& p) {
 void check_input(const core::ImageF32& depth, const core::PinholeCamera& camera) {
   camera.validate(kWhere);
   if (depth.channels != 1) {
-    throw std::invalid_argument(format_message(kWhere, "depth has ", depth.channels,
-                                               " channels, expected 1 (metres)"));
+    throw std::invalid_argument(
+        format_message(kWhere, "depth has ", depth.channels, " channels, expected 1 (metres)"));
   }
   if (depth.width != camera.width || depth.height != camera.height) {
-    throw std::invalid_argument(format_message(kWhere, "depth is ", depth.width, "x",
-                                               depth.height, " but the camera is ", camera.width,
-                                               "x", camera.height));
+    throw std::invalid_argument(format_message(kWhere, "depth is ", depth.width, "x", depth.height,
+                                               " but the camera is ", camera.width, "x",
+                                               camera.height));
   }
   if (depth.data.size() != depth.pixel_count()) {
     throw std::invalid_argument(format_message(kWhere, "depth holds ", depth.data.size(),
@@ -130,7 +138,8 @@ class JumpTest {
     const double tan_incidence = std::tan(p.max_incidence_rad);
     for (int dv = -kMaxSmoothingRadius; dv <= kMaxSmoothingRadius; ++dv) {
       for (int du = -kMaxSmoothingRadius; du <= kMaxSmoothingRadius; ++du) {
-        slope_[index(du, dv)] = static_cast<float>(std::hypot(du / camera.fx, dv / camera.fy) * tan_incidence);
+        slope_[index(du, dv)] =
+            static_cast<float>(std::hypot(du / camera.fx, dv / camera.fy) * tan_incidence);
       }
     }
   }
@@ -167,7 +176,9 @@ struct Grid {
     return u < 0 || v < 0 || u >= w || v >= h ? kNaN : z[static_cast<std::size_t>(v) * w + u];
   }
   [[nodiscard]] float noise_at(int u, int v) const { return noise[index(u, v)]; }
-  [[nodiscard]] std::size_t index(int u, int v) const { return static_cast<std::size_t>(v) * w + u; }
+  [[nodiscard]] std::size_t index(int u, int v) const {
+    return static_cast<std::size_t>(v) * w + u;
+  }
   [[nodiscard]] bool inside(int u, int v) const { return u >= 0 && v >= 0 && u < w && v < h; }
 };
 
@@ -193,19 +204,23 @@ bool mixed(const Grid& g, const JumpTest& jump, int u, int v) {
       if (du == 0 && dv == 0) continue;
       const float q = g.at(u + du, v + dv);
       if (std::isnan(q)) continue;
-      if (jump.across(z, tz, q, g.noise_at(u + du, v + dv), du, dv)) ++jumps;
-      else ++support;
+      if (jump.across(z, tz, q, g.noise_at(u + du, v + dv), du, dv))
+        ++jumps;
+      else
+        ++support;
     }
   }
   if (jumps == 0) return false;
-  if (jumps >= support) return true;  // (a)
+  if (jumps >= support) return true;     // (a)
   bool nearer = false, farther = false;  // (b)
   for (int dv = -kEdgeRadius; dv <= kEdgeRadius; ++dv) {
     for (int du = -kEdgeRadius; du <= kEdgeRadius; ++du) {
       const float q = g.at(u + du, v + dv);
       if (std::isnan(q)) continue;
-      if (q < z) nearer = nearer || z - q > jump.threshold(q, g.noise_at(u + du, v + dv), du, dv);
-      else farther = farther || q - z > jump.threshold(z, tz, du, dv);
+      if (q < z)
+        nearer = nearer || z - q > jump.threshold(q, g.noise_at(u + du, v + dv), du, dv);
+      else
+        farther = farther || q - z > jump.threshold(z, tz, du, dv);
     }
   }
   return nearer && farther;
@@ -286,7 +301,8 @@ DepthFilterResult filter_depth(const core::ImageF32& depth, const core::PinholeC
   }
   const JumpTest jump(params, camera);
   std::vector<float> noise(n, 0.0f);
-  for (std::size_t i = 0; i < n; ++i) noise[i] = std::isnan(z[i]) ? 0.0f : jump.noise_threshold(z[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    noise[i] = std::isnan(z[i]) ? 0.0f : jump.noise_threshold(z[i]);
   const Grid g{z, noise, w, h};
 
   // Rules (a), (b), then (c) on their result: each pass reads only the one before.
@@ -311,8 +327,8 @@ DepthFilterResult filter_depth(const core::ImageF32& depth, const core::PinholeC
   std::array<double, kTable * kTable> spatial{};
   for (int dv = -r; dv <= r; ++dv) {
     for (int du = -r; du <= r; ++du) {
-      spatial[(dv + r) * kTable + du + r] =
-          std::exp(-(du * du + dv * dv) / (2 * params.smoothing_sigma_px * params.smoothing_sigma_px));
+      spatial[(dv + r) * kTable + du + r] = std::exp(
+          -(du * du + dv * dv) / (2 * params.smoothing_sigma_px * params.smoothing_sigma_px));
     }
   }
   const RangeWeight range_weight;
@@ -331,8 +347,10 @@ DepthFilterResult filter_depth(const core::ImageF32& depth, const core::PinholeC
         const float snapped = params.flying == FlyingPixelAction::pseudo
                                   ? pseudo_depth(g, flying, jump, u, v, scratch)
                                   : kNaN;
-        if (std::isnan(snapped)) set(kNaN, DepthClass::flying_removed);
-        else set(snapped, DepthClass::pseudo);
+        if (std::isnan(snapped))
+          set(kNaN, DepthClass::flying_removed);
+        else
+          set(snapped, DepthClass::pseudo);
         continue;
       }
       if (!params.smooth) {
@@ -401,11 +419,18 @@ DepthFilterResult filter_depth(const core::ImageF32& depth, const core::PinholeC
     const float out = result.depth.data[i];
     if (!std::isnan(z[i]) && !(out == z[i])) ++result.changed;  // removed, snapped or smoothed
     switch (static_cast<DepthClass>(result.classes.data[i])) {
-      case DepthClass::flying_removed: ++result.flying; break;
-      case DepthClass::pseudo: ++result.flying, ++result.pseudo; break;
-      case DepthClass::smoothed: ++result.smoothed; break;
+      case DepthClass::flying_removed:
+        ++result.flying;
+        break;
+      case DepthClass::pseudo:
+        ++result.flying, ++result.pseudo;
+        break;
+      case DepthClass::smoothed:
+        ++result.smoothed;
+        break;
       case DepthClass::invalid:
-      case DepthClass::kept: break;
+      case DepthClass::kept:
+        break;
     }
   }
   result.mean_abs_smoothing_m =

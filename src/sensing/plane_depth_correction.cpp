@@ -44,9 +44,7 @@ double normalized(double coordinate, int size) {
 }
 
 // The monomials 1; x, y; x², xy, y² up to `degree`.
-std::array<double, 6> monomials(double x, double y) {
-  return {1.0, x, y, x * x, x * y, y * y};
-}
+std::array<double, 6> monomials(double x, double y) { return {1.0, x, y, x * x, x * y, y * y}; }
 
 bool valid_depth(float z) { return std::isfinite(z) && z > 0; }
 
@@ -76,13 +74,12 @@ void check_params(const DepthCorrectionParams& p) {
 void check_depth(const char* where, const core::ImageF32& depth, int width, int height,
                  const char* whose) {
   if (depth.channels != 1) {
-    throw std::invalid_argument(format_message(where, "depth has ", depth.channels,
-                                               " channels, expected 1 (metres)"));
+    throw std::invalid_argument(
+        format_message(where, "depth has ", depth.channels, " channels, expected 1 (metres)"));
   }
   if (depth.width != width || depth.height != height) {
-    throw std::invalid_argument(format_message(where, "depth is ", depth.width, "x",
-                                               depth.height, " but ", whose, " is ", width, "x",
-                                               height));
+    throw std::invalid_argument(format_message(where, "depth is ", depth.width, "x", depth.height,
+                                               " but ", whose, " is ", width, "x", height));
   }
   if (depth.data.size() != depth.pixel_count()) {
     throw std::invalid_argument(format_message(where, "depth holds ", depth.data.size(),
@@ -138,7 +135,8 @@ std::vector<double> unexplained_rms(const std::vector<Sample>& samples, int degr
   for (const Sample& s : samples) {
     regressors(s, degree, scale, phi);
     for (int i = 0; i < terms; ++i) {
-      for (int j = 0; j <= i; ++j) gram(i, j) += phi[static_cast<std::size_t>(i)] * phi[static_cast<std::size_t>(j)];
+      for (int j = 0; j <= i; ++j)
+        gram(i, j) += phi[static_cast<std::size_t>(i)] * phi[static_cast<std::size_t>(j)];
     }
   }
   gram /= static_cast<double>(samples.size());
@@ -248,7 +246,8 @@ Solve solve(const std::vector<Sample>& samples, int degree, bool scale, int max_
 double DepthCorrectionModel::offset_at(double u, double v, double z_m) const {
   const auto m = monomials(normalized(u, width), normalized(v, height));
   double dz = scale * z_m;
-  for (std::size_t k = 0; k < coefficients.size() && k < m.size(); ++k) dz += coefficients[k] * m[k];
+  for (std::size_t k = 0; k < coefficients.size() && k < m.size(); ++k)
+    dz += coefficients[k] * m[k];
   return dz;
 }
 
@@ -262,12 +261,14 @@ DepthCorrectionFit fit_depth_correction(std::span<const PlaneDepthFrame> frames,
   check_params(params);
   camera.validate(kFitWhere);
   if (frames.empty()) {
-    throw std::invalid_argument(format_message(kFitWhere, "no frames: give at least one depth "
-                                                          "image with its known planes"));
+    throw std::invalid_argument(format_message(kFitWhere,
+                                               "no frames: give at least one depth "
+                                               "image with its known planes"));
   }
   for (std::size_t f = 0; f < frames.size(); ++f) {
     check_depth(kFitWhere, frames[f].depth, camera.width, camera.height, "the camera");
-    for (std::size_t k = 0; k < frames[f].planes.size(); ++k) check_plane(frames[f].planes[k], f, k);
+    for (std::size_t k = 0; k < frames[f].planes.size(); ++k)
+      check_plane(frames[f].planes[k], f, k);
   }
 
   DepthCorrectionFit fit;
@@ -282,7 +283,8 @@ DepthCorrectionFit fit_depth_correction(std::span<const PlaneDepthFrame> frames,
   std::vector<Sample> samples;
   std::vector<std::size_t> candidates_of;  // per (frame, plane), flattened
   std::vector<std::size_t> first_plane(frames.size() + 1, 0);
-  for (std::size_t f = 0; f < frames.size(); ++f) first_plane[f + 1] = first_plane[f] + frames[f].planes.size();
+  for (std::size_t f = 0; f < frames.size(); ++f)
+    first_plane[f + 1] = first_plane[f] + frames[f].planes.size();
   candidates_of.assign(first_plane.back(), 0);
   for (std::size_t f = 0; f < frames.size(); ++f) {
     const PlaneDepthFrame& frame = frames[f];
@@ -306,10 +308,11 @@ DepthCorrectionFit fit_depth_correction(std::span<const PlaneDepthFrame> frames,
             continue;
           }
           const double e = std::abs(zm - z_plane);
-          if (e > params.select_tolerance_m + params.select_tolerance_per_m * z_plane || e >= best) continue;
+          if (e > params.select_tolerance_m + params.select_tolerance_per_m * z_plane || e >= best)
+            continue;
           best = e;
-          s = {static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(k), u, v,
-               normalized(u, camera.width), normalized(v, camera.height), zm, z_plane};
+          s = {static_cast<std::uint32_t>(f), static_cast<std::uint32_t>(k), u,  v,
+               normalized(u, camera.width),   normalized(v, camera.height),  zm, z_plane};
         }
         if (std::isfinite(best)) {
           samples.push_back(s);
@@ -372,9 +375,9 @@ DepthCorrectionFit fit_depth_correction(std::span<const PlaneDepthFrame> frames,
 
   Solve sol = solve(samples, degree, scale, params.max_iterations);
   if (scale && std::abs(sol.theta(sol.theta.size() - 1)) > kMaxScale) {
-    fit.notes.push_back(format_message("", "scale term dropped: the fit gave s=",
-                                       sol.theta(sol.theta.size() - 1),
-                                       ", not a plausible scale error"));
+    fit.notes.push_back(
+        format_message("", "scale term dropped: the fit gave s=", sol.theta(sol.theta.size() - 1),
+                       ", not a plausible scale error"));
     scale = false;
     sol = solve(samples, degree, scale, params.max_iterations);
   }
@@ -391,10 +394,11 @@ DepthCorrectionFit fit_depth_correction(std::span<const PlaneDepthFrame> frames,
   const double typical_depth = median_of(plane_depths);
   const double band = params.select_tolerance_m + params.select_tolerance_per_m * typical_depth;
   if (sol.sigma > kMaxBandScatter * band) {
-    fit.status = {core::StatusCode::not_found,
-                  format_message("", "the selected pixels scatter over the selection band (robust sigma ",
-                                 1e3 * sol.sigma, " mm of a +-", 1e3 * band, " mm band at ", typical_depth,
-                                 " m): the known planes do not match the depth (wrong frame or pose?)")};
+    fit.status = {
+        core::StatusCode::not_found,
+        format_message("", "the selected pixels scatter over the selection band (robust sigma ",
+                       1e3 * sol.sigma, " mm of a +-", 1e3 * band, " mm band at ", typical_depth,
+                       " m): the known planes do not match the depth (wrong frame or pose?)")};
     return fit;
   }
 
@@ -405,10 +409,11 @@ DepthCorrectionFit fit_depth_correction(std::span<const PlaneDepthFrame> frames,
   fit.model.degree = degree;
   fit.model.coefficients.assign(sol.theta.data(), sol.theta.data() + k);
   fit.model.scale = scale ? sol.theta(k) : 0.0;
-  fit.status = sol.converged ? core::Status{}
-                             : core::Status{core::StatusCode::not_converged,
-                                            format_message("", "IRLS stopped after ",
-                                                           sol.iterations, " iterations")};
+  fit.status =
+      sol.converged
+          ? core::Status{}
+          : core::Status{core::StatusCode::not_converged,
+                         format_message("", "IRLS stopped after ", sol.iterations, " iterations")};
 
   // Inliers of the final model and the residuals before and after, per plane and in all.
   const double inlier_limit = params.inlier_sigmas * sol.sigma;
@@ -460,8 +465,8 @@ DepthCorrectionFit fit_depth_correction(std::span<const PlaneDepthFrame> frames,
 CorrectedDepth apply_depth_correction(const core::ImageF32& depth,
                                       const DepthCorrectionModel& model) {
   if (model.width <= 0 || model.height <= 0) {
-    throw std::invalid_argument(format_message(kApplyWhere, "the model's image size ",
-                                               model.width, "x", model.height,
+    throw std::invalid_argument(format_message(kApplyWhere, "the model's image size ", model.width,
+                                               "x", model.height,
                                                " must be positive (fit it first)"));
   }
   if (model.degree < 0 || model.degree > 2 ||

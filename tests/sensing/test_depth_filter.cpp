@@ -96,7 +96,8 @@ TEST(DepthFilter, StepEdgeMixedPixelNearOneSurfaceIsFoundByTheEdgeBand) {
   EXPECT_EQ(r.flying, 3u * 48u);
   for (int v = 0; v < 48; ++v) {
     for (int u = 0; u < 64; ++u) {
-      ASSERT_EQ(is_flying(r, static_cast<std::size_t>(v) * 64 + u), u >= 30 && u <= 32) << u << "," << v;
+      ASSERT_EQ(is_flying(r, static_cast<std::size_t>(v) * 64 + u), u >= 30 && u <= 32)
+          << u << "," << v;
     }
   }
 }
@@ -150,7 +151,8 @@ TEST(DepthFilter, PseudoMeasurementsSnapToTheNearerSurface) {
   // are marked and take the depth of the neighbouring surface nearer to their value: 1.2 m
   // (0.2 from the near surface, 0.3 from the far one) -> 1.0 m, 1.35 m -> 1.5 m.
   const core::ImageF32 d = step_with_ramp(1.0f, 1.5f, 1.2f, 1.35f, 0, 1);
-  const DepthFilterResult r = filter_depth(d, camera(64, 48), {.flying = FlyingPixelAction::pseudo});
+  const DepthFilterResult r =
+      filter_depth(d, camera(64, 48), {.flying = FlyingPixelAction::pseudo});
   EXPECT_EQ(r.flying, 2u * 48u);
   EXPECT_EQ(r.pseudo, 2u * 48u);
   for (int v = 0; v < 48; ++v) {
@@ -172,18 +174,20 @@ struct SlantedPlane {
   std::vector<double> incidence_rad;
 };
 
-SlantedPlane slanted_plane(const core::PinholeCamera& cam, double z0, double incidence_rad, double roll_rad) {
-  const Eigen::Vector3d n =
-      Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()) *
-      Eigen::Vector3d(std::sin(incidence_rad), 0, -std::cos(incidence_rad));
+SlantedPlane slanted_plane(const core::PinholeCamera& cam, double z0, double incidence_rad,
+                           double roll_rad) {
+  const Eigen::Vector3d n = Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitZ()) *
+                            Eigen::Vector3d(std::sin(incidence_rad), 0, -std::cos(incidence_rad));
   const double d = -n.dot(Eigen::Vector3d(0, 0, z0));
-  SlantedPlane out{core::ImageF32(cam.width, cam.height, 1), std::vector<double>(cam.width * cam.height, 0)};
+  SlantedPlane out{core::ImageF32(cam.width, cam.height, 1),
+                   std::vector<double>(cam.width * cam.height, 0)};
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
       const Eigen::Vector3d ray((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1);
       const double z = -d / n.dot(ray);
       out.depth.at(u, v) = z > 0 && z < 10 ? static_cast<float>(z) : kNaN;
-      out.incidence_rad[static_cast<std::size_t>(v) * cam.width + u] = std::acos(std::abs(n.dot(ray.normalized())));
+      out.incidence_rad[static_cast<std::size_t>(v) * cam.width + u] =
+          std::acos(std::abs(n.dot(ray.normalized())));
     }
   }
   return out;
@@ -201,7 +205,8 @@ TEST(DepthFilter, SlantedPlanesLoseNoPixels) {
   const double limit = 70 * std::numbers::pi / 180;
   for (const double deg : {0.0, 45.0, 60.0, 70.0}) {
     for (const double roll_deg : {0.0, 90.0, 45.0}) {
-      const SlantedPlane plane = slanted_plane(cam, 1.0, deg * std::numbers::pi / 180, roll_deg * std::numbers::pi / 180);
+      const SlantedPlane plane =
+          slanted_plane(cam, 1.0, deg * std::numbers::pi / 180, roll_deg * std::numbers::pi / 180);
       const core::ImageF32& d = plane.depth;
       const DepthFilterResult r = filter_depth(d, cam);
       std::size_t lost = 0, valid = 0;
@@ -210,7 +215,8 @@ TEST(DepthFilter, SlantedPlanesLoseNoPixels) {
         if (!std::isfinite(d.data[i]) || plane.incidence_rad[i] > limit) continue;
         ++valid;
         lost += is_flying(r, i) ? 1 : 0;
-        worst = std::max(worst, std::abs(double(r.depth.data[i]) - d.data[i]) / DepthNoiseModel::time_of_flight().sigma_at(d.data[i]));
+        worst = std::max(worst, std::abs(double(r.depth.data[i]) - d.data[i]) /
+                                    DepthNoiseModel::time_of_flight().sigma_at(d.data[i]));
       }
       ASSERT_GT(valid, 50000u);
       EXPECT_EQ(lost, 0u) << deg << " deg, roll " << roll_deg;
@@ -268,9 +274,11 @@ TEST(DepthFilter, MissingAndTinyInputs) {
   const DepthFilterResult none = filter_depth(core::ImageF32(8, 6, 1, kNaN), camera(8, 6));
   EXPECT_EQ(none.input_valid, 0u);
   EXPECT_EQ(none.changed, 0u);
-  EXPECT_TRUE(std::all_of(none.depth.data.begin(), none.depth.data.end(), [](float z) { return std::isnan(z); }));
-  EXPECT_TRUE(std::all_of(none.classes.data.begin(), none.classes.data.end(),
-                          [](std::uint8_t c) { return c == static_cast<std::uint8_t>(DepthClass::invalid); }));
+  EXPECT_TRUE(std::all_of(none.depth.data.begin(), none.depth.data.end(),
+                          [](float z) { return std::isnan(z); }));
+  EXPECT_TRUE(std::all_of(none.classes.data.begin(), none.classes.data.end(), [](std::uint8_t c) {
+    return c == static_cast<std::uint8_t>(DepthClass::invalid);
+  }));
   // ±Inf, zero and negative depths are missing too (output NaN, class invalid) and do not
   // disturb their neighbours: the constant surface around them is unchanged.
   core::ImageF32 holes(9, 9, 1, 0.8f);
@@ -300,9 +308,12 @@ TEST(DepthFilter, MissingAndTinyInputs) {
 TEST(DepthFilter, BadInputsThrowNamingTheProblem) {
   const core::ImageF32 d(8, 6, 1, 1.0f);
   const core::PinholeCamera cam = camera(8, 6);
-  EXPECT_THROW_WITH(filter_depth(core::ImageF32(), cam), std::invalid_argument, "depth is 0x0 but the camera is 8x6");
-  EXPECT_THROW_WITH(filter_depth(core::ImageF32(8, 6, 3, 1.0f), cam), std::invalid_argument, "3 channels, expected 1");
-  EXPECT_THROW_WITH(filter_depth(core::ImageF32(9, 6, 1, 1.0f), cam), std::invalid_argument, "depth is 9x6 but the camera is 8x6");
+  EXPECT_THROW_WITH(filter_depth(core::ImageF32(), cam), std::invalid_argument,
+                    "depth is 0x0 but the camera is 8x6");
+  EXPECT_THROW_WITH(filter_depth(core::ImageF32(8, 6, 3, 1.0f), cam), std::invalid_argument,
+                    "3 channels, expected 1");
+  EXPECT_THROW_WITH(filter_depth(core::ImageF32(9, 6, 1, 1.0f), cam), std::invalid_argument,
+                    "depth is 9x6 but the camera is 8x6");
   core::ImageF32 short_data = d;
   short_data.data.pop_back();
   EXPECT_THROW_WITH(filter_depth(short_data, cam), std::invalid_argument, "holds 47 values");
@@ -310,19 +321,30 @@ TEST(DepthFilter, BadInputsThrowNamingTheProblem) {
   bad_cam.fx = 0;
   EXPECT_THROW(filter_depth(d, bad_cam), std::invalid_argument);
 
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.noise = {0, 0.002, 0}}), std::invalid_argument, "noise.sigma_m=0");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.noise = {0.004, -1, 0}}), std::invalid_argument, "noise.sigma_per_m=-1");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.noise = {0.004, 0, std::nan("")}}), std::invalid_argument, "noise.sigma_per_m2");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.jump_sigmas = 0}), std::invalid_argument, "jump_sigmas=0");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.jump_sigmas = kInf}), std::invalid_argument, "jump_sigmas=inf");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.max_incidence_rad = 1.6}), std::invalid_argument, "max_incidence_rad=1.6");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.max_incidence_rad = -0.1}), std::invalid_argument, "max_incidence_rad=-0.1");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.flying = static_cast<FlyingPixelAction>(7)}), std::invalid_argument,
-                    "not a FlyingPixelAction");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.smoothing_radius_px = 0}), std::invalid_argument, "smoothing_radius_px=0");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.smoothing_radius_px = 8}), std::invalid_argument, "smoothing_radius_px=8");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.smoothing_sigma_px = -1}), std::invalid_argument, "smoothing_sigma_px=-1");
-  EXPECT_THROW_WITH(filter_depth(d, cam, {.range_sigmas = 0}), std::invalid_argument, "range_sigmas=0");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.noise = {0, 0.002, 0}}), std::invalid_argument,
+                    "noise.sigma_m=0");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.noise = {0.004, -1, 0}}), std::invalid_argument,
+                    "noise.sigma_per_m=-1");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.noise = {0.004, 0, std::nan("")}}),
+                    std::invalid_argument, "noise.sigma_per_m2");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.jump_sigmas = 0}), std::invalid_argument,
+                    "jump_sigmas=0");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.jump_sigmas = kInf}), std::invalid_argument,
+                    "jump_sigmas=inf");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.max_incidence_rad = 1.6}), std::invalid_argument,
+                    "max_incidence_rad=1.6");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.max_incidence_rad = -0.1}), std::invalid_argument,
+                    "max_incidence_rad=-0.1");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.flying = static_cast<FlyingPixelAction>(7)}),
+                    std::invalid_argument, "not a FlyingPixelAction");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.smoothing_radius_px = 0}), std::invalid_argument,
+                    "smoothing_radius_px=0");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.smoothing_radius_px = 8}), std::invalid_argument,
+                    "smoothing_radius_px=8");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.smoothing_sigma_px = -1}), std::invalid_argument,
+                    "smoothing_sigma_px=-1");
+  EXPECT_THROW_WITH(filter_depth(d, cam, {.range_sigmas = 0}), std::invalid_argument,
+                    "range_sigmas=0");
   EXPECT_THROW_WITH(filter_depth(d, cam, {.threads = -1}), std::invalid_argument, "threads=-1");
 }
 
@@ -346,7 +368,8 @@ TEST(DepthFilterSim, FindsTheFlyingPixelsOfSimulatedTimeOfFlightViews) {
   ASSERT_EQ(frames.size(), 3u);
   sim::Random rng(7);
   for (std::size_t k = 0; k < frames.size(); ++k) {
-    const sim::TofNoiseOutput tof = sim::apply_tof_noise_with_flying(frames[k].true_depth, sim::TofNoise{}, rng);
+    const sim::TofNoiseOutput tof =
+        sim::apply_tof_noise_with_flying(frames[k].true_depth, sim::TofNoise{}, rng);
     ASSERT_GT(tof.flying_count, 1000u);
     const DepthFilterResult r = filter_depth(tof.depth, frames[k].camera);
     std::size_t flying = 0, found = 0, others = 0, kept = 0;
@@ -366,11 +389,12 @@ TEST(DepthFilterSim, FindsTheFlyingPixelsOfSimulatedTimeOfFlightViews) {
     }
     ASSERT_EQ(flying, tof.flying_count);
     const double found_rate = ratio(found, flying), kept_rate = ratio(kept, others);
-    std::printf("[ figures  ] sim tof view %zu: %zu flying pixels (%.2f %% of %zu valid), %.2f %% found, "
-                "%.3f %% of the others kept; mean |depth - truth| %.2f -> %.2f mm\n",
-                k, flying, 100 * ratio(flying, flying + others), flying + others, 100 * found_rate,
-                100 * kept_rate, 1e3 * err_before / static_cast<double>(kept),
-                1e3 * err_after / static_cast<double>(kept));
+    std::printf(
+        "[ figures  ] sim tof view %zu: %zu flying pixels (%.2f %% of %zu valid), %.2f %% found, "
+        "%.3f %% of the others kept; mean |depth - truth| %.2f -> %.2f mm\n",
+        k, flying, 100 * ratio(flying, flying + others), flying + others, 100 * found_rate,
+        100 * kept_rate, 1e3 * err_before / static_cast<double>(kept),
+        1e3 * err_after / static_cast<double>(kept));
     EXPECT_GE(found_rate, 0.95) << "view " << k;
     EXPECT_GE(kept_rate, 0.99) << "view " << k;
     // The smoothing brings the kept pixels nearer the truth (σ 5.5 mm at 0.75 m, averaged over
@@ -387,7 +411,8 @@ struct RealFrameFigures {
 };
 
 RealFrameFigures figures(const DepthFilterResult& r) {
-  return {ratio(r.flying, r.input_valid), ratio(r.smoothed, r.input_valid), 1e3 * r.mean_abs_smoothing_m};
+  return {ratio(r.flying, r.input_valid), ratio(r.smoothed, r.input_valid),
+          1e3 * r.mean_abs_smoothing_m};
 }
 
 TEST(DepthFilterData, KinectGrabberFramesLoseFewPixelsAndNoneOnTheFloor) {
@@ -399,14 +424,17 @@ TEST(DepthFilterData, KinectGrabberFramesLoseFewPixelsAndNoneOnTheFloor) {
     ASSERT_EQ(cloud.height, 480u);
     // The organized cloud's z is the depth image (the file's VIEWPOINT is not the sensor's,
     // see cli::camera_frame_cloud); the intrinsics are the grabber's XML.
-    const io::CameraInfo info = io::read_intrinsics(dir / (std::string(name) + ".xml"),
-                                                    {.fallback_width = 640, .fallback_height = 480});
+    const io::CameraInfo info = io::read_intrinsics(
+        dir / (std::string(name) + ".xml"), {.fallback_width = 640, .fallback_height = 480});
     core::ImageF32 depth(640, 480, 1, kNaN);
     for (std::size_t i = 0; i < cloud.size(); ++i) depth.data[i] = cloud.positions[i].z();
-    const DepthFilterResult r = filter_depth(depth, info.camera, {.noise = DepthNoiseModel::kinect()});
+    const DepthFilterResult r =
+        filter_depth(depth, info.camera, {.noise = DepthNoiseModel::kinect()});
     const RealFrameFigures f = figures(r);
-    std::printf("[ figures  ] %s: %zu valid, %.2f %% flying, %.1f %% smoothed (mean |change| %.2f mm)\n", name,
-                r.input_valid, 100 * f.flying_fraction, 100 * f.smoothed_fraction, f.mean_abs_smoothing_mm);
+    std::printf(
+        "[ figures  ] %s: %zu valid, %.2f %% flying, %.1f %% smoothed (mean |change| %.2f mm)\n",
+        name, r.input_valid, 100 * f.flying_fraction, 100 * f.smoothed_fraction,
+        f.mean_abs_smoothing_mm);
     // A laptop and a box on a carpet: jump edges only along their outlines.
     EXPECT_GT(r.input_valid, 250000u);
     EXPECT_LT(f.flying_fraction, 0.03);
@@ -440,7 +468,8 @@ TEST(DepthFilterData, KinectGrabberFramesLoseFewPixelsAndNoneOnTheFloor) {
       flying_on_floor += is_flying(r, i) ? 1 : 0;
       const double change = std::abs(r.depth.data[i] - depth.data[i]);
       const double allowed = 3 * DepthNoiseModel::kinect().sigma_at(depth.data[i]);
-      if (change - allowed > worst_change - worst_allowed) worst_change = change, worst_allowed = allowed;
+      if (change - allowed > worst_change - worst_allowed)
+        worst_change = change, worst_allowed = allowed;
     }
     EXPECT_EQ(flying_on_floor, 0u) << name;
     EXPECT_LE(worst_change, worst_allowed) << name;
@@ -453,10 +482,14 @@ TEST(DepthFilterData, SevenScenesKitchenFramesLoseFewPixels) {
                                                   {.fallback_width = 640, .fallback_height = 480});
   for (const char* name : {"frame-000000", "frame-000050", "frame-000099"}) {
     const core::ImageF32 depth = io::read_depth_image(dir / (std::string(name) + ".depth.png"));
-    const DepthFilterResult r = filter_depth(depth, info.camera, {.noise = DepthNoiseModel::kinect()});
+    const DepthFilterResult r =
+        filter_depth(depth, info.camera, {.noise = DepthNoiseModel::kinect()});
     const RealFrameFigures f = figures(r);
-    std::printf("[ figures  ] 7-Scenes %s: %zu valid, %.2f %% flying, %.1f %% smoothed (mean |change| %.2f mm)\n",
-                name, r.input_valid, 100 * f.flying_fraction, 100 * f.smoothed_fraction, f.mean_abs_smoothing_mm);
+    std::printf(
+        "[ figures  ] 7-Scenes %s: %zu valid, %.2f %% flying, %.1f %% smoothed (mean |change| %.2f "
+        "mm)\n",
+        name, r.input_valid, 100 * f.flying_fraction, 100 * f.smoothed_fraction,
+        f.mean_abs_smoothing_mm);
     // A kitchen with chairs and a table: many outlines, still a few percent at most.
     EXPECT_GT(r.input_valid, 200000u);
     EXPECT_LT(f.flying_fraction, 0.05);

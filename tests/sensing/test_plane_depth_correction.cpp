@@ -49,7 +49,8 @@ core::Plane in_camera(const core::Plane& world, const core::Pose& T_world_camera
 }
 
 // Exact depth of the planes (nearest intersection in front of the camera) for every pixel.
-core::ImageF32 render_planes(const core::PinholeCamera& cam, const std::vector<core::Plane>& planes) {
+core::ImageF32 render_planes(const core::PinholeCamera& cam,
+                             const std::vector<core::Plane>& planes) {
   core::ImageF32 depth(cam.width, cam.height, 1, kNaN);
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -85,9 +86,13 @@ bool has_note(const DepthCorrectionFit& fit, const std::string& text) {
 // A floor 1.2 m below the camera, seen 35° down, and a wall 2.5 m ahead, turned 20° about the
 // vertical: their depths span 1 ... 4 m over the image, so offset, tilt and scale separate.
 std::vector<core::Plane> floor_and_wall() {
-  const Eigen::Matrix3d tilt = Eigen::AngleAxisd(35 * std::numbers::pi / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const core::Plane floor = core::Plane::from_point_normal(tilt * Eigen::Vector3d(0, 1.2, 0), tilt * Eigen::Vector3d(0, -1, 0));
-  const Eigen::Vector3d wall_n = Eigen::AngleAxisd(20 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()) * Eigen::Vector3d(0, 0, -1);
+  const Eigen::Matrix3d tilt =
+      Eigen::AngleAxisd(35 * std::numbers::pi / 180, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const core::Plane floor = core::Plane::from_point_normal(tilt * Eigen::Vector3d(0, 1.2, 0),
+                                                           tilt * Eigen::Vector3d(0, -1, 0));
+  const Eigen::Vector3d wall_n =
+      Eigen::AngleAxisd(20 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()) *
+      Eigen::Vector3d(0, 0, -1);
   const core::Plane wall = core::Plane::from_point_normal({0, 0, 2.5}, wall_n);
   return {floor, wall};
 }
@@ -134,7 +139,8 @@ TEST(PlaneDepthCorrection, DegreeTwoBowlIsRecovered) {
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
       const double x = 2.0 * u / (cam.width - 1) - 1, y = 2.0 * v / (cam.height - 1) - 1;
-      if (std::isfinite(measured.at(u, v))) measured.at(u, v) += static_cast<float>(0.01 * x * x + 0.006 * y * y - 0.004 * x * y);
+      if (std::isfinite(measured.at(u, v)))
+        measured.at(u, v) += static_cast<float>(0.01 * x * x + 0.006 * y * y - 0.004 * x * y);
     }
   }
   const std::vector<PlaneDepthFrame> frames{{measured, planes}};
@@ -147,8 +153,10 @@ TEST(PlaneDepthCorrection, DegreeTwoBowlIsRecovered) {
   EXPECT_NEAR(d2.model.coefficients[5], 0.006, 1e-5);
   EXPECT_NEAR(d2.model.scale, 0, 1e-5);
   const double before = mean_abs_difference(measured, truth);
-  const double after1 = mean_abs_difference(apply_depth_correction(measured, d1.model).depth, truth);
-  const double after2 = mean_abs_difference(apply_depth_correction(measured, d2.model).depth, truth);
+  const double after1 =
+      mean_abs_difference(apply_depth_correction(measured, d1.model).depth, truth);
+  const double after2 =
+      mean_abs_difference(apply_depth_correction(measured, d2.model).depth, truth);
   EXPECT_GT(after1, 0.1 * before);
   EXPECT_LT(after2, 1e-5);
 }
@@ -168,7 +176,8 @@ TEST(PlaneDepthCorrection, OnePlaneAtOneDepthDropsTheScale) {
   EXPECT_TRUE(has_note(fit, "scale term dropped")) << ::testing::PrintToString(fit.notes);
   EXPECT_LT(fit.depth_spread_m, 1e-6);
   EXPECT_NEAR(fit.model.coefficients[0], 0.01 + 0.02 * 1.5, 1e-5);
-  EXPECT_LT(mean_abs_difference(apply_depth_correction(frames[0].depth, fit.model).depth, truth), 1e-5);
+  EXPECT_LT(mean_abs_difference(apply_depth_correction(frames[0].depth, fit.model).depth, truth),
+            1e-5);
 }
 
 TEST(PlaneDepthCorrection, PixelsInANarrowStripDropTheDegree) {
@@ -212,7 +221,8 @@ TEST(PlaneDepthCorrection, NoPlanePixelsIsReportedNotFitted) {
   EXPECT_EQ(same.depth.data, depth.data);
   EXPECT_EQ(same.max_abs_correction_m, 0);
   // No depth at all, and frames without planes: too few points as well.
-  const std::vector<PlaneDepthFrame> empty{{core::ImageF32(640, 480, 1, kNaN), planes}, {depth, {}}};
+  const std::vector<PlaneDepthFrame> empty{{core::ImageF32(640, 480, 1, kNaN), planes},
+                                           {depth, {}}};
   EXPECT_EQ(fit_depth_correction(empty, cam).status.code, core::StatusCode::too_few_points);
 }
 
@@ -224,7 +234,8 @@ TEST(PlaneDepthCorrection, PlanesThatDoNotMatchTheDepthAreReported) {
   const core::PinholeCamera cam = vga();
   const core::ImageF32 depth = render_planes(cam, floor_and_wall());
   const std::vector<core::Plane> wrong{core::Plane::from_point_normal({0, 0, 2}, {0, 0, -1})};
-  const DepthCorrectionFit fit = fit_depth_correction(std::vector<PlaneDepthFrame>{{depth, wrong}}, cam);
+  const DepthCorrectionFit fit =
+      fit_depth_correction(std::vector<PlaneDepthFrame>{{depth, wrong}}, cam);
   EXPECT_GT(fit.candidates, 1000u);
   EXPECT_EQ(fit.status.code, core::StatusCode::not_found) << fit.status.detail;
   EXPECT_NE(fit.status.detail.find("do not match the depth"), std::string::npos);
@@ -248,7 +259,8 @@ TEST(PlaneDepthCorrection, GrazingRaysAreNotUsed) {
       within += std::abs(ray.normalized().x()) >= std::cos(80 * std::numbers::pi / 180) ? 1 : 0;
     }
   }
-  const DepthCorrectionFit fit = fit_depth_correction(std::vector<PlaneDepthFrame>{{truth, side}}, cam);
+  const DepthCorrectionFit fit =
+      fit_depth_correction(std::vector<PlaneDepthFrame>{{truth, side}}, cam);
   EXPECT_GT(covered, within);
   EXPECT_EQ(fit.candidates, within);
 }
@@ -261,51 +273,57 @@ TEST(PlaneDepthCorrection, BadInputsThrowNamingTheProblem) {
     return std::vector<PlaneDepthFrame>{{std::move(d), std::move(planes)}};
   };
   EXPECT_THROW_WITH(fit_depth_correction({}, cam), std::invalid_argument, "no frames");
-  EXPECT_THROW_WITH(fit_depth_correction(one(core::ImageF32(320, 240, 1, 2.0f), {wall}), cam), std::invalid_argument,
-                    "depth is 320x240 but the camera is 640x480");
-  EXPECT_THROW_WITH(fit_depth_correction(one(core::ImageF32(640, 480, 2, 2.0f), {wall}), cam), std::invalid_argument,
-                    "2 channels");
+  EXPECT_THROW_WITH(fit_depth_correction(one(core::ImageF32(320, 240, 1, 2.0f), {wall}), cam),
+                    std::invalid_argument, "depth is 320x240 but the camera is 640x480");
+  EXPECT_THROW_WITH(fit_depth_correction(one(core::ImageF32(640, 480, 2, 2.0f), {wall}), cam),
+                    std::invalid_argument, "2 channels");
   core::Plane nan_plane = wall;
   nan_plane.normal.x() = std::nan("");
   EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall, nan_plane}), cam), std::invalid_argument,
                     "frames[0].planes[1]");
   core::Plane long_normal = wall;
   long_normal.normal *= 2;
-  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {long_normal}), cam), std::invalid_argument, "unit normal");
+  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {long_normal}), cam), std::invalid_argument,
+                    "unit normal");
   core::Plane inf_offset = wall;
   inf_offset.offset = std::numeric_limits<double>::infinity();
-  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {inf_offset}), cam), std::invalid_argument, "d=inf");
+  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {inf_offset}), cam), std::invalid_argument,
+                    "d=inf");
   core::PinholeCamera bad_cam = cam;
   bad_cam.width = 0;
   EXPECT_THROW(fit_depth_correction(one(depth, {wall}), bad_cam), std::invalid_argument);
-  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.degree = 3}), std::invalid_argument, "degree=3");
-  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.select_tolerance_m = 0}), std::invalid_argument,
-                    "select_tolerance_m=0");
+  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.degree = 3}),
+                    std::invalid_argument, "degree=3");
+  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.select_tolerance_m = 0}),
+                    std::invalid_argument, "select_tolerance_m=0");
   EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.select_tolerance_per_m = -1}),
                     std::invalid_argument, "select_tolerance_per_m=-1");
-  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.max_incidence_rad = 2}), std::invalid_argument,
-                    "max_incidence_rad=2");
-  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.min_depth_spread_m = 0}), std::invalid_argument,
-                    "min_depth_spread_m=0");
-  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.inlier_sigmas = -3}), std::invalid_argument,
-                    "inlier_sigmas=-3");
-  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.max_iterations = 0}), std::invalid_argument,
-                    "max_iterations=0");
+  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.max_incidence_rad = 2}),
+                    std::invalid_argument, "max_incidence_rad=2");
+  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.min_depth_spread_m = 0}),
+                    std::invalid_argument, "min_depth_spread_m=0");
+  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.inlier_sigmas = -3}),
+                    std::invalid_argument, "inlier_sigmas=-3");
+  EXPECT_THROW_WITH(fit_depth_correction(one(depth, {wall}), cam, {.max_iterations = 0}),
+                    std::invalid_argument, "max_iterations=0");
 
   DepthCorrectionModel model{640, 480, 1, {0.01, 0, 0}, 0.0};
   EXPECT_NO_THROW(apply_depth_correction(depth, model));
-  EXPECT_THROW_WITH(apply_depth_correction(core::ImageF32(320, 240, 1, 2.0f), model), std::invalid_argument,
-                    "depth is 320x240 but the model is 640x480");
-  EXPECT_THROW_WITH(apply_depth_correction(core::ImageF32(640, 480, 3, 2.0f), model), std::invalid_argument,
-                    "3 channels");
-  EXPECT_THROW_WITH(apply_depth_correction(depth, {640, 480, 1, {0.01}, 0.0}), std::invalid_argument,
-                    "has 1 coefficients");
-  EXPECT_THROW_WITH(apply_depth_correction(depth, {640, 480, 3, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, 0.0}),
-                    std::invalid_argument, "degree must be 0, 1 or 2");
-  EXPECT_THROW_WITH(apply_depth_correction(depth, {640, 480, 0, {0.0}, -1.0}), std::invalid_argument, "1 + s > 0");
-  EXPECT_THROW_WITH(apply_depth_correction(depth, {640, 480, 0, {std::nan("")}, 0.0}), std::invalid_argument,
-                    "not finite");
-  EXPECT_THROW_WITH(apply_depth_correction(depth, {0, 0, 0, {0.0}, 0.0}), std::invalid_argument, "fit it first");
+  EXPECT_THROW_WITH(apply_depth_correction(core::ImageF32(320, 240, 1, 2.0f), model),
+                    std::invalid_argument, "depth is 320x240 but the model is 640x480");
+  EXPECT_THROW_WITH(apply_depth_correction(core::ImageF32(640, 480, 3, 2.0f), model),
+                    std::invalid_argument, "3 channels");
+  EXPECT_THROW_WITH(apply_depth_correction(depth, {640, 480, 1, {0.01}, 0.0}),
+                    std::invalid_argument, "has 1 coefficients");
+  EXPECT_THROW_WITH(
+      apply_depth_correction(depth, {640, 480, 3, {0, 0, 0, 0, 0, 0, 0, 0, 0, 0}, 0.0}),
+      std::invalid_argument, "degree must be 0, 1 or 2");
+  EXPECT_THROW_WITH(apply_depth_correction(depth, {640, 480, 0, {0.0}, -1.0}),
+                    std::invalid_argument, "1 + s > 0");
+  EXPECT_THROW_WITH(apply_depth_correction(depth, {640, 480, 0, {std::nan("")}, 0.0}),
+                    std::invalid_argument, "not finite");
+  EXPECT_THROW_WITH(apply_depth_correction(depth, {0, 0, 0, {0.0}, 0.0}), std::invalid_argument,
+                    "fit it first");
 }
 
 TEST(PlaneDepthCorrection, MissingAndNonPositiveDepthsStayMissing) {
@@ -341,7 +359,8 @@ SimViews sim_views() {
 }
 
 std::vector<core::Plane> known_planes(const sim::Scene& scene, const sim::SensorFrame& frame) {
-  return {in_camera(scene.table_plane, frame.T_world_camera), in_camera(scene.wall_plane, frame.T_world_camera),
+  return {in_camera(scene.table_plane, frame.T_world_camera),
+          in_camera(scene.wall_plane, frame.T_world_camera),
           in_camera(scene.floor_plane, frame.T_world_camera)};
 }
 
@@ -353,16 +372,19 @@ TEST(PlaneDepthCorrectionSim, BiasFittedOnOneViewIsRemovedFromAnother) {
   // valid pixels, objects included, by >= 80 %.
   const SimViews s = sim_views();
   const core::PinholeCamera& cam = s.frames[0].camera;
-  const std::vector<PlaneDepthFrame> fit_frames{{biased(s.frames[0].true_depth, cam), known_planes(s.scene, s.frames[0])}};
+  const std::vector<PlaneDepthFrame> fit_frames{
+      {biased(s.frames[0].true_depth, cam), known_planes(s.scene, s.frames[0])}};
   const DepthCorrectionFit fit = fit_depth_correction(fit_frames, cam);
   ASSERT_TRUE(fit.status.ok()) << fit.status.detail;
   EXPECT_TRUE(fit.scale_fitted);
-  std::printf("[ figures  ] sim exact: model c = [%.5f %.5f %.5f] s = %.5f, %zu inliers of %zu candidates "
-              "(table %zu, wall %zu, floor %zu); rms %.2f -> %.3f mm; |dz| median %.1f max %.1f mm; %d iterations\n",
-              fit.model.coefficients[0], fit.model.coefficients[1], fit.model.coefficients[2], fit.model.scale,
-              fit.inliers, fit.candidates, fit.planes[0].inliers, fit.planes[1].inliers, fit.planes[2].inliers,
-              1e3 * fit.rms_before_m, 1e3 * fit.rms_after_m, 1e3 * fit.median_abs_correction_m,
-              1e3 * fit.max_abs_correction_m, fit.iterations);
+  std::printf(
+      "[ figures  ] sim exact: model c = [%.5f %.5f %.5f] s = %.5f, %zu inliers of %zu candidates "
+      "(table %zu, wall %zu, floor %zu); rms %.2f -> %.3f mm; |dz| median %.1f max %.1f mm; %d "
+      "iterations\n",
+      fit.model.coefficients[0], fit.model.coefficients[1], fit.model.coefficients[2],
+      fit.model.scale, fit.inliers, fit.candidates, fit.planes[0].inliers, fit.planes[1].inliers,
+      fit.planes[2].inliers, 1e3 * fit.rms_before_m, 1e3 * fit.rms_after_m,
+      1e3 * fit.median_abs_correction_m, 1e3 * fit.max_abs_correction_m, fit.iterations);
   EXPECT_GT(fit.planes[0].inliers, 10000u);  // the table fills most of the view
   EXPECT_NEAR(fit.model.coefficients[0], 0.01, 5e-4);
   EXPECT_NEAR(fit.model.coefficients[1], 0.008, 5e-4);
@@ -374,8 +396,9 @@ TEST(PlaneDepthCorrectionSim, BiasFittedOnOneViewIsRemovedFromAnother) {
   const CorrectedDepth corrected = apply_depth_correction(measured, fit.model);
   const double before = mean_abs_difference(measured, truth);
   const double after = mean_abs_difference(corrected.depth, truth);
-  std::printf("[ figures  ] sim exact, view 1: mean |depth - truth| %.2f -> %.4f mm (%.2f %% removed)\n", 1e3 * before,
-              1e3 * after, 100 * (1 - after / before));
+  std::printf(
+      "[ figures  ] sim exact, view 1: mean |depth - truth| %.2f -> %.4f mm (%.2f %% removed)\n",
+      1e3 * before, 1e3 * after, 100 * (1 - after / before));
   EXPECT_GT(before, 0.02);
   EXPECT_LE(after, 0.2 * before);
 }
@@ -391,13 +414,15 @@ TEST(PlaneDepthCorrectionSim, BiasOnTimeOfFlightDepthIsRemovedToo) {
   sim::Random rng(21);
   const core::ImageF32 noisy0 = sim::apply_tof_noise(s.frames[0].true_depth, sim::TofNoise{}, rng);
   const core::ImageF32 noisy1 = sim::apply_tof_noise(s.frames[1].true_depth, sim::TofNoise{}, rng);
-  const std::vector<PlaneDepthFrame> fit_frames{{biased(noisy0, cam), known_planes(s.scene, s.frames[0])}};
+  const std::vector<PlaneDepthFrame> fit_frames{
+      {biased(noisy0, cam), known_planes(s.scene, s.frames[0])}};
   const DepthCorrectionFit fit = fit_depth_correction(fit_frames, cam);
   ASSERT_TRUE(fit.status.ok()) << fit.status.detail;
-  std::printf("[ figures  ] sim tof: model c = [%.5f %.5f %.5f] s = %.5f, %zu inliers of %zu candidates; "
-              "rms %.2f -> %.2f mm\n",
-              fit.model.coefficients[0], fit.model.coefficients[1], fit.model.coefficients[2], fit.model.scale,
-              fit.inliers, fit.candidates, 1e3 * fit.rms_before_m, 1e3 * fit.rms_after_m);
+  std::printf(
+      "[ figures  ] sim tof: model c = [%.5f %.5f %.5f] s = %.5f, %zu inliers of %zu candidates; "
+      "rms %.2f -> %.2f mm\n",
+      fit.model.coefficients[0], fit.model.coefficients[1], fit.model.coefficients[2],
+      fit.model.scale, fit.inliers, fit.candidates, 1e3 * fit.rms_before_m, 1e3 * fit.rms_after_m);
   // The plane residual falls to the noise (σ 5.5 ... 8 mm over the planes' depths).
   EXPECT_LT(fit.rms_after_m, 0.01);
   EXPECT_LT(fit.rms_after_m, 0.4 * fit.rms_before_m);
@@ -406,10 +431,13 @@ TEST(PlaneDepthCorrectionSim, BiasOnTimeOfFlightDepthIsRemovedToo) {
   const CorrectedDepth corrected = apply_depth_correction(measured, fit.model);
   const double before = mean_abs_difference(measured, noisy1);
   const double after = mean_abs_difference(corrected.depth, noisy1);
-  std::printf("[ figures  ] sim tof, view 1: bias left %.2f -> %.3f mm (%.2f %% removed); mean |depth - truth| "
-              "%.2f -> %.2f mm\n",
-              1e3 * before, 1e3 * after, 100 * (1 - after / before), 1e3 * mean_abs_difference(measured, s.frames[1].true_depth),
-              1e3 * mean_abs_difference(corrected.depth, s.frames[1].true_depth));
+  std::printf(
+      "[ figures  ] sim tof, view 1: bias left %.2f -> %.3f mm (%.2f %% removed); mean |depth - "
+      "truth| "
+      "%.2f -> %.2f mm\n",
+      1e3 * before, 1e3 * after, 100 * (1 - after / before),
+      1e3 * mean_abs_difference(measured, s.frames[1].true_depth),
+      1e3 * mean_abs_difference(corrected.depth, s.frames[1].true_depth));
   EXPECT_LE(after, 0.2 * before);
 }
 
@@ -418,8 +446,9 @@ TEST(PlaneDepthCorrectionSim, SeveralFramesFitTogether) {
   // of either alone, and more pixels.
   const SimViews s = sim_views();
   const core::PinholeCamera& cam = s.frames[0].camera;
-  const std::vector<PlaneDepthFrame> frames{{biased(s.frames[0].true_depth, cam), known_planes(s.scene, s.frames[0])},
-                                            {biased(s.frames[2].true_depth, cam), known_planes(s.scene, s.frames[2])}};
+  const std::vector<PlaneDepthFrame> frames{
+      {biased(s.frames[0].true_depth, cam), known_planes(s.scene, s.frames[0])},
+      {biased(s.frames[2].true_depth, cam), known_planes(s.scene, s.frames[2])}};
   const DepthCorrectionFit both = fit_depth_correction(frames, cam);
   const DepthCorrectionFit first = fit_depth_correction(std::span(frames).first(1), cam);
   ASSERT_TRUE(both.status.ok());

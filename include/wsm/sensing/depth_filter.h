@@ -21,9 +21,9 @@ namespace wsm::sensing {
 /// metres: every threshold of the filter scales with it, because time-of-flight and
 /// structured-light noise grow with depth.
 struct DepthNoiseModel {
-  double sigma_m = 0.004;       ///< at z = 0, metres
-  double sigma_per_m = 0.002;   ///< growth per metre of depth
-  double sigma_per_m2 = 0.0;    ///< growth per square metre of depth
+  double sigma_m = 0.004;      ///< at z = 0, metres
+  double sigma_per_m = 0.002;  ///< growth per metre of depth
+  double sigma_per_m2 = 0.0;   ///< growth per square metre of depth
 
   /// σ at depth `z_m`, metres.
   [[nodiscard]] double sigma_at(double z_m) const {
@@ -75,10 +75,10 @@ struct DepthFilterParams {
   /// plane fit has the same noise reduction in a full window and no such bias; it falls back
   /// to the weighted mean when the neighbours do not fix a plane (fewer than 3, or in a line).
   bool smooth = true;
-  int smoothing_radius_px = 2;        ///< r, 1 ... 7
-  double smoothing_sigma_px = 1.5;    ///< > 0
-  double range_sigmas = 1.0;          ///< > 0
-  int threads = 0;                    ///< 0: one per hardware thread; any count, same result
+  int smoothing_radius_px = 2;      ///< r, 1 ... 7
+  double smoothing_sigma_px = 1.5;  ///< > 0
+  double range_sigmas = 1.0;        ///< > 0
+  int threads = 0;                  ///< 0: one per hardware thread; any count, same result
 };
 
 /// What the filter did with a pixel (the values of DepthFilterResult::classes).
@@ -93,13 +93,13 @@ enum class DepthClass : std::uint8_t {
 [[nodiscard]] WSM_SENSING_EXPORT std::string_view to_string(DepthClass c);
 
 struct DepthFilterResult {
-  core::ImageF32 depth;    ///< filtered depth, metres, NaN = no measurement
-  core::ImageU8 classes;   ///< a DepthClass per pixel
-  std::size_t input_valid = 0;  ///< finite, positive input depths
-  std::size_t flying = 0;       ///< flying pixels found (removed + pseudo)
-  std::size_t pseudo = 0;       ///< of those, snapped (FlyingPixelAction::pseudo)
-  std::size_t smoothed = 0;     ///< pixels whose depth the smoothing changed
-  std::size_t changed = 0;      ///< pixels whose output differs from the input
+  core::ImageF32 depth;             ///< filtered depth, metres, NaN = no measurement
+  core::ImageU8 classes;            ///< a DepthClass per pixel
+  std::size_t input_valid = 0;      ///< finite, positive input depths
+  std::size_t flying = 0;           ///< flying pixels found (removed + pseudo)
+  std::size_t pseudo = 0;           ///< of those, snapped (FlyingPixelAction::pseudo)
+  std::size_t smoothed = 0;         ///< pixels whose depth the smoothing changed
+  std::size_t changed = 0;          ///< pixels whose output differs from the input
   double mean_abs_smoothing_m = 0;  ///< mean |change| over the smoothed pixels
 };
 
@@ -121,8 +121,8 @@ struct DepthFilterResult {
 /// Throws std::invalid_argument for an invalid camera, a depth image that is not one channel or
 /// not the camera's size, and invalid parameters. Thread-safe; the same result at any thread
 /// count.
-[[nodiscard]] WSM_SENSING_EXPORT DepthFilterResult filter_depth(const core::ImageF32& depth,
-                                                                const core::PinholeCamera& camera,
-                                                                const DepthFilterParams& params = {});
+[[nodiscard]] WSM_SENSING_EXPORT DepthFilterResult
+filter_depth(const core::ImageF32& depth, const core::PinholeCamera& camera,
+             const DepthFilterParams& params = {});
 
 }  // namespace wsm::sensing

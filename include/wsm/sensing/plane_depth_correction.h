@@ -28,8 +28,8 @@ namespace wsm::sensing {
 /// grows with depth (a scale error, e.g. of the modulation frequency). The identity model (all
 /// zero) corrects nothing.
 struct WSM_SENSING_EXPORT DepthCorrectionModel {
-  int width = 0, height = 0;  ///< the image size the pixel coordinates are normalized over
-  int degree = 0;             ///< 0 ... 2
+  int width = 0, height = 0;         ///< the image size the pixel coordinates are normalized over
+  int degree = 0;                    ///< 0 ... 2
   std::vector<double> coefficients;  ///< c_k, metres
   double scale = 0;                  ///< s (0 when the fit dropped it)
 
@@ -42,8 +42,8 @@ struct WSM_SENSING_EXPORT DepthCorrectionModel {
 
 /// How fit_depth_correction selects and weights the known planes' pixels.
 struct DepthCorrectionParams {
-  int degree = 1;                ///< of the pixel polynomial, 0 ... 2
-  bool fit_scale = true;         ///< fit s (dropped when the data cannot tell it from the offset)
+  int degree = 1;         ///< of the pixel polynomial, 0 ... 2
+  bool fit_scale = true;  ///< fit s (dropped when the data cannot tell it from the offset)
   /// A pixel is a candidate of a known plane when its measured depth lies within
   /// select_tolerance_m + select_tolerance_per_m · z of the depth the plane predicts there (the
   /// ray's intersection with the plane): the band must hold the uncorrected error, and objects
@@ -63,8 +63,8 @@ struct DepthCorrectionParams {
   /// Pixels that fit the final model within this many robust σ (1.4826 · median absolute
   /// residual) are the planes' inliers. > 0.
   double inlier_sigmas = 3.0;
-  int max_iterations = 30;         ///< of iteratively reweighted least squares, ≥ 1
-  std::size_t min_pixels = 100;    ///< fewer selected pixels: status too_few_points
+  int max_iterations = 30;       ///< of iteratively reweighted least squares, ≥ 1
+  std::size_t min_pixels = 100;  ///< fewer selected pixels: status too_few_points
 };
 
 /// One camera frame to fit from: its depth and the known planes in its camera's coordinates.
@@ -89,13 +89,13 @@ struct DepthCorrectionFit {
   /// planes within noise: robust σ above a quarter of the band, e.g. planes in the wrong frame);
   /// not_converged (the IRLS stopped at max_iterations; the model is its last iterate).
   core::Status status;
-  bool scale_fitted = false;   ///< false: s was not asked for or was dropped (see `notes`)
-  int degree = 0;              ///< degree used (lower than asked when the pixels cannot fix it)
+  bool scale_fitted = false;       ///< false: s was not asked for or was dropped (see `notes`)
+  int degree = 0;                  ///< degree used (lower than asked when the pixels cannot fix it)
   std::vector<std::string> notes;  ///< why terms were dropped, planes that gave no pixels
   std::vector<PlaneSupport> planes;
   std::size_t candidates = 0, inliers = 0;
-  double depth_spread_m = 0;   ///< see DepthCorrectionParams::min_depth_spread_m
-  double rms_before_m = 0;     ///< over all inliers
+  double depth_spread_m = 0;  ///< see DepthCorrectionParams::min_depth_spread_m
+  double rms_before_m = 0;    ///< over all inliers
   double rms_after_m = 0;
   double median_abs_correction_m = 0;  ///< |dz| over the valid pixels of the fit frames
   double max_abs_correction_m = 0;
@@ -112,13 +112,13 @@ struct DepthCorrectionFit {
 /// spread over the image. Throws std::invalid_argument for an invalid camera, no frames, a
 /// depth image that is not one channel or not the camera's size, a plane with a non-unit or
 /// non-finite normal or offset, and invalid parameters. Thread-safe.
-[[nodiscard]] WSM_SENSING_EXPORT DepthCorrectionFit fit_depth_correction(
-    std::span<const PlaneDepthFrame> frames, const core::PinholeCamera& camera,
-    const DepthCorrectionParams& params = {});
+[[nodiscard]] WSM_SENSING_EXPORT DepthCorrectionFit
+fit_depth_correction(std::span<const PlaneDepthFrame> frames, const core::PinholeCamera& camera,
+                     const DepthCorrectionParams& params = {});
 
 /// A depth image with the correction applied, and its size.
 struct CorrectedDepth {
-  core::ImageF32 depth;            ///< NaN where the input is missing or the result not > 0
+  core::ImageF32 depth;                ///< NaN where the input is missing or the result not > 0
   double median_abs_correction_m = 0;  ///< |z_measured − z_corrected| over the valid pixels
   double max_abs_correction_m = 0;
 };
@@ -127,7 +127,7 @@ struct CorrectedDepth {
 /// DepthCorrectionModel::correct. Throws std::invalid_argument when the depth image is not one
 /// channel or not the model's size, or the model is malformed (degree outside 0 ... 2, a
 /// coefficient count that does not match it, non-finite values, 1 + s ≤ 0).
-[[nodiscard]] WSM_SENSING_EXPORT CorrectedDepth apply_depth_correction(
-    const core::ImageF32& depth, const DepthCorrectionModel& model);
+[[nodiscard]] WSM_SENSING_EXPORT CorrectedDepth
+apply_depth_correction(const core::ImageF32& depth, const DepthCorrectionModel& model);
 
 }  // namespace wsm::sensing
