@@ -350,6 +350,27 @@ TEST(DepthFilter, BadInputsThrowNamingTheProblem) {
 
 // ---- the simulator's time-of-flight views: its flying pixels are the truth ---------------------
 
+TEST(DepthFilterSim, TheSimulatorMarksExactlyItsFlyingPixels) {
+  // The truth used below: sim::apply_tof_noise_with_flying draws the same depth as
+  // apply_tof_noise for the same seed, and marks the pixels whose true 3 × 3 neighbourhood
+  // spans more than edge_jump_m (5 cm): on a step 1 m | 2 m between columns 31 and 32, exactly
+  // those two columns.
+  core::ImageF32 step(64, 8, 1, 2.0f);
+  for (int v = 0; v < 8; ++v) {
+    for (int u = 0; u < 32; ++u) step.at(u, v) = 1.0f;
+  }
+  sim::Random a(5), b(5);
+  const core::ImageF32 plain = sim::apply_tof_noise(step, sim::TofNoise{}, a);
+  const sim::TofNoiseOutput marked = sim::apply_tof_noise_with_flying(step, sim::TofNoise{}, b);
+  EXPECT_EQ(plain.data, marked.depth.data);
+  EXPECT_EQ(marked.flying_count, 16u);
+  for (int v = 0; v < 8; ++v) {
+    for (int u = 0; u < 64; ++u) {
+      ASSERT_EQ(marked.flying.at(u, v), (u == 31 || u == 32) ? 1 : 0) << u << "," << v;
+    }
+  }
+}
+
 TEST(DepthFilterSim, FindsTheFlyingPixelsOfSimulatedTimeOfFlightViews) {
   // Issue 12's acceptance: on sim TOF views of the default cluttered table scene (3 known and 3
   // clutter objects; views as `wsm sim --sensor tof` renders them, 0.75 m from the target) the
