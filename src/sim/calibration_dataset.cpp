@@ -101,6 +101,17 @@ class Writer {
   CalibrationDatasetInfo& info_;
 };
 
+CalibrationViewParams default_placement(CalibrationKind kind) {
+  CalibrationViewParams v;
+  if (kind == CalibrationKind::hand_eye) {
+    v.min_distance_m = 0.35;
+    v.max_distance_m = 0.7;
+  } else if (kind == CalibrationKind::depth_color) {
+    v.max_distance_m = 0.8;
+  }
+  return v;
+}
+
 void validate(const CalibrationDatasetParams& p, const char* where) {
   if (p.views < 0 || p.views > 1000) {
     throw std::invalid_argument(core::format_message(where, "views=", p.views, " must be 1 ... 1000 (0: the default)"));
@@ -114,10 +125,11 @@ void validate(const CalibrationDatasetParams& p, const char* where) {
       throw std::invalid_argument(core::format_message(where, "a rig or board pose is not a finite rigid motion"));
     }
   }
-  if (p.kind == CalibrationKind::depth_color && p.wall_distance_m <= p.placement.max_distance_m + 0.1) {
+  const double max_distance_m = p.placement.value_or(default_placement(p.kind)).max_distance_m;
+  if (p.kind == CalibrationKind::depth_color && !(p.wall_distance_m > max_distance_m + 0.1)) {
     throw std::invalid_argument(core::format_message(where, "wall_distance_m=", p.wall_distance_m,
-                                                     " must lie beyond the board's max_distance_m=",
-                                                     p.placement.max_distance_m, " (by > 0.1 m)"));
+                                                     " must lie beyond the board's max_distance_m=", max_distance_m,
+                                                     " (by > 0.1 m)"));
   }
 }
 
@@ -199,7 +211,7 @@ core::Pose hand_eye_T_base_board() {
   // turned 20° about the vertical.
   Eigen::Matrix3d face_up;
   face_up << 0, 1, 0, 1, 0, 0, 0, 0, -1;
-  return pose(rot(20 * kDeg, Eigen::Vector3d::UnitZ()) * face_up, Eigen::Vector3d(0.55, -0.10, 0.005));
+  return pose(rot(20 * kDeg, Eigen::Vector3d::UnitZ()) * face_up, Eigen::Vector3d(0.40, -0.12, 0.005));
 }
 
 CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, const fs::path& dir,
@@ -210,7 +222,7 @@ CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, con
   info.kind = p.kind;
   const int count = p.views > 0 ? p.views : (p.kind == CalibrationKind::hand_eye ? 15 : 20);
   info.views = count;
-  CalibrationViewParams placement = p.placement;
+  CalibrationViewParams placement = p.placement.value_or(default_placement(p.kind));
   placement.count = count;
   placement.seed = p.seed;
   // Separate streams, so that e.g. the image noise does not change when the pose noise does.

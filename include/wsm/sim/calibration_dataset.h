@@ -51,9 +51,9 @@ enum class CalibrationKind {
 /// T_gripper_camera of the eye-in-hand camera: t = (0.05, −0.03, 0.08) m, a rotation of 32° about
 /// (0.4, −0.3, 0.87) (normalized): neither axis-aligned nor small.
 [[nodiscard]] WSM_SIM_EXPORT core::Pose hand_eye_T_gripper_camera();
-/// T_base_board: the board lying face up on the table (board z = base −z), 0.55 m in front of
-/// the base and 0.10 m to its right, turned by 20° about the vertical, printed face 5 mm above the
-/// table top (z = 0 of the base).
+/// T_base_board: the board lying face up on the table (board z = base −z), its first corner
+/// 0.40 m in front of the base and 0.12 m to its right, turned by 20° about the vertical, printed
+/// face 5 mm above the table top (z = 0 of the base).
 [[nodiscard]] WSM_SIM_EXPORT core::Pose hand_eye_T_base_board();
 
 struct CalibrationDatasetParams {
@@ -62,8 +62,11 @@ struct CalibrationDatasetParams {
   std::uint64_t seed = 1;  ///< views, image noise and pose noise all follow from it
   ChessboardSpec board{};
   ImageNoise noise{};      ///< of every 8-bit image (camera, left/right, colour)
-  /// Where the board is (count and seed are replaced by `views` and `seed`).
-  CalibrationViewParams placement{};
+  /// Where the board is (its count and seed are replaced by `views` and `seed`); nullopt: the
+  /// kind's default, CalibrationViewParams{} but for the distances: 0.35 ... 0.7 m for hand-eye
+  /// (a camera on the arm, near the table) and 0.45 ... 0.8 m for depth-color (the TOF camera's
+  /// 320 × 240 pixels need the board near: farther, its squares shrink below 10 px).
+  std::optional<CalibrationViewParams> placement{};
   DistortedCamera camera = webcam_camera();  ///< the camera, left, colour or eye-in-hand camera
   // stereo
   DistortedCamera right_camera = stereo_right_camera();
