@@ -157,6 +157,22 @@ if(WSM_BUILD_CLI)
     COMMAND sh -c "\"$0\" depth correct --fit depth.png; echo \"exit $?\"" $<TARGET_FILE:wsm>)
   set_tests_properties(cli_depth_correct_needs_planes PROPERTIES
     PASS_REGULAR_EXPRESSION "--fit needs the known planes: --plane A B C D \\(camera frame\\) or --workspace DIR.*exit 2")
+  # wsm calibrate on simulated data sets (the accuracy against truth is tested in
+  # test_calibration): each calibration runs, reports sub-pixel residuals and writes a file that
+  # wsm info reads back; bad input (a wrong pattern size, a pose list without an image) exits 2.
+  set(cli_dir ${CMAKE_CURRENT_SOURCE_DIR}/cli)
+  add_test(NAME cli_calibrate_camera COMMAND sh ${cli_dir}/calibrate_camera.sh $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_calibrate_camera PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"rms_px\": 0\\.[0-2][0-9]*,.*kind: +camera intrinsics.*fx 53[0-9]\\.[0-9]+ +fy 52[0-9]\\..*plumb_bob.*not found in: view_000\\.png.*exit status 2")
+  add_test(NAME cli_calibrate_stereo COMMAND sh ${cli_dir}/calibrate_stereo.sh $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_calibrate_stereo PROPERTIES
+    PASS_REGULAR_EXPRESSION "kind: +stereo rig.*baseline: 0\\.1[12][0-9]* m.*\"baseline_m\": 0\\.1[12][0-9]*,.*\"valid_fraction\": 0\\.[2-9]")
+  add_test(NAME cli_calibrate_hand_eye COMMAND sh ${cli_dir}/calibrate_hand_eye.sh $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_calibrate_hand_eye PROPERTIES
+    PASS_REGULAR_EXPRESSION "reprojection 0\\.[0-9]+ px \\(park \\+ refinement\\).*frames: +gripper -> camera.*has no pose for image view_003\\.png.*exit status 2")
+  add_test(NAME cli_calibrate_depth_color COMMAND sh ${cli_dir}/calibrate_depth_color.sh $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_calibrate_depth_color PROPERTIES
+    PASS_REGULAR_EXPRESSION "residual: +rms 0\\.[0-9]+ px in the colour image.*frames: +color_camera -> depth_camera")
 endif()
 wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/test_table_scene.cpp
              segment/test_view_search_space.cpp
