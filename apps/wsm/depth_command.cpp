@@ -618,12 +618,15 @@ void add_correct(CLI::App& depth, const GlobalOptions& global) {
 
 }  // namespace
 
+void add_depth_register(CLI::App& depth, const GlobalOptions& global);
+
 void add_depth_command(CLI::App& app, const GlobalOptions& global) {
   auto* cmd = app.add_subcommand(
-      "depth", "Depth preprocessing: flying-pixel filter and plane-based depth correction");
+      "depth", "Depth preprocessing: flying-pixel filter, plane-based depth correction, registration to colour");
   cmd->require_subcommand(1);
   add_filter(*cmd, global);
   add_correct(*cmd, global);
+  add_depth_register(*cmd, global);
 }
 
 }  // namespace wsm::cli
