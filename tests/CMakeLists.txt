@@ -35,7 +35,8 @@ wsm_add_test(test_render
   SOURCES render/test_renderer.cpp render/test_depth_span.cpp core/test_mesh_primitives.cpp
   LIBS wsm::render)
 wsm_add_test(test_sim SOURCES sim/test_sim.cpp sim/test_calibration_target.cpp sim/test_calibration_dataset.cpp
-             LIBS wsm::sim nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_calib3d)
+                               sim/test_charuco_target.cpp
+             LIBS wsm::sim nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_calib3d opencv_aruco)
 wsm_add_test(test_features SOURCES features/test_keypoints.cpp LIBS wsm::features wsm::sim)
 wsm_add_test(test_planes SOURCES planes/test_extract_planes.cpp planes/test_plane_bounds.cpp planes/test_update_planes.cpp LIBS wsm::planes wsm::sim)
 

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "sim/distorted_render.h"
+#include "sim/calibration_detail.h"
 #include "wsm/core/checks.h"
 #include "wsm/core/format.h"
 #include "wsm/core/mesh_primitives.h"

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
-// Rendering through a distorted lens (private to the sim module): the building block of
-// render_board_view and of the calibration data sets' depth cameras.
+// Private to the sim module's calibration targets: the printed plate, rendering through a
+// distorted lens (render_board_view and the data sets' depth cameras).
 
 #include <span>
 
@@ -10,6 +10,16 @@
 #include "wsm/sim/calibration_target.h"
 
 namespace wsm::sim::detail {
+
+/// Print colours: matte paper is neither black nor white (toner ≈ 8 %, paper ≈ 92 % reflectance).
+inline constexpr std::uint8_t kBlack = 20, kWhite = 235;
+
+/// A plate whose printed face z = 0 spans [x0, x1] × [y0, y1] of its frame (seen from −z, texture
+/// row 0 at y0, column 0 at x0) and whose body fills 0 ≤ z ≤ thickness_m, printed with `print`
+/// (RGB; its texels map onto the face exactly, so that edges on texel boundaries stay there), and
+/// plain white sides and back.
+[[nodiscard]] core::Mesh make_plate(const core::ImageU8& print, double x0, double y0, double x1, double y1,
+                                    double thickness_m);
 
 /// The inverse plumb_bob model with the fold radius found once, for the many pixels of a render.
 class Undistorter {

@@ -10,7 +10,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "sim/distorted_render.h"
+#include "sim/calibration_detail.h"
 #include "wsm/core/checks.h"
 #include "wsm/core/format.h"
 
@@ -18,8 +18,8 @@ namespace wsm::sim {
 
 namespace {
 
-// Print colours: matte paper is neither black nor white (toner ≈ 8 %, paper ≈ 92 % reflectance).
-constexpr std::uint8_t kBlack = 20, kWhite = 235;
+using detail::kBlack;
+using detail::kWhite;
 constexpr core::Rgb8 kBackground{110, 110, 110};
 
 void validate_spec(const ChessboardSpec& s, const char* where) {
@@ -113,33 +113,45 @@ core::Mesh make_chessboard_plate(const ChessboardSpec& spec, int px_per_square) 
   const int m = spec.margin_squares;
   const int squares_x = spec.inner_cols + 1, squares_y = spec.inner_rows + 1;
   const int print_w = (squares_x + 2 * m) * px_per_square, print_h = (squares_y + 2 * m) * px_per_square;
-  // A plain white strip right of the print holds the colour of the sides and back. It is also
-  // what GL_REPEAT's bilinear filter blends into the print's outermost half texel (left and
-  // right edges), where the white margin is: no visible seam.
-  const int strip = 8;
-  const int tex_w = print_w + strip;
-  if (tex_w > 8192 || print_h > 8192) {
-    throw std::invalid_argument(core::format_message(where, "texture ", tex_w, " x ", print_h,
-                                                     " texels exceeds 8192: lower px_per_square"));
+  if (print_w > 8000 || print_h > 8000) {
+    throw std::invalid_argument(core::format_message(where, "texture ", print_w, " x ", print_h,
+                                                     " texels exceeds 8000: lower px_per_square"));
   }
-  core::Mesh mesh;
-  mesh.texture = core::ImageU8(tex_w, print_h, 3, kWhite);
+  core::ImageU8 print(print_w, print_h, 3, kWhite);
   for (int r = 0; r < print_h; ++r) {
     const int b = r / px_per_square - m;  // square row, 0 at the top
     if (b < 0 || b >= squares_y) continue;
     for (int c = 0; c < print_w; ++c) {
       const int a = c / px_per_square - m;
       if (a < 0 || a >= squares_x || (a + b) % 2 != 0) continue;
-      for (int k = 0; k < 3; ++k) mesh.texture.at(c, r, k) = kBlack;
+      for (int k = 0; k < 3; ++k) print.at(c, r, k) = kBlack;
     }
   }
-  // The printed face's extent: square a spans x ∈ [(a − 1)·s, a·s] (the first inner corner is the
-  // top-left square's bottom-right corner), plus the margin.
+  // Square a spans x ∈ [(a − 1)·s, a·s] (the first inner corner is the top-left square's
+  // bottom-right corner), plus the margin.
   const double s = spec.square_m;
-  const auto x0 = static_cast<float>(-(1 + m) * s), y0 = static_cast<float>(-(1 + m) * s);
-  const auto x1 = static_cast<float>((spec.inner_cols + m) * s), y1 = static_cast<float>((spec.inner_rows + m) * s);
-  const auto t = static_cast<float>(spec.thickness_m);
-  // Texture u runs with board x; texture rows (row 0 at uv v = 1, see core::Mesh) with board y.
+  return detail::make_plate(print, -(1 + m) * s, -(1 + m) * s, (spec.inner_cols + m) * s, (spec.inner_rows + m) * s,
+                            spec.thickness_m);
+}
+
+core::Mesh detail::make_plate(const core::ImageU8& print, double x0d, double y0d, double x1d, double y1d,
+                              double thickness_m) {
+  // A plain white strip right of the print holds the colour of the sides and back. It is also
+  // what GL_REPEAT's bilinear filter blends into the print's outermost half texel (left and
+  // right edges), which is white margin or square there: no visible seam.
+  const int strip = 8;
+  const int print_w = print.width, tex_w = print_w + strip;
+  core::Mesh mesh;
+  mesh.texture = core::ImageU8(tex_w, print.height, 3, kWhite);
+  for (int r = 0; r < print.height; ++r) {
+    for (int c = 0; c < print_w; ++c) {
+      for (int k = 0; k < 3; ++k) mesh.texture.at(c, r, k) = print.at(c, r, k);
+    }
+  }
+  const auto x0 = static_cast<float>(x0d), y0 = static_cast<float>(y0d);
+  const auto x1 = static_cast<float>(x1d), y1 = static_cast<float>(y1d);
+  const auto t = static_cast<float>(thickness_m);
+  // Texture u runs with x; texture rows (row 0 at uv v = 1, see core::Mesh) with y.
   const float u1 = static_cast<float>(print_w) / static_cast<float>(tex_w);
   const Eigen::Vector2f plain(static_cast<float>(print_w + strip / 2) / static_cast<float>(tex_w), 0.5f);
   const std::array<Eigen::Vector2f, 4> plain_uv{plain, plain, plain, plain};
