@@ -75,7 +75,12 @@ if(WSM_BUILD_CLI)
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --calibration camera --views 3 --out \"$d\" && test -s \"$d/view_000.png\" && test -s \"$d/view_002.png\" && test ! -e \"$d/view_003.png\" && grep -q '\"distortion_model\": \"plumb_bob\"' \"$d/truth.json\" && grep -q '\"T_board_camera\"' \"$d/truth.json\" && echo calibration-ok; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_sim_calibration_camera PROPERTIES
-    PASS_REGULAR_EXPRESSION "wrote [^\n]*: camera calibration data set, 3 views, 4 files \\(view_000.png ... view_002.png, truth.json\\).*calibration-ok")
+    PASS_REGULAR_EXPRESSION "wrote [^\n]*: camera calibration data set \\(chessboard\\), 3 views, 4 files \\(view_000.png ... view_002.png, truth.json\\).*calibration-ok")
+  add_test(NAME cli_sim_calibration_charuco_stereo
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --calibration stereo --pattern charuco --views 2 --out \"$d\" && test -s \"$d/left_001.png\" && test -s \"$d/right_001.png\" && grep -q '\"type\": \"charuco\"' \"$d/truth.json\" && grep -q '\"baseline_m\"' \"$d/truth.json\" && echo charuco-ok; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_sim_calibration_charuco_stereo PROPERTIES
+    PASS_REGULAR_EXPRESSION "stereo calibration data set \\(charuco\\), 2 views, 5 files.*charuco-ok")
   add_test(NAME cli_planes_mug_scene
     COMMAND sh -c "test -f \"$1\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" planes \"$1\" --json"
             $<TARGET_FILE:wsm> ${mug})

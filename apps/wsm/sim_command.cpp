@@ -31,6 +31,7 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
     std::vector<std::string> models;
     double model_scale = 1.0;
     std::string calibration;
+    std::string pattern = "chessboard";
     double noise = 2.0;
     int supersample = 3;
     double pose_noise_mm = 0.2, pose_noise_deg = 0.02;
@@ -57,6 +58,10 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
                   "Instead of a scene: a calibration data set of chessboard views with ground truth (truth.json): "
                   "camera | stereo | hand-eye | depth-color")
       ->check(CLI::IsMember({"camera", "stereo", "hand-eye", "depth-color"}));
+  cmd->add_option("--pattern", opt->pattern,
+                  "With --calibration: chessboard (9x6 inner corners, 30 mm) | charuco (the same with "
+                  "22 mm DICT_4X4_50 markers)")
+      ->check(CLI::IsMember({"chessboard", "charuco"}));
   cmd->add_option("--noise", opt->noise, "With --calibration: grey-level noise sigma of the images")
       ->check(CLI::Range(0.0, 50.0));
   cmd->add_option("--supersample", opt->supersample,
@@ -79,6 +84,7 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
       params.kind = *sim::parse_calibration_kind(opt->calibration);
       params.views = views_option->count() > 0 ? opt->views : 0;
       params.seed = opt->seed;
+      params.pattern = opt->pattern == "charuco" ? sim::CalibrationPattern::charuco : sim::CalibrationPattern::chessboard;
       params.noise = {opt->supersample, opt->noise_free ? 0.0 : opt->noise};
       params.pose_noise_m = opt->noise_free ? 0.0 : opt->pose_noise_mm * 1e-3;
       params.pose_noise_rad = opt->noise_free ? 0.0 : opt->pose_noise_deg * std::numbers::pi / 180;
@@ -90,7 +96,7 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
       render_stage.stop();
       spdlog::debug("{}\n{}", renderer.description(), timer.table());
       if (global.json) {
-        nlohmann::json j{{"out", opt->out}, {"calibration", opt->calibration}, {"seed", opt->seed},
+        nlohmann::json j{{"out", opt->out}, {"calibration", opt->calibration}, {"pattern", opt->pattern}, {"seed", opt->seed},
                          {"views", info.views}, {"files", info.files}, {"renderer", renderer.description()}};
         j["timing_ms"] = timings_json(timer);
         std::cout << j.dump(2) << '\n';
@@ -104,7 +110,8 @@ void add_sim_command(CLI::App& app, const GlobalOptions& global) {
             others += ", " + f;
           }
         }
-        std::cout << "wrote " << opt->out << ": " << opt->calibration << " calibration data set, " << info.views
+        std::cout << "wrote " << opt->out << ": " << opt->calibration << " calibration data set (" << opt->pattern
+                  << "), " << info.views
                   << " views, " << info.files.size() << " files (" << first << " ... " << last << others << ")\n"
                   << timer.table();
       }

@@ -2,6 +2,7 @@
 #include "wsm/sim/calibration_dataset.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -101,14 +102,15 @@ class Writer {
   CalibrationDatasetInfo& info_;
 };
 
-CalibrationViewParams default_placement(CalibrationKind kind) {
+CalibrationViewParams default_placement(const CalibrationDatasetParams& p) {
   CalibrationViewParams v;
-  if (kind == CalibrationKind::hand_eye) {
+  if (p.kind == CalibrationKind::hand_eye) {
     v.min_distance_m = 0.35;
     v.max_distance_m = 0.7;
-  } else if (kind == CalibrationKind::depth_color) {
+  } else if (p.kind == CalibrationKind::depth_color) {
     v.max_distance_m = 0.8;
   }
+  if (p.pattern == CalibrationPattern::charuco) v.max_distance_m = std::min(v.max_distance_m, 0.75);
   return v;
 }
 
@@ -125,7 +127,7 @@ void validate(const CalibrationDatasetParams& p, const char* where) {
       throw std::invalid_argument(core::format_message(where, "a rig or board pose is not a finite rigid motion"));
     }
   }
-  const double max_distance_m = p.placement.value_or(default_placement(p.kind)).max_distance_m;
+  const double max_distance_m = p.placement.value_or(default_placement(p)).max_distance_m;
   if (p.kind == CalibrationKind::depth_color && !(p.wall_distance_m > max_distance_m + 0.1)) {
     throw std::invalid_argument(core::format_message(where, "wall_distance_m=", p.wall_distance_m,
                                                      " must lie beyond the board's max_distance_m=", max_distance_m,
@@ -133,18 +135,35 @@ void validate(const CalibrationDatasetParams& p, const char* where) {
   }
 }
 
+nlohmann::ordered_json pattern_json(const CalibrationDatasetParams& p) {
+  if (p.pattern == CalibrationPattern::charuco) {
+    const CharucoSpec& c = p.charuco;
+    return {{"type", "charuco"},
+            {"inner_cols", c.inner_cols},
+            {"inner_rows", c.inner_rows},
+            {"square_m", c.square_m},
+            {"marker_m", c.marker_m},
+            {"dictionary", c.dictionary},
+            {"margin_squares", c.margin_squares},
+            {"thickness_m", c.thickness_m},
+            {"frame", "OpenCV's CharucoBoard: origin at the squares' top-left outer corner, inner corner (i, j) at "
+                      "((i+1)*square_m, (j+1)*square_m, 0) with id j*inner_cols + i, z into the board"}};
+  }
+  const ChessboardSpec& b = p.board;
+  return {{"type", "chessboard"},
+          {"inner_cols", b.inner_cols},
+          {"inner_rows", b.inner_rows},
+          {"square_m", b.square_m},
+          {"margin_squares", b.margin_squares},
+          {"thickness_m", b.thickness_m},
+          {"frame", "origin at the first inner corner, x along inner_cols, y along rows, z into the board"}};
+}
+
 nlohmann::ordered_json common_json(const CalibrationDatasetParams& p, int views) {
   return {{"kind", to_string(p.kind)},
           {"seed", p.seed},
           {"view_count", views},
-          {"pattern",
-           {{"type", "chessboard"},
-            {"inner_cols", p.board.inner_cols},
-            {"inner_rows", p.board.inner_rows},
-            {"square_m", p.board.square_m},
-            {"margin_squares", p.board.margin_squares},
-            {"thickness_m", p.board.thickness_m},
-            {"frame", "origin at the first inner corner, x along inner_cols, y along rows, z into the board"}}},
+          {"pattern", pattern_json(p)},
           {"image_noise", {{"supersample", p.noise.supersample}, {"sigma_grey", p.noise.sigma_grey}}}};
 }
 
@@ -222,7 +241,7 @@ CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, con
   info.kind = p.kind;
   const int count = p.views > 0 ? p.views : (p.kind == CalibrationKind::hand_eye ? 15 : 20);
   info.views = count;
-  CalibrationViewParams placement = p.placement.value_or(default_placement(p.kind));
+  CalibrationViewParams placement = p.placement.value_or(default_placement(p));
   placement.count = count;
   placement.seed = p.seed;
   // Separate streams, so that e.g. the image noise does not change when the pose noise does.
@@ -232,13 +251,16 @@ CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, con
   std::vector<RigCamera> rig{{p.camera, core::Pose::Identity()}};
   if (p.kind == CalibrationKind::stereo) rig.push_back({p.right_camera, p.T_left_right});
   if (p.kind == CalibrationKind::depth_color) rig.push_back({p.depth_camera, p.T_color_depth});
-  const std::vector<core::Pose> views = calibration_views(p.board, rig, placement);  // validates board, cameras
+  const bool charuco = p.pattern == CalibrationPattern::charuco;
+  // These validate the board and the cameras.
+  const std::vector<core::Pose> views =
+      charuco ? calibration_views(p.charuco, rig, placement) : calibration_views(p.board, rig, placement);
 
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw io::FileError(dir.string(), "cannot create the output folder: " + ec.message());
   Writer out(dir, info);
-  const core::Mesh plate = make_chessboard_plate(p.board);
+  const core::Mesh plate = charuco ? make_charuco_plate(p.charuco) : make_chessboard_plate(p.board);
   nlohmann::ordered_json truth = common_json(p, count);
   nlohmann::ordered_json names = nlohmann::ordered_json::array();
   nlohmann::ordered_json poses = nlohmann::ordered_json::array();

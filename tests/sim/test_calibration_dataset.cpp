@@ -3,6 +3,7 @@
 // independent implementation) run on the written files recovers the cameras and poses given as
 // parameters, within the bounds issue 12 sets for wsm's own calibration; truth.json holds those
 // parameters; the depth images lie on the true board plane.
+#include <opencv2/aruco/charuco.hpp>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -342,6 +343,53 @@ TEST(CalibrationDataset, DepthColorDepthOnTheBoardAndExtrinsicsRecovered) {
   RecordProperty("rotation_error_deg", std::to_string(core::rotation_error_rad(found, p.T_color_depth) * 180 / std::numbers::pi));
   EXPECT_LT(core::translation_error_m(found, p.T_color_depth), 0.002);
   EXPECT_LT(core::rotation_error_rad(found, p.T_color_depth), 0.2 * std::numbers::pi / 180);
+}
+
+// A ChArUco data set calibrates too: OpenCV's marker detection and corner interpolation (its
+// corners moved back by the ½ px OpenCV 4.6 adds, see test_charuco_target.cpp) on the written
+// images, then cv::calibrateCamera on the corners with their ids' object points.
+TEST(CalibrationDataset, CharucoCameraIntrinsicsRecoveredByOpenCv) {
+  test::ScratchDir dir;
+  render::Renderer r;
+  CalibrationDatasetParams p;
+  p.pattern = CalibrationPattern::charuco;
+  p.views = 10;
+  write_calibration_dataset(r, dir.path(), p);
+  const json truth = read_truth(dir.path());
+  EXPECT_EQ(truth.at("pattern").at("type"), "charuco");
+  EXPECT_EQ(truth.at("pattern").at("marker_m"), p.charuco.marker_m);
+  const CharucoSpec& c = p.charuco;
+  const auto board = cv::aruco::CharucoBoard::create(c.inner_cols + 1, c.inner_rows + 1, float(c.square_m),
+                                                     float(c.marker_m), cv::aruco::getPredefinedDictionary(c.dictionary));
+  const auto object = charuco_corners(c);
+  std::vector<std::vector<cv::Point3f>> object_points;
+  std::vector<std::vector<cv::Point2f>> image_points;
+  for (const auto& name : truth.at("views")) {
+    const core::ImageU8 img = io::read_image(dir / name.get<std::string>());
+    ASSERT_EQ(img.channels, 1);  // the camera kind's images are grey
+    cv::Mat grey(img.height, img.width, CV_8UC1, const_cast<std::uint8_t*>(img.data.data()));
+    std::vector<int> ids, corner_ids;
+    std::vector<std::vector<cv::Point2f>> markers;
+    std::vector<cv::Point2f> corners;
+    cv::aruco::detectMarkers(grey, board->dictionary, markers, ids);
+    if (cv::aruco::interpolateCornersCharuco(markers, ids, grey, board, corners, corner_ids) < 10) continue;
+    std::vector<cv::Point3f> obj;
+    for (std::size_t i = 0; i < corners.size(); ++i) {
+      corners[i] -= cv::Point2f(0.5f, 0.5f);
+      const Eigen::Vector3d& q = object[static_cast<std::size_t>(corner_ids[i])];
+      obj.emplace_back(float(q.x()), float(q.y()), float(q.z()));
+    }
+    object_points.push_back(obj);
+    image_points.push_back(corners);
+  }
+  ASSERT_GE(object_points.size(), 9u);
+  cv::Mat K, D;
+  std::vector<cv::Mat> rv, tv;
+  cv::calibrateCamera(object_points, image_points, cv::Size(640, 480), K, D, rv, tv);
+  Calibration result;
+  result.K = K;
+  RecordProperty("fx_error_percent", std::to_string(100 * (K.at<double>(0, 0) / p.camera.camera.fx - 1)));
+  expect_intrinsics_within(result, p.camera.camera, 0.005);
 }
 
 TEST(CalibrationDataset, BadParametersThrow) {

@@ -17,6 +17,7 @@
 #include "wsm/core/pose.h"
 #include "wsm/render/renderer.h"
 #include "wsm/sim/calibration_target.h"
+#include "wsm/sim/charuco_target.h"
 #include "wsm/sim/export.h"
 #include "wsm/sim/sensors.h"
 
@@ -28,6 +29,9 @@ enum class CalibrationKind {
   hand_eye,     ///< a camera on the gripper (eye-in-hand) and noisy arm poses
   depth_color,  ///< a time-of-flight depth camera beside a colour camera
 };
+
+/// Which board the data set shows.
+enum class CalibrationPattern { chessboard, charuco };
 
 /// "camera", "stereo", "hand-eye", "depth-color" (the CLI's names).
 [[nodiscard]] WSM_SIM_EXPORT const char* to_string(CalibrationKind kind);
@@ -60,12 +64,15 @@ struct CalibrationDatasetParams {
   CalibrationKind kind = CalibrationKind::camera;
   int views = 0;  ///< 0: the kind's default, 20 (camera, stereo, depth-color) or 15 (hand-eye)
   std::uint64_t seed = 1;  ///< views, image noise and pose noise all follow from it
-  ChessboardSpec board{};
+  CalibrationPattern pattern = CalibrationPattern::chessboard;
+  ChessboardSpec board{};   ///< the chessboard
+  CharucoSpec charuco{};    ///< the ChArUco board (its markers need ≥ 3 px per cell: keep it near)
   ImageNoise noise{};      ///< of every 8-bit image (camera, left/right, colour)
   /// Where the board is (its count and seed are replaced by `views` and `seed`); nullopt: the
   /// kind's default, CalibrationViewParams{} but for the distances: 0.35 ... 0.7 m for hand-eye
   /// (a camera on the arm, near the table) and 0.45 ... 0.8 m for depth-color (the TOF camera's
-  /// 320 × 240 pixels need the board near: farther, its squares shrink below 10 px).
+  /// 320 × 240 pixels need the board near: farther, its squares shrink below 10 px); at most
+  /// 0.75 m for a ChArUco board (farther, 22 mm markers are lost in 640 × 480 images).
   std::optional<CalibrationViewParams> placement{};
   DistortedCamera camera = webcam_camera();  ///< the camera, left, colour or eye-in-hand camera
   // stereo
@@ -110,8 +117,9 @@ struct CalibrationDatasetInfo {
 ///   "depth_camera", "T_color_depth", "T_board_color" per view. The depth images see a wall
 ///   behind the board (`wall_distance_m`), and carry TOF noise with flying pixels at the board's
 ///   edges.
-/// Every truth.json also holds "kind", "seed", "views" (the image names per view) and the noise
-/// parameters. The same parameters give byte-identical files. Throws std::invalid_argument for bad
+/// "pattern" is {type "chessboard", inner_cols, inner_rows, square_m, ...} or {type "charuco",
+/// ..., marker_m, dictionary (OpenCV's id)}, with the board frame's definition. Every truth.json
+/// also holds "kind", "seed", "views" (the image names per view) and the noise parameters. The same parameters give byte-identical files. Throws std::invalid_argument for bad
 /// parameters (see calibration_views, render_board_view) and io::FileError when a file cannot be
 /// written.
 WSM_SIM_EXPORT CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer,
