@@ -4,7 +4,7 @@
 // and the calibration run; the errors against the rendering's exact parameters are printed for
 // every seed, with their medians (issue 12's goals: intrinsics 0.5 %, baseline 1 mm, hand-eye
 // 2 mm / 0.2°).
-// Usage: eval_calibration [SEEDS (default 3)]
+// Usage: eval_calibration [SEEDS (default 3)] [camera: the camera data sets only]
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -63,6 +63,7 @@ double median(std::vector<double> v) {
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 3;
+  const bool camera_only = argc > 2 && std::string(argv[2]) == "camera";
   const fs::path root = fs::temp_directory_path() / "wsm_eval_calibration";
   render::Renderer renderer;
   std::vector<double> cam_err, stereo_err, stereo_rot, he_t, he_r, he_t_closed, he_r_closed, dc_t[2], dc_r[2];
@@ -76,8 +77,14 @@ int main(int argc, char** argv) {
       const auto info = sim::write_calibration_dataset(renderer, dir, p);
       const auto cal = sensing::calibrate_camera(detect(dir, "view", info.views), pattern(), 640, 480);
       cam_err.push_back(intrinsics_error_percent(cal.info, p.camera));
-      std::printf("%-5d %-12s fx fy cx cy within %.3f %%, rms %.3f px\n", seed, "camera", cam_err.back(), cal.rms_px);
+      const auto& c = cal.info.camera;
+      const auto& t = p.camera.camera;
+      std::printf("%-5d %-12s fx fy cx cy within %.3f %% (%+.2f %+.2f %+.2f %+.2f px; sd %.2f %.2f %.2f %.2f), rms %.3f px\n",
+                  seed, "camera", cam_err.back(), c.fx - t.fx, c.fy - t.fy, c.cx - t.cx, c.cy - t.cy,
+                  cal.intrinsics_stddev_px[0], cal.intrinsics_stddev_px[1], cal.intrinsics_stddev_px[2],
+                  cal.intrinsics_stddev_px[3], cal.rms_px);
     }
+    if (camera_only) continue;
     {  // stereo
       p.kind = sim::CalibrationKind::stereo;
       const fs::path dir = root / "stereo";

@@ -15,6 +15,7 @@
 #include "wsm/sensing/hand_eye.h"
 #include "wsm/sensing/stereo_calibration.h"
 #include "wsm/sim/calibration_target.h"
+#include "wsm/sim/charuco_target.h"
 
 namespace wsm::sensing {
 namespace {
@@ -138,6 +139,64 @@ TEST_F(CalibrationSim, HandEyeWithinTwoMillimetresAndAFifthOfADegree) {
     EXPECT_LT(core::translation_error_m(cal.T_gripper_camera, X), 0.002);
     EXPECT_LT(core::rotation_error_rad(cal.T_gripper_camera, X), 0.2 * kDeg);
   }
+}
+
+TEST_F(CalibrationSim, CharucoCornersAtTheTruthAndPartialViewsUsed) {
+  const sim::CharucoSpec board_spec;
+  PatternSpec spec;
+  spec.kind = PatternKind::charuco;
+  spec.cols = board_spec.inner_cols;
+  spec.rows = board_spec.inner_rows;
+  spec.square_m = board_spec.square_m;
+  spec.marker_m = board_spec.marker_m;
+  spec.dictionary = board_spec.dictionary;
+  const core::Mesh charuco = sim::make_charuco_plate(board_spec);
+  const std::vector<sim::RigCamera> rig{{{kCam, kLens}, core::Pose::Identity()}};
+  sim::CalibrationViewParams params;
+  params.count = 15;
+  params.seed = 4;
+  auto poses = sim::calibration_views(board_spec, rig, params);
+  // Two views with the board half out of the image: a ChArUco board is still found there.
+  for (int k = 0; k < 2; ++k) {
+    core::Pose shifted = poses[static_cast<std::size_t>(k)];
+    shifted.translation() += shifted.linear() * Eigen::Vector3d(0.12 * (k == 0 ? 1 : -1), 0, 0);
+    poses.push_back(shifted);
+  }
+  sim::Random rng(4);
+  std::vector<PatternView> views;
+  const auto board_points = spec.object_points();
+  double sum = 0, max_err = 0;
+  Eigen::Vector2d bias = Eigen::Vector2d::Zero();
+  int n = 0;
+  for (std::size_t k = 0; k < poses.size(); ++k) {
+    const auto image = sim::render_board_view(renderer, charuco, kCam, kLens, poses[k], sim::ImageNoise{}, rng);
+    PatternView v{"view_" + std::to_string(k), detect_pattern(image, spec)};
+    ASSERT_TRUE(v.detection.found) << v.name << ": " << v.detection.reason;
+    for (std::size_t c = 0; c < v.detection.ids.size(); ++c) {
+      const auto truth = sim::project({kCam, kLens}, poses[k].inverse() * board_points[static_cast<std::size_t>(v.detection.ids[c])]);
+      ASSERT_TRUE(truth.has_value());
+      const Eigen::Vector2d e = v.detection.image_points[c] - *truth;
+      sum += e.norm();
+      max_err = std::max(max_err, e.norm());
+      bias += e;
+      ++n;
+    }
+    if (k >= 15) {
+      EXPECT_LT(v.detection.ids.size(), 54u) << "a partial view";
+    }
+    views.push_back(std::move(v));
+  }
+  bias /= n;
+  std::printf("rendered ChArUco: corner error mean %.3f px, max %.3f px, bias (%.3f, %.3f) px\n", sum / n, max_err,
+              bias.x(), bias.y());
+  EXPECT_LT(sum / n, 0.12);  // 0.09 measured
+  EXPECT_LT(bias.norm(), 0.05);  // no half-pixel shift (OpenCV 4.6's interpolated corners have one)
+  const auto cal = calibrate_camera(views, spec, 640, 480);
+  EXPECT_LT(std::abs(cal.info.camera.fx / kCam.fx - 1), 0.005);
+  EXPECT_LT(std::abs(cal.info.camera.fy / kCam.fy - 1), 0.005);
+  EXPECT_LT(std::abs(cal.info.camera.cx / kCam.cx - 1), 0.005);
+  EXPECT_LT(std::abs(cal.info.camera.cy / kCam.cy - 1), 0.005);
+  EXPECT_TRUE(cal.views[15].used && cal.views[16].used);
 }
 
 }  // namespace

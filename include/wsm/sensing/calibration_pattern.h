@@ -52,7 +52,8 @@ struct PatternSpec {
 WSM_SENSING_EXPORT void parse_pattern_size(std::string_view text, PatternSpec& spec);
 
 struct PatternDetectParams {
-  /// Half side of the corner refinement window, pixels (cv::cornerSubPix).
+  /// Largest half side of the corner refinement window, pixels (cv::cornerSubPix); smaller on
+  /// small boards (0.4 of the corner spacing).
   int refine_window_px = 5;
   /// ChArUco: fewest corners a view must show to be used (a homography needs 4; fewer than 6
   /// give poor poses).
