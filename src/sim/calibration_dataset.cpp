@@ -40,10 +40,14 @@ Eigen::Matrix3d rot(double angle_rad, const Eigen::Vector3d& axis) {
 
 nlohmann::ordered_json camera_json(const DistortedCamera& c) {
   const LensDistortion& d = c.distortion;
-  return {{"fx", c.camera.fx},         {"fy", c.camera.fy},
-          {"cx", c.camera.cx},         {"cy", c.camera.cy},
-          {"width", c.camera.width},   {"height", c.camera.height},
-          {"distortion_model", "plumb_bob"}, {"distortion", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
+  return {{"fx", c.camera.fx},
+          {"fy", c.camera.fy},
+          {"cx", c.camera.cx},
+          {"cy", c.camera.cy},
+          {"width", c.camera.width},
+          {"height", c.camera.height},
+          {"distortion_model", "plumb_bob"},
+          {"distortion", {d.k1, d.k2, d.p1, d.p2, d.k3}}};
 }
 
 nlohmann::ordered_json pose_json(const core::Pose& T) {
@@ -62,7 +66,8 @@ std::string view_name(const char* prefix, std::size_t k) {
 
 core::ImageU8 first_channel(const core::ImageU8& img) {
   core::ImageU8 out(img.width, img.height, 1);
-  for (std::size_t i = 0; i < out.data.size(); ++i) out.data[i] = img.data[i * static_cast<std::size_t>(img.channels)];
+  for (std::size_t i = 0; i < out.data.size(); ++i)
+    out.data[i] = img.data[i * static_cast<std::size_t>(img.channels)];
   return out;
 }
 
@@ -70,7 +75,8 @@ core::ImageU8 first_channel(const core::ImageU8& img) {
 struct Upload {
   render::Renderer& r;
   render::MeshId id;
-  Upload(render::Renderer& renderer, const core::Mesh& mesh) : r(renderer), id(renderer.add_mesh(mesh)) {}
+  Upload(render::Renderer& renderer, const core::Mesh& mesh)
+      : r(renderer), id(renderer.add_mesh(mesh)) {}
   Upload(const Upload&) = delete;
   Upload& operator=(const Upload&) = delete;
   ~Upload() {
@@ -116,22 +122,25 @@ CalibrationViewParams default_placement(const CalibrationDatasetParams& p) {
 
 void validate(const CalibrationDatasetParams& p, const char* where) {
   if (p.views < 0 || p.views > 1000) {
-    throw std::invalid_argument(core::format_message(where, "views=", p.views, " must be 1 ... 1000 (0: the default)"));
+    throw std::invalid_argument(
+        core::format_message(where, "views=", p.views, " must be 1 ... 1000 (0: the default)"));
   }
   core::require_finite_nonnegative(where, "pose_noise_m", p.pose_noise_m);
   core::require_finite_nonnegative(where, "pose_noise_rad", p.pose_noise_rad);
   core::require_finite_nonnegative(where, "ir_sigma_grey", p.ir_sigma_grey);
   core::require_finite_positive(where, "wall_distance_m", p.wall_distance_m);
-  for (const core::Pose* T : {&p.T_left_right, &p.T_gripper_camera, &p.T_base_board, &p.T_color_depth}) {
+  for (const core::Pose* T :
+       {&p.T_left_right, &p.T_gripper_camera, &p.T_base_board, &p.T_color_depth}) {
     if (!core::is_rigid(*T, 1e-6)) {
-      throw std::invalid_argument(core::format_message(where, "a rig or board pose is not a finite rigid motion"));
+      throw std::invalid_argument(
+          core::format_message(where, "a rig or board pose is not a finite rigid motion"));
     }
   }
   const double max_distance_m = p.placement.value_or(default_placement(p)).max_distance_m;
   if (p.kind == CalibrationKind::depth_color && !(p.wall_distance_m > max_distance_m + 0.1)) {
-    throw std::invalid_argument(core::format_message(where, "wall_distance_m=", p.wall_distance_m,
-                                                     " must lie beyond the board's max_distance_m=", max_distance_m,
-                                                     " (by > 0.1 m)"));
+    throw std::invalid_argument(core::format_message(
+        where, "wall_distance_m=", p.wall_distance_m,
+        " must lie beyond the board's max_distance_m=", max_distance_m, " (by > 0.1 m)"));
   }
 }
 
@@ -146,8 +155,10 @@ nlohmann::ordered_json pattern_json(const CalibrationDatasetParams& p) {
             {"dictionary", c.dictionary},
             {"margin_squares", c.margin_squares},
             {"thickness_m", c.thickness_m},
-            {"frame", "OpenCV's CharucoBoard: origin at the squares' top-left outer corner, inner corner (i, j) at "
-                      "((i+1)*square_m, (j+1)*square_m, 0) with id j*inner_cols + i, z into the board"}};
+            {"frame",
+             "OpenCV's CharucoBoard: origin at the squares' top-left outer corner, inner corner "
+             "(i, j) at "
+             "((i+1)*square_m, (j+1)*square_m, 0) with id j*inner_cols + i, z into the board"}};
   }
   const ChessboardSpec& b = p.board;
   return {{"type", "chessboard"},
@@ -156,15 +167,17 @@ nlohmann::ordered_json pattern_json(const CalibrationDatasetParams& p) {
           {"square_m", b.square_m},
           {"margin_squares", b.margin_squares},
           {"thickness_m", b.thickness_m},
-          {"frame", "origin at the first inner corner, x along inner_cols, y along rows, z into the board"}};
+          {"frame",
+           "origin at the first inner corner, x along inner_cols, y along rows, z into the board"}};
 }
 
 nlohmann::ordered_json common_json(const CalibrationDatasetParams& p, int views) {
-  return {{"kind", to_string(p.kind)},
-          {"seed", p.seed},
-          {"view_count", views},
-          {"pattern", pattern_json(p)},
-          {"image_noise", {{"supersample", p.noise.supersample}, {"sigma_grey", p.noise.sigma_grey}}}};
+  return {
+      {"kind", to_string(p.kind)},
+      {"seed", p.seed},
+      {"view_count", views},
+      {"pattern", pattern_json(p)},
+      {"image_noise", {{"supersample", p.noise.supersample}, {"sigma_grey", p.noise.sigma_grey}}}};
 }
 
 // "x y z qx qy qz qw" of a pose: metres, unit quaternion with qw >= 0.
@@ -173,8 +186,8 @@ std::string pose_line(const core::Pose& T) {
   q.normalize();
   if (q.w() < 0) q.coeffs() = -q.coeffs();
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%.9f %.9f %.9f %.12f %.12f %.12f %.12f", T.translation().x(), T.translation().y(),
-                T.translation().z(), q.x(), q.y(), q.z(), q.w());
+  std::snprintf(buf, sizeof buf, "%.9f %.9f %.9f %.12f %.12f %.12f %.12f", T.translation().x(),
+                T.translation().y(), T.translation().z(), q.x(), q.y(), q.z(), q.w());
   return buf;
 }
 
@@ -182,17 +195,21 @@ std::string pose_line(const core::Pose& T) {
 
 const char* to_string(CalibrationKind kind) {
   switch (kind) {
-    case CalibrationKind::camera: return "camera";
-    case CalibrationKind::stereo: return "stereo";
-    case CalibrationKind::hand_eye: return "hand-eye";
-    case CalibrationKind::depth_color: return "depth-color";
+    case CalibrationKind::camera:
+      return "camera";
+    case CalibrationKind::stereo:
+      return "stereo";
+    case CalibrationKind::hand_eye:
+      return "hand-eye";
+    case CalibrationKind::depth_color:
+      return "depth-color";
   }
   return "unknown";
 }
 
 std::optional<CalibrationKind> parse_calibration_kind(std::string_view name) {
-  for (const CalibrationKind k :
-       {CalibrationKind::camera, CalibrationKind::stereo, CalibrationKind::hand_eye, CalibrationKind::depth_color}) {
+  for (const CalibrationKind k : {CalibrationKind::camera, CalibrationKind::stereo,
+                                  CalibrationKind::hand_eye, CalibrationKind::depth_color}) {
     if (name == to_string(k)) return k;
   }
   return std::nullopt;
@@ -216,7 +233,8 @@ DistortedCamera tof_camera() {
 }
 
 core::Pose tof_T_color_depth() {
-  return pose(rot(0.2 * kDeg, Eigen::Vector3d::UnitZ()) * rot(-0.6 * kDeg, Eigen::Vector3d::UnitY()) *
+  return pose(rot(0.2 * kDeg, Eigen::Vector3d::UnitZ()) *
+                  rot(-0.6 * kDeg, Eigen::Vector3d::UnitY()) *
                   rot(0.4 * kDeg, Eigen::Vector3d::UnitX()),
               Eigen::Vector3d(0.025, 0.0008, -0.0012));
 }
@@ -230,7 +248,8 @@ core::Pose hand_eye_T_base_board() {
   // turned 20° about the vertical.
   Eigen::Matrix3d face_up;
   face_up << 0, 1, 0, 1, 0, 0, 0, 0, -1;
-  return pose(rot(20 * kDeg, Eigen::Vector3d::UnitZ()) * face_up, Eigen::Vector3d(0.40, -0.12, 0.005));
+  return pose(rot(20 * kDeg, Eigen::Vector3d::UnitZ()) * face_up,
+              Eigen::Vector3d(0.40, -0.12, 0.005));
 }
 
 CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, const fs::path& dir,
@@ -253,8 +272,8 @@ CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, con
   if (p.kind == CalibrationKind::depth_color) rig.push_back({p.depth_camera, p.T_color_depth});
   const bool charuco = p.pattern == CalibrationPattern::charuco;
   // These validate the board and the cameras.
-  const std::vector<core::Pose> views =
-      charuco ? calibration_views(p.charuco, rig, placement) : calibration_views(p.board, rig, placement);
+  const std::vector<core::Pose> views = charuco ? calibration_views(p.charuco, rig, placement)
+                                                : calibration_views(p.board, rig, placement);
 
   std::error_code ec;
   fs::create_directories(dir, ec);
@@ -265,7 +284,8 @@ CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, con
   nlohmann::ordered_json names = nlohmann::ordered_json::array();
   nlohmann::ordered_json poses = nlohmann::ordered_json::array();
   auto board_image = [&](const DistortedCamera& cam, const core::Pose& T) {
-    return first_channel(render_board_view(renderer, plate, cam.camera, cam.distortion, T, p.noise, image_rng));
+    return first_channel(
+        render_board_view(renderer, plate, cam.camera, cam.distortion, T, p.noise, image_rng));
   };
 
   switch (p.kind) {
@@ -307,9 +327,11 @@ CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, con
         const core::Pose T_base_gripper = p.T_base_board * views[k] * T_camera_gripper;
         // The arm's report: the true pose perturbed per axis (translation in the base frame,
         // rotation about the gripper's own axes), as joint encoder and model errors give it.
-        Eigen::Vector3d w(pose_rng.normal(0, p.pose_noise_rad), pose_rng.normal(0, p.pose_noise_rad),
+        Eigen::Vector3d w(pose_rng.normal(0, p.pose_noise_rad),
+                          pose_rng.normal(0, p.pose_noise_rad),
                           pose_rng.normal(0, p.pose_noise_rad));
-        const Eigen::Vector3d dt(pose_rng.normal(0, p.pose_noise_m), pose_rng.normal(0, p.pose_noise_m),
+        const Eigen::Vector3d dt(pose_rng.normal(0, p.pose_noise_m),
+                                 pose_rng.normal(0, p.pose_noise_m),
                                  pose_rng.normal(0, p.pose_noise_m));
         core::Pose measured = T_base_gripper;
         if (w.norm() > 0) measured.linear() = T_base_gripper.linear() * rot(w.norm(), w);
@@ -323,9 +345,10 @@ CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, con
       truth["camera"] = camera_json(p.camera);
       truth["T_gripper_camera"] = pose_json(p.T_gripper_camera);
       truth["T_base_board"] = pose_json(p.T_base_board);
-      truth["arm_pose_noise"] = {{"translation_m_per_axis", p.pose_noise_m},
-                                 {"rotation_rad_per_axis", p.pose_noise_rad},
-                                 {"file", "arm_poses.txt: name x y z qx qy qz qw (T_base_gripper, measured)"}};
+      truth["arm_pose_noise"] = {
+          {"translation_m_per_axis", p.pose_noise_m},
+          {"rotation_rad_per_axis", p.pose_noise_rad},
+          {"file", "arm_poses.txt: name x y z qx qy qz qw (T_base_gripper, measured)"}};
       truth["views"] = names;
       truth["T_base_gripper"] = gripper;
       truth["T_board_camera"] = poses;
@@ -336,17 +359,21 @@ CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer, con
       core::Mesh wall_mesh = core::make_rectangle(12, 12);
       wall_mesh.colors.assign(wall_mesh.vertices.size(), kWall);
       const Upload wall(renderer, wall_mesh);
-      const core::Pose T_color_wall = pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, p.wall_distance_m));
+      const core::Pose T_color_wall =
+          pose(Eigen::Matrix3d::Identity(), Eigen::Vector3d(0, 0, p.wall_distance_m));
       for (std::size_t k = 0; k < views.size(); ++k) {
         const core::Pose& T_board_color = views[k];
         const core::Pose T_board_depth = T_board_color * p.T_color_depth;
         const render::Instance scene[2] = {{plate_mesh.id, core::Pose::Identity(), 1},
                                            {wall.id, T_board_color * T_color_wall, 2}};
-        const detail::DistortedRender color = detail::render_distorted(
-            renderer, scene, p.camera, T_board_color, p.noise.supersample, kBackground, false, where);
-        const detail::DistortedRender tof = detail::render_distorted(
-            renderer, scene, p.depth_camera, T_board_depth, p.noise.supersample, kBackground, true, where);
-        const std::string c = view_name("color", k), d = view_name("depth", k), ir = view_name("ir", k);
+        const detail::DistortedRender color =
+            detail::render_distorted(renderer, scene, p.camera, T_board_color, p.noise.supersample,
+                                     kBackground, false, where);
+        const detail::DistortedRender tof =
+            detail::render_distorted(renderer, scene, p.depth_camera, T_board_depth,
+                                     p.noise.supersample, kBackground, true, where);
+        const std::string c = view_name("color", k), d = view_name("depth", k),
+                          ir = view_name("ir", k);
         out.image(c, detail::to_u8(color.grey, p.noise.sigma_grey, 3, image_rng));
         out.depth(d, p.tof_noise ? apply_tof_noise(tof.depth, p.tof, depth_rng) : tof.depth);
         out.image(ir, detail::to_u8(tof.grey, p.ir_sigma_grey, 1, image_rng));

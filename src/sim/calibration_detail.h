@@ -18,8 +18,8 @@ inline constexpr std::uint8_t kBlack = 20, kWhite = 235;
 /// row 0 at y0, column 0 at x0) and whose body fills 0 ≤ z ≤ thickness_m, printed with `print`
 /// (RGB; its texels map onto the face exactly, so that edges on texel boundaries stay there), and
 /// plain white sides and back.
-[[nodiscard]] core::Mesh make_plate(const core::ImageU8& print, double x0, double y0, double x1, double y1,
-                                    double thickness_m);
+[[nodiscard]] core::Mesh make_plate(const core::ImageU8& print, double x0, double y0, double x1,
+                                    double y1, double thickness_m);
 
 /// The inverse plumb_bob model with the fold radius found once, for the many pixels of a render.
 class Undistorter {
@@ -38,21 +38,25 @@ class Undistorter {
 void validate_distortion(const LensDistortion& d, const char* where);
 
 struct DistortedRender {
-  core::ImageF32 grey;   ///< 0 ... 255, each pixel the mean of supersample² samples over its area
-  core::ImageF32 depth;  ///< metres along +z at each pixel centre (the nearest render pixel); NaN = none
+  core::ImageF32 grey;  ///< 0 ... 255, each pixel the mean of supersample² samples over its area
+  core::ImageF32
+      depth;  ///< metres along +z at each pixel centre (the nearest render pixel); NaN = none
 };
 
 /// The instances seen from T_world_camera through `camera` (see render_board_view): a pinhole
 /// render at `supersample`× over the ideal rays the distorted image needs, resampled. `depth`
 /// only when `with_depth`. Throws std::invalid_argument for a bad camera or supersample, or a
 /// distortion that does not invert over the image.
-[[nodiscard]] DistortedRender render_distorted(render::Renderer& renderer, std::span<const render::Instance> instances,
-                                               const DistortedCamera& camera, const core::Pose& T_world_camera,
-                                               int supersample, core::Rgb8 background, bool with_depth,
+[[nodiscard]] DistortedRender render_distorted(render::Renderer& renderer,
+                                               std::span<const render::Instance> instances,
+                                               const DistortedCamera& camera,
+                                               const core::Pose& T_world_camera, int supersample,
+                                               core::Rgb8 background, bool with_depth,
                                                const char* where);
 
 /// Grey levels + Gaussian noise of `sigma`, rounded and clamped, into `channels` (1 or 3) equal
 /// channels.
-[[nodiscard]] core::ImageU8 to_u8(const core::ImageF32& grey, double sigma, int channels, Random& rng);
+[[nodiscard]] core::ImageU8 to_u8(const core::ImageF32& grey, double sigma, int channels,
+                                  Random& rng);
 
 }  // namespace wsm::sim::detail

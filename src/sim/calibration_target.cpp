@@ -24,20 +24,22 @@ constexpr core::Rgb8 kBackground{110, 110, 110};
 
 void validate_spec(const ChessboardSpec& s, const char* where) {
   if (s.inner_cols < 3 || s.inner_rows < 3 || s.inner_cols > 100 || s.inner_rows > 100) {
-    throw std::invalid_argument(core::format_message(where, "inner corners ", s.inner_cols, " x ", s.inner_rows,
-                                                     " must be 3 ... 100 each (cv::findChessboardCorners needs > 2)"));
+    throw std::invalid_argument(
+        core::format_message(where, "inner corners ", s.inner_cols, " x ", s.inner_rows,
+                             " must be 3 ... 100 each (cv::findChessboardCorners needs > 2)"));
   }
   core::require_finite_positive(where, "square_m", s.square_m);
   core::require_finite_positive(where, "thickness_m", s.thickness_m);
   if (s.margin_squares < 0 || s.margin_squares > 10) {
-    throw std::invalid_argument(core::format_message(where, "margin_squares=", s.margin_squares, " must be 0 ... 10"));
+    throw std::invalid_argument(
+        core::format_message(where, "margin_squares=", s.margin_squares, " must be 0 ... 10"));
   }
 }
 
 // Appends a planar quad p0 p1 p2 p3 (in order around it) with one normal and its UVs, wound
 // counter-clockwise seen from the side `outward` points to.
-void add_quad(core::Mesh& m, const std::array<Eigen::Vector3f, 4>& p, const Eigen::Vector3f& outward,
-              const std::array<Eigen::Vector2f, 4>& uv) {
+void add_quad(core::Mesh& m, const std::array<Eigen::Vector3f, 4>& p,
+              const Eigen::Vector3f& outward, const std::array<Eigen::Vector2f, 4>& uv) {
   const auto base = static_cast<std::uint32_t>(m.vertices.size());
   for (int k = 0; k < 4; ++k) {
     m.vertices.push_back(p[static_cast<std::size_t>(k)]);
@@ -56,15 +58,16 @@ void add_quad(core::Mesh& m, const std::array<Eigen::Vector3f, 4>& p, const Eige
 
 // The squares' outer corners (the pattern's boundary), board frame.
 std::array<Eigen::Vector3d, 4> outer_corners(const ChessboardSpec& s) {
-  const double x0 = -s.square_m, y0 = -s.square_m, x1 = s.inner_cols * s.square_m, y1 = s.inner_rows * s.square_m;
+  const double x0 = -s.square_m, y0 = -s.square_m, x1 = s.inner_cols * s.square_m,
+               y1 = s.inner_rows * s.square_m;
   return {Eigen::Vector3d(x0, y0, 0), Eigen::Vector3d(x1, y0, 0), Eigen::Vector3d(x1, y1, 0),
           Eigen::Vector3d(x0, y1, 0)};
 }
 
 // Whether the pattern is seen whole by one camera at T_board_camera (see calibration_views).
-bool sees_board(const RigCamera& rc, const detail::Undistorter& inverse, const core::Pose& T_board_camera,
-                const std::vector<Eigen::Vector3d>& corners, const std::array<Eigen::Vector3d, 4>& outer,
-                double margin_px) {
+bool sees_board(const RigCamera& rc, const detail::Undistorter& inverse,
+                const core::Pose& T_board_camera, const std::vector<Eigen::Vector3d>& corners,
+                const std::array<Eigen::Vector3d, 4>& outer, double margin_px) {
   // The printed face z = 0 faces the camera when the camera centre lies on its −z side.
   if (!(T_board_camera.translation().z() < 0)) return false;
   const core::Pose T_camera_board = T_board_camera.inverse();
@@ -99,7 +102,8 @@ std::vector<Eigen::Vector3d> chessboard_corners(const ChessboardSpec& spec) {
   std::vector<Eigen::Vector3d> out;
   out.reserve(static_cast<std::size_t>(spec.inner_cols * spec.inner_rows));
   for (int j = 0; j < spec.inner_rows; ++j) {
-    for (int i = 0; i < spec.inner_cols; ++i) out.emplace_back(i * spec.square_m, j * spec.square_m, 0.0);
+    for (int i = 0; i < spec.inner_cols; ++i)
+      out.emplace_back(i * spec.square_m, j * spec.square_m, 0.0);
   }
   return out;
 }
@@ -108,11 +112,13 @@ core::Mesh make_chessboard_plate(const ChessboardSpec& spec, int px_per_square) 
   constexpr const char* where = "wsm::sim::make_chessboard_plate";
   validate_spec(spec, where);
   if (px_per_square < 4 || px_per_square > 256) {
-    throw std::invalid_argument(core::format_message(where, "px_per_square=", px_per_square, " must be 4 ... 256"));
+    throw std::invalid_argument(
+        core::format_message(where, "px_per_square=", px_per_square, " must be 4 ... 256"));
   }
   const int m = spec.margin_squares;
   const int squares_x = spec.inner_cols + 1, squares_y = spec.inner_rows + 1;
-  const int print_w = (squares_x + 2 * m) * px_per_square, print_h = (squares_y + 2 * m) * px_per_square;
+  const int print_w = (squares_x + 2 * m) * px_per_square,
+            print_h = (squares_y + 2 * m) * px_per_square;
   if (print_w > 8000 || print_h > 8000) {
     throw std::invalid_argument(core::format_message(where, "texture ", print_w, " x ", print_h,
                                                      " texels exceeds 8000: lower px_per_square"));
@@ -130,12 +136,12 @@ core::Mesh make_chessboard_plate(const ChessboardSpec& spec, int px_per_square) 
   // Square a spans x ∈ [(a − 1)·s, a·s] (the first inner corner is the top-left square's
   // bottom-right corner), plus the margin.
   const double s = spec.square_m;
-  return detail::make_plate(print, -(1 + m) * s, -(1 + m) * s, (spec.inner_cols + m) * s, (spec.inner_rows + m) * s,
-                            spec.thickness_m);
+  return detail::make_plate(print, -(1 + m) * s, -(1 + m) * s, (spec.inner_cols + m) * s,
+                            (spec.inner_rows + m) * s, spec.thickness_m);
 }
 
-core::Mesh detail::make_plate(const core::ImageU8& print, double x0d, double y0d, double x1d, double y1d,
-                              double thickness_m) {
+core::Mesh detail::make_plate(const core::ImageU8& print, double x0d, double y0d, double x1d,
+                              double y1d, double thickness_m) {
   // A plain white strip right of the print holds the colour of the sides and back. It is also
   // what GL_REPEAT's bilinear filter blends into the print's outermost half texel (left and
   // right edges), which is white margin or square there: no visible seam.
@@ -153,27 +159,35 @@ core::Mesh detail::make_plate(const core::ImageU8& print, double x0d, double y0d
   const auto t = static_cast<float>(thickness_m);
   // Texture u runs with x; texture rows (row 0 at uv v = 1, see core::Mesh) with y.
   const float u1 = static_cast<float>(print_w) / static_cast<float>(tex_w);
-  const Eigen::Vector2f plain(static_cast<float>(print_w + strip / 2) / static_cast<float>(tex_w), 0.5f);
+  const Eigen::Vector2f plain(static_cast<float>(print_w + strip / 2) / static_cast<float>(tex_w),
+                              0.5f);
   const std::array<Eigen::Vector2f, 4> plain_uv{plain, plain, plain, plain};
   // Printed face z = 0, seen from −z.
-  add_quad(mesh, {Eigen::Vector3f(x0, y0, 0), Eigen::Vector3f(x1, y0, 0), Eigen::Vector3f(x1, y1, 0),
-                  Eigen::Vector3f(x0, y1, 0)},
+  add_quad(mesh,
+           {Eigen::Vector3f(x0, y0, 0), Eigen::Vector3f(x1, y0, 0), Eigen::Vector3f(x1, y1, 0),
+            Eigen::Vector3f(x0, y1, 0)},
            -Eigen::Vector3f::UnitZ(),
-           {Eigen::Vector2f(0, 1), Eigen::Vector2f(u1, 1), Eigen::Vector2f(u1, 0), Eigen::Vector2f(0, 0)});
-  add_quad(mesh, {Eigen::Vector3f(x0, y0, t), Eigen::Vector3f(x1, y0, t), Eigen::Vector3f(x1, y1, t),
-                  Eigen::Vector3f(x0, y1, t)},
+           {Eigen::Vector2f(0, 1), Eigen::Vector2f(u1, 1), Eigen::Vector2f(u1, 0),
+            Eigen::Vector2f(0, 0)});
+  add_quad(mesh,
+           {Eigen::Vector3f(x0, y0, t), Eigen::Vector3f(x1, y0, t), Eigen::Vector3f(x1, y1, t),
+            Eigen::Vector3f(x0, y1, t)},
            Eigen::Vector3f::UnitZ(), plain_uv);
-  add_quad(mesh, {Eigen::Vector3f(x0, y0, 0), Eigen::Vector3f(x1, y0, 0), Eigen::Vector3f(x1, y0, t),
-                  Eigen::Vector3f(x0, y0, t)},
+  add_quad(mesh,
+           {Eigen::Vector3f(x0, y0, 0), Eigen::Vector3f(x1, y0, 0), Eigen::Vector3f(x1, y0, t),
+            Eigen::Vector3f(x0, y0, t)},
            -Eigen::Vector3f::UnitY(), plain_uv);
-  add_quad(mesh, {Eigen::Vector3f(x0, y1, 0), Eigen::Vector3f(x1, y1, 0), Eigen::Vector3f(x1, y1, t),
-                  Eigen::Vector3f(x0, y1, t)},
+  add_quad(mesh,
+           {Eigen::Vector3f(x0, y1, 0), Eigen::Vector3f(x1, y1, 0), Eigen::Vector3f(x1, y1, t),
+            Eigen::Vector3f(x0, y1, t)},
            Eigen::Vector3f::UnitY(), plain_uv);
-  add_quad(mesh, {Eigen::Vector3f(x0, y0, 0), Eigen::Vector3f(x0, y1, 0), Eigen::Vector3f(x0, y1, t),
-                  Eigen::Vector3f(x0, y0, t)},
+  add_quad(mesh,
+           {Eigen::Vector3f(x0, y0, 0), Eigen::Vector3f(x0, y1, 0), Eigen::Vector3f(x0, y1, t),
+            Eigen::Vector3f(x0, y0, t)},
            -Eigen::Vector3f::UnitX(), plain_uv);
-  add_quad(mesh, {Eigen::Vector3f(x1, y0, 0), Eigen::Vector3f(x1, y1, 0), Eigen::Vector3f(x1, y1, t),
-                  Eigen::Vector3f(x1, y0, t)},
+  add_quad(mesh,
+           {Eigen::Vector3f(x1, y0, 0), Eigen::Vector3f(x1, y1, 0), Eigen::Vector3f(x1, y1, t),
+            Eigen::Vector3f(x1, y0, t)},
            Eigen::Vector3f::UnitX(), plain_uv);
   return mesh;
 }
@@ -193,16 +207,18 @@ std::optional<Eigen::Vector2d> undistort(const LensDistortion& d, const Eigen::V
 std::optional<Eigen::Vector2d> project(const DistortedCamera& c, const Eigen::Vector3d& p) {
   if (!p.allFinite() || !(p.z() > 0)) return std::nullopt;
   const Eigen::Vector2d xy_d = distort(c.distortion, Eigen::Vector2d(p.x() / p.z(), p.y() / p.z()));
-  return Eigen::Vector2d(c.camera.fx * xy_d.x() + c.camera.cx, c.camera.fy * xy_d.y() + c.camera.cy);
+  return Eigen::Vector2d(c.camera.fx * xy_d.x() + c.camera.cx,
+                         c.camera.fy * xy_d.y() + c.camera.cy);
 }
 
 namespace detail {
 
 void validate_distortion(const LensDistortion& d, const char* where) {
-  if (!std::isfinite(d.k1) || !std::isfinite(d.k2) || !std::isfinite(d.p1) || !std::isfinite(d.p2) ||
-      !std::isfinite(d.k3)) {
-    throw std::invalid_argument(core::format_message(where, "distortion (", d.k1, ", ", d.k2, ", ", d.p1, ", ", d.p2,
-                                                     ", ", d.k3, ") must be finite"));
+  if (!std::isfinite(d.k1) || !std::isfinite(d.k2) || !std::isfinite(d.p1) ||
+      !std::isfinite(d.p2) || !std::isfinite(d.k3)) {
+    throw std::invalid_argument(core::format_message(where, "distortion (", d.k1, ", ", d.k2, ", ",
+                                                     d.p1, ", ", d.p2, ", ", d.k3,
+                                                     ") must be finite"));
   }
 }
 
@@ -247,29 +263,35 @@ std::optional<Eigen::Vector2d> Undistorter::operator()(const Eigen::Vector2d& xy
   return std::nullopt;
 }
 
-DistortedRender render_distorted(render::Renderer& renderer, std::span<const render::Instance> instances,
-                                 const DistortedCamera& dc, const core::Pose& T_world_camera, int supersample,
-                                 core::Rgb8 background, bool with_depth, const char* where) {
+DistortedRender render_distorted(render::Renderer& renderer,
+                                 std::span<const render::Instance> instances,
+                                 const DistortedCamera& dc, const core::Pose& T_world_camera,
+                                 int supersample, core::Rgb8 background, bool with_depth,
+                                 const char* where) {
   const core::PinholeCamera& cam = dc.camera;
   cam.validate(where);
   validate_distortion(dc.distortion, where);
   if (supersample < 1 || supersample > 8) {
-    throw std::invalid_argument(core::format_message(where, "supersample=", supersample, " must be 1 ... 8"));
+    throw std::invalid_argument(
+        core::format_message(where, "supersample=", supersample, " must be 1 ... 8"));
   }
   if (!core::is_rigid(T_world_camera, 1e-6)) {
-    throw std::invalid_argument(core::format_message(where, "camera pose is not a finite rigid motion"));
+    throw std::invalid_argument(
+        core::format_message(where, "camera pose is not a finite rigid motion"));
   }
   const Undistorter inverse(dc.distortion);
-  auto ideal = [&](double u, double v) { return inverse(Eigen::Vector2d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy)); };
+  auto ideal = [&](double u, double v) {
+    return inverse(Eigen::Vector2d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy));
+  };
   // The ideal rays the image needs: its pixel boundary (every half pixel) and a grid inside.
   Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
   auto extend = [&](double u, double v) {
     const auto xy = ideal(u, v);
     if (!xy) {
       throw std::invalid_argument(core::format_message(
-          where, "distortion (", dc.distortion.k1, ", ", dc.distortion.k2, ", ", dc.distortion.p1, ", ",
-          dc.distortion.p2, ", ", dc.distortion.k3, ") does not invert at pixel (", u, ", ", v,
-          "): the lens model folds over inside the image; use smaller coefficients"));
+          where, "distortion (", dc.distortion.k1, ", ", dc.distortion.k2, ", ", dc.distortion.p1,
+          ", ", dc.distortion.p2, ", ", dc.distortion.k3, ") does not invert at pixel (", u, ", ",
+          v, "): the lens model folds over inside the image; use smaller coefficients"));
     }
     lo = lo.cwiseMin(*xy);
     hi = hi.cwiseMax(*xy);
@@ -294,21 +316,25 @@ DistortedRender render_distorted(render::Renderer& renderer, std::span<const ren
   rc.fx = s * cam.fx;
   rc.fy = s * cam.fy;
   const double cx0 = s * (cam.cx + 0.5) - 0.5, cy0 = s * (cam.cy + 0.5) - 0.5;
-  const double ox = std::ceil(2.0 - (rc.fx * lo.x() + cx0)), oy = std::ceil(2.0 - (rc.fy * lo.y() + cy0));
+  const double ox = std::ceil(2.0 - (rc.fx * lo.x() + cx0)),
+               oy = std::ceil(2.0 - (rc.fy * lo.y() + cy0));
   rc.cx = cx0 + ox;
   rc.cy = cy0 + oy;
-  const double w_need = std::ceil(rc.fx * hi.x() + rc.cx + 3.0), h_need = std::ceil(rc.fy * hi.y() + rc.cy + 3.0);
+  const double w_need = std::ceil(rc.fx * hi.x() + rc.cx + 3.0),
+               h_need = std::ceil(rc.fy * hi.y() + rc.cy + 3.0);
   if (!(w_need <= 8192 && h_need <= 8192)) {
-    throw std::invalid_argument(core::format_message(where, "the undistorted render would be ", w_need, " x ", h_need,
-                                                     " px (at most 8192): lower supersample or the distortion"));
+    throw std::invalid_argument(
+        core::format_message(where, "the undistorted render would be ", w_need, " x ", h_need,
+                             " px (at most 8192): lower supersample or the distortion"));
   }
   rc.width = static_cast<int>(w_need);
   rc.height = static_cast<int>(h_need);
-  const render::RenderResult r =
-      renderer.render(render::View{rc, T_world_camera}, instances, {.background = background, .shading = true});
+  const render::RenderResult r = renderer.render(render::View{rc, T_world_camera}, instances,
+                                                 {.background = background, .shading = true});
   core::ImageF32 grey_r(rc.width, rc.height, 1);
   for (std::size_t i = 0; i < grey_r.data.size(); ++i) {
-    grey_r.data[i] = 0.299f * r.color.data[3 * i] + 0.587f * r.color.data[3 * i + 1] + 0.114f * r.color.data[3 * i + 2];
+    grey_r.data[i] = 0.299f * r.color.data[3 * i] + 0.587f * r.color.data[3 * i + 1] +
+                     0.114f * r.color.data[3 * i + 2];
   }
   const float bg = 0.299f * background.r + 0.587f * background.g + 0.114f * background.b;
   auto bilinear = [&](double ur, double vr) -> float {
@@ -321,7 +347,8 @@ DistortedRender render_distorted(render::Renderer& renderer, std::span<const ren
   };
   DistortedRender out;
   out.grey = core::ImageF32(cam.width, cam.height, 1);
-  if (with_depth) out.depth = core::ImageF32(cam.width, cam.height, 1, std::numeric_limits<float>::quiet_NaN());
+  if (with_depth)
+    out.depth = core::ImageF32(cam.width, cam.height, 1, std::numeric_limits<float>::quiet_NaN());
   const float inv = 1.0f / static_cast<float>(s * s);
   for (int v = 0; v < cam.height; ++v) {
     for (int u = 0; u < cam.width; ++u) {
@@ -336,7 +363,8 @@ DistortedRender render_distorted(render::Renderer& renderer, std::span<const ren
       if (with_depth) {
         const auto xy = ideal(u, v);
         if (!xy) continue;
-        const long i = std::lround(rc.fx * xy->x() + rc.cx), j = std::lround(rc.fy * xy->y() + rc.cy);
+        const long i = std::lround(rc.fx * xy->x() + rc.cx),
+                   j = std::lround(rc.fy * xy->y() + rc.cy);
         if (i >= 0 && j >= 0 && i < rc.width && j < rc.height) {
           out.depth.at(u, v) = r.depth.at(static_cast<int>(i), static_cast<int>(j));
         }
@@ -351,65 +379,80 @@ core::ImageU8 to_u8(const core::ImageF32& grey, double sigma, int channels, Rand
   for (std::size_t i = 0; i < grey.pixel_count(); ++i) {
     const double g = sigma > 0 ? grey.data[i] + rng.normal(0, sigma) : grey.data[i];
     const auto q = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
-    for (int c = 0; c < channels; ++c) out.data[i * static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)] = q;
+    for (int c = 0; c < channels; ++c)
+      out.data[i * static_cast<std::size_t>(channels) + static_cast<std::size_t>(c)] = q;
   }
   return out;
 }
 
 }  // namespace detail
 
-std::vector<core::Pose> calibration_views(const ChessboardSpec& spec, const core::PinholeCamera& camera,
-                                          const LensDistortion& distortion, const CalibrationViewParams& params) {
+std::vector<core::Pose> calibration_views(const ChessboardSpec& spec,
+                                          const core::PinholeCamera& camera,
+                                          const LensDistortion& distortion,
+                                          const CalibrationViewParams& params) {
   const RigCamera rig[1] = {{{camera, distortion}, core::Pose::Identity()}};
   return calibration_views(spec, rig, params);
 }
 
-std::vector<core::Pose> calibration_views(const ChessboardSpec& spec, std::span<const RigCamera> rig,
+std::vector<core::Pose> calibration_views(const ChessboardSpec& spec,
+                                          std::span<const RigCamera> rig,
                                           const CalibrationViewParams& p) {
   constexpr const char* where = "wsm::sim::calibration_views";
   validate_spec(spec, where);
-  if (rig.empty()) throw std::invalid_argument(core::format_message(where, "the rig has no camera"));
+  if (rig.empty())
+    throw std::invalid_argument(core::format_message(where, "the rig has no camera"));
   if (p.count < 1 || p.count > 10000) {
-    throw std::invalid_argument(core::format_message(where, "count=", p.count, " must be 1 ... 10000"));
+    throw std::invalid_argument(
+        core::format_message(where, "count=", p.count, " must be 1 ... 10000"));
   }
   core::require_finite_positive(where, "min_distance_m", p.min_distance_m);
   core::require_finite_positive(where, "max_distance_m", p.max_distance_m);
   if (p.max_distance_m < p.min_distance_m) {
-    throw std::invalid_argument(core::format_message(where, "max_distance_m=", p.max_distance_m,
-                                                     " must be >= min_distance_m=", p.min_distance_m));
+    throw std::invalid_argument(
+        core::format_message(where, "max_distance_m=", p.max_distance_m,
+                             " must be >= min_distance_m=", p.min_distance_m));
   }
   core::require_finite_nonnegative(where, "min_margin_px", p.min_margin_px);
-  if (!(p.max_tilt_rad >= 0 && p.max_tilt_rad <= 1.2) || !(p.max_roll_rad >= 0 && p.max_roll_rad <= std::numbers::pi)) {
-    throw std::invalid_argument(core::format_message(where, "max_tilt_rad=", p.max_tilt_rad, " must be in [0, 1.2] and max_roll_rad=",
-                                                     p.max_roll_rad, " in [0, pi]"));
+  if (!(p.max_tilt_rad >= 0 && p.max_tilt_rad <= 1.2) ||
+      !(p.max_roll_rad >= 0 && p.max_roll_rad <= std::numbers::pi)) {
+    throw std::invalid_argument(core::format_message(
+        where, "max_tilt_rad=", p.max_tilt_rad,
+        " must be in [0, 1.2] and max_roll_rad=", p.max_roll_rad, " in [0, pi]"));
   }
   std::vector<detail::Undistorter> undistorters;
   for (const RigCamera& rc : rig) {
     rc.camera.camera.validate(where);
     detail::validate_distortion(rc.camera.distortion, where);
     if (!core::is_rigid(rc.T_first_this, 1e-6)) {
-      throw std::invalid_argument(core::format_message(where, "a rig camera's pose is not a finite rigid motion"));
+      throw std::invalid_argument(
+          core::format_message(where, "a rig camera's pose is not a finite rigid motion"));
     }
     undistorters.emplace_back(rc.camera.distortion);
     // A necessary condition: facing the camera at max_distance_m, the inner corners must fit
     // with the margin and the squares' outer corners inside the image (tilted, rolled or nearer
     // the board only grows or leaves the image). The distance each needs, from f·size / room.
     const core::PinholeCamera& c = rc.camera.camera;
-    const double outer_w = (spec.inner_cols + 1) * spec.square_m, outer_h = (spec.inner_rows + 1) * spec.square_m;
-    const double inner_w = (spec.inner_cols - 1) * spec.square_m, inner_h = (spec.inner_rows - 1) * spec.square_m;
+    const double outer_w = (spec.inner_cols + 1) * spec.square_m,
+                 outer_h = (spec.inner_rows + 1) * spec.square_m;
+    const double inner_w = (spec.inner_cols - 1) * spec.square_m,
+                 inner_h = (spec.inner_rows - 1) * spec.square_m;
     const double room_w = c.width - 2 * p.min_margin_px, room_h = c.height - 2 * p.min_margin_px;
-    const double need = std::max({c.fx * inner_w / std::max(room_w, 1e-9), c.fy * inner_h / std::max(room_h, 1e-9),
-                                  c.fx * outer_w / (c.width - 3.0), c.fy * outer_h / (c.height - 3.0)});
+    const double need =
+        std::max({c.fx * inner_w / std::max(room_w, 1e-9), c.fy * inner_h / std::max(room_h, 1e-9),
+                  c.fx * outer_w / (c.width - 3.0), c.fy * outer_h / (c.height - 3.0)});
     if (!(room_w > 0 && room_h > 0 && need < p.max_distance_m)) {
       throw std::invalid_argument(core::format_message(
-          where, "the board (squares ", outer_w, " x ", outer_h, " m) does not fit into the ", c.width, " x ", c.height,
-          " image with min_margin_px=", p.min_margin_px, " even facing the camera at max_distance_m=", p.max_distance_m,
+          where, "the board (squares ", outer_w, " x ", outer_h, " m) does not fit into the ",
+          c.width, " x ", c.height, " image with min_margin_px=", p.min_margin_px,
+          " even facing the camera at max_distance_m=", p.max_distance_m,
           ": raise max_distance_m above ", need, " or use a smaller board"));
     }
   }
   const std::vector<Eigen::Vector3d> corners = chessboard_corners(spec);
   const std::array<Eigen::Vector3d, 4> outer = outer_corners(spec);
-  const Eigen::Vector3d centre((spec.inner_cols - 1) * spec.square_m / 2, (spec.inner_rows - 1) * spec.square_m / 2, 0);
+  const Eigen::Vector3d centre((spec.inner_cols - 1) * spec.square_m / 2,
+                               (spec.inner_rows - 1) * spec.square_m / 2, 0);
   const core::PinholeCamera& first = rig.front().camera.camera;
   Random rng(p.seed);
   std::vector<core::Pose> out;
@@ -431,7 +474,8 @@ std::vector<core::Pose> calibration_views(const ChessboardSpec& spec, std::span<
           (Eigen::AngleAxisd(tilt, Eigen::Vector3d(std::cos(azimuth), std::sin(azimuth), 0)) *
            Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitZ()))
               .toRotationMatrix();
-      const Eigen::Vector3d ray = Eigen::Vector3d((u0 - first.cx) / first.fx, (v0 - first.cy) / first.fy, 1).normalized();
+      const Eigen::Vector3d ray =
+          Eigen::Vector3d((u0 - first.cx) / first.fx, (v0 - first.cy) / first.fy, 1).normalized();
       core::Pose T = core::Pose::Identity();
       T.linear() = R;
       T.translation() = centre - distance * (R * ray);
@@ -451,9 +495,10 @@ std::vector<core::Pose> calibration_views(const ChessboardSpec& spec, std::span<
     }
     if (!found) {
       throw std::invalid_argument(core::format_message(
-          where, "no pose for view ", k, " in ", kMaxDraws, " draws sees every corner (distances ", p.min_distance_m, " ... ",
-          p.max_distance_m, " m, tilt <= ", p.max_tilt_rad, " rad, margin ", p.min_margin_px,
-          " px", rig.size() > 1 ? ", by every camera of the rig" : "",
+          where, "no pose for view ", k, " in ", kMaxDraws, " draws sees every corner (distances ",
+          p.min_distance_m, " ... ", p.max_distance_m, " m, tilt <= ", p.max_tilt_rad,
+          " rad, margin ", p.min_margin_px, " px",
+          rig.size() > 1 ? ", by every camera of the rig" : "",
           "): widen the distance range, or lower max_tilt_rad or min_margin_px",
           rig.size() > 1 ? " (and check that the rig's cameras see a common region)" : ""));
     }
@@ -461,21 +506,25 @@ std::vector<core::Pose> calibration_views(const ChessboardSpec& spec, std::span<
   return out;
 }
 
-core::ImageU8 render_board_view(render::Renderer& renderer, const core::Mesh& plate, const core::PinholeCamera& camera,
-                                const LensDistortion& distortion, const core::Pose& T_board_camera,
-                                const ImageNoise& noise, Random& rng) {
+core::ImageU8 render_board_view(render::Renderer& renderer, const core::Mesh& plate,
+                                const core::PinholeCamera& camera, const LensDistortion& distortion,
+                                const core::Pose& T_board_camera, const ImageNoise& noise,
+                                Random& rng) {
   constexpr const char* where = "wsm::sim::render_board_view";
   core::require_finite_nonnegative(where, "sigma_grey", noise.sigma_grey);
   if (plate.empty() || plate.triangles.empty()) {
-    throw std::invalid_argument(core::format_message(where, "the plate mesh is empty: make it with make_chessboard_plate"));
+    throw std::invalid_argument(
+        core::format_message(where, "the plate mesh is empty: make it with make_chessboard_plate"));
   }
   camera.validate(where);
   detail::validate_distortion(distortion, where);
   if (noise.supersample < 1 || noise.supersample > 8) {
-    throw std::invalid_argument(core::format_message(where, "supersample=", noise.supersample, " must be 1 ... 8"));
+    throw std::invalid_argument(
+        core::format_message(where, "supersample=", noise.supersample, " must be 1 ... 8"));
   }
   if (!core::is_rigid(T_board_camera, 1e-6)) {
-    throw std::invalid_argument(core::format_message(where, "T_board_camera is not a finite rigid motion"));
+    throw std::invalid_argument(
+        core::format_message(where, "T_board_camera is not a finite rigid motion"));
   }
   // Uploaded for this render only, and removed however it ends.
   struct Upload {
@@ -489,8 +538,9 @@ core::ImageU8 render_board_view(render::Renderer& renderer, const core::Mesh& pl
     }
   } upload{renderer, renderer.add_mesh(plate)};
   const render::Instance plate_instance{upload.id, core::Pose::Identity(), 1};
-  const detail::DistortedRender img = detail::render_distorted(
-      renderer, {&plate_instance, 1}, {camera, distortion}, T_board_camera, noise.supersample, kBackground, false, where);
+  const detail::DistortedRender img =
+      detail::render_distorted(renderer, {&plate_instance, 1}, {camera, distortion}, T_board_camera,
+                               noise.supersample, kBackground, false, where);
   return detail::to_u8(img.grey, noise.sigma_grey, 3, rng);
 }
 

@@ -25,13 +25,16 @@ const LensDistortion kWebcam{-0.12, 0.08, 0.0008, -0.0005, 0};
 cv::Mat camera_matrix(const core::PinholeCamera& c) {
   return (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
 }
-cv::Mat dist_coeffs(const LensDistortion& d) { return (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3); }
+cv::Mat dist_coeffs(const LensDistortion& d) {
+  return (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
+}
 
 // The truth: board corners projected by OpenCV's model at the true pose.
 std::vector<cv::Point2f> truth_pixels(const ChessboardSpec& spec, const core::PinholeCamera& cam,
                                       const LensDistortion& d, const core::Pose& T_board_camera) {
   std::vector<cv::Point3f> object;
-  for (const auto& p : chessboard_corners(spec)) object.emplace_back(float(p.x()), float(p.y()), float(p.z()));
+  for (const auto& p : chessboard_corners(spec))
+    object.emplace_back(float(p.x()), float(p.y()), float(p.z()));
   const core::Pose T_camera_board = T_board_camera.inverse();
   cv::Mat R(3, 3, CV_64F), rvec, tvec;
   for (int i = 0; i < 3; ++i) {
@@ -63,14 +66,16 @@ std::vector<cv::Point2f> detect(const core::ImageU8& img, const ChessboardSpec& 
 
 struct CornerErrors {
   double mean_px = 0, max_px = 0;
-  Eigen::Vector2d bias_px = Eigen::Vector2d::Zero();  // mean signed error: a convention error shows here
+  Eigen::Vector2d bias_px =
+      Eigen::Vector2d::Zero();  // mean signed error: a convention error shows here
   int views = 0, found = 0;
 };
 
 // Renders the views and compares detected with true corners, index by index (so the corner
 // order is checked too).
 CornerErrors corner_errors(render::Renderer& r, const ChessboardSpec& spec, const LensDistortion& d,
-                           const std::vector<core::Pose>& views, const ImageNoise& noise, std::uint64_t seed) {
+                           const std::vector<core::Pose>& views, const ImageNoise& noise,
+                           std::uint64_t seed) {
   const core::Mesh plate = make_chessboard_plate(spec);
   Random rng(seed);
   CornerErrors e;
@@ -105,13 +110,16 @@ TEST(ChessboardCorners, OpenCvObjectPointsRowByRow) {
   const auto c = chessboard_corners(spec);
   ASSERT_EQ(c.size(), 54u);
   EXPECT_TRUE(c[0].isApprox(Eigen::Vector3d::Zero()));
-  EXPECT_TRUE(c[8].isApprox(Eigen::Vector3d(0.24, 0, 0)));   // end of the first row: i = 8
-  EXPECT_TRUE(c[9].isApprox(Eigen::Vector3d(0, 0.03, 0)));   // second row: j = 1
+  EXPECT_TRUE(c[8].isApprox(Eigen::Vector3d(0.24, 0, 0)));  // end of the first row: i = 8
+  EXPECT_TRUE(c[9].isApprox(Eigen::Vector3d(0, 0.03, 0)));  // second row: j = 1
   EXPECT_TRUE(c[53].isApprox(Eigen::Vector3d(0.24, 0.15, 0)));
 }
 
 TEST(ChessboardPlate, FaceSpansSquaresAndMargin) {
-  const ChessboardSpec spec{.inner_cols = 9, .inner_rows = 6, .square_m = 0.03, .margin_squares = 1,
+  const ChessboardSpec spec{.inner_cols = 9,
+                            .inner_rows = 6,
+                            .square_m = 0.03,
+                            .margin_squares = 1,
                             .thickness_m = 0.005};
   const core::Mesh m = make_chessboard_plate(spec, 40);
   EXPECT_NO_THROW(m.check_consistent("test"));
@@ -133,7 +141,8 @@ TEST(ChessboardPlate, FaceSpansSquaresAndMargin) {
   EXPECT_GT(m.texture.at(20, 20, 0), 200);
   EXPECT_THROW_WITH(make_chessboard_plate(spec, 2), std::invalid_argument, "px_per_square");
   EXPECT_THROW_WITH(make_chessboard_plate({.inner_cols = 2}), std::invalid_argument, "must be 3");
-  EXPECT_THROW_WITH(chessboard_corners({.square_m = std::nan("")}), std::invalid_argument, "square_m");
+  EXPECT_THROW_WITH(chessboard_corners({.square_m = std::nan("")}), std::invalid_argument,
+                    "square_m");
 }
 
 TEST(LensDistortion, MatchesOpenCvAndInverts) {
@@ -144,7 +153,8 @@ TEST(LensDistortion, MatchesOpenCvAndInverts) {
     for (double x = -0.65; x <= 0.65; x += 0.13) pts.emplace_back(float(x), float(y), 1.0f);
   }
   std::vector<cv::Point2f> cv_px;
-  cv::projectPoints(pts, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera_matrix(kCam), dist_coeffs(kWebcam), cv_px);
+  cv::projectPoints(pts, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), camera_matrix(kCam),
+                    dist_coeffs(kWebcam), cv_px);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Eigen::Vector3d p(pts[i].x, pts[i].y, pts[i].z);
     const auto px = project(DistortedCamera{kCam, kWebcam}, p);
@@ -160,8 +170,10 @@ TEST(LensDistortion, MatchesOpenCvAndInverts) {
   // fold no unique ray exists.
   const LensDistortion barrel{-0.3, 0, 0, 0, 0};
   EXPECT_TRUE(undistort(barrel, distort(barrel, Eigen::Vector2d(0.9, 0))));
-  EXPECT_FALSE(undistort(barrel, Eigen::Vector2d(0.8, 0)));  // above the fold's peak 1.054·(1 − 0.333) = 0.703
-  EXPECT_THROW_WITH(undistort({.k1 = std::nan("")}, Eigen::Vector2d(0, 0)), std::invalid_argument, "finite");
+  EXPECT_FALSE(undistort(
+      barrel, Eigen::Vector2d(0.8, 0)));  // above the fold's peak 1.054·(1 − 0.333) = 0.703
+  EXPECT_THROW_WITH(undistort({.k1 = std::nan("")}, Eigen::Vector2d(0, 0)), std::invalid_argument,
+                    "finite");
 }
 
 TEST(CalibrationViews, CornersInsideDistancesTiltsInRange) {
@@ -177,7 +189,8 @@ TEST(CalibrationViews, CornersInsideDistancesTiltsInRange) {
     const double d = (T.translation() - centre).norm();
     EXPECT_GE(d, p.min_distance_m - 1e-12);
     EXPECT_LE(d, p.max_distance_m + 1e-12);
-    const double tilt = std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0));  // optical axis vs board z
+    const double tilt =
+        std::acos(std::clamp(T.linear()(2, 2), -1.0, 1.0));  // optical axis vs board z
     EXPECT_LE(tilt, p.max_tilt_rad + 1e-9);
     EXPECT_GE(tilt, 0.3 * p.max_tilt_rad - 1e-9);
     max_tilt = std::max(max_tilt, tilt);
@@ -213,24 +226,28 @@ TEST(CalibrationViews, SeededAndReproducible) {
 
 TEST(CalibrationViews, BadInputsSayWhatToDo) {
   const ChessboardSpec spec;
-  EXPECT_THROW_WITH(calibration_views(spec, kCam, {}, {.count = 0}), std::invalid_argument, "count=0");
+  EXPECT_THROW_WITH(calibration_views(spec, kCam, {}, {.count = 0}), std::invalid_argument,
+                    "count=0");
   // 30 cm squares: the 3 x 2.1 m board spans 1600 px at 1 m; it needs about 5.4 m.
   EXPECT_THROW_WITH(calibration_views({.square_m = 0.3}, kCam, {}, {}), std::invalid_argument,
                     "raise max_distance_m above");
-  EXPECT_THROW_WITH(calibration_views(spec, kCam, {}, {.min_distance_m = std::nan("")}), std::invalid_argument,
-                    "min_distance_m");
-  EXPECT_THROW_WITH(calibration_views(spec, kCam, {}, {.min_distance_m = 1.0, .max_distance_m = 0.5}),
-                    std::invalid_argument, "must be >= min_distance_m");
-  EXPECT_THROW_WITH(calibration_views(spec, kCam, {}, {.max_tilt_rad = INFINITY}), std::invalid_argument,
-                    "max_tilt_rad");
-  EXPECT_THROW_WITH(calibration_views(spec, kCam, {.k2 = std::nan("")}, {}), std::invalid_argument, "finite");
+  EXPECT_THROW_WITH(calibration_views(spec, kCam, {}, {.min_distance_m = std::nan("")}),
+                    std::invalid_argument, "min_distance_m");
+  EXPECT_THROW_WITH(
+      calibration_views(spec, kCam, {}, {.min_distance_m = 1.0, .max_distance_m = 0.5}),
+      std::invalid_argument, "must be >= min_distance_m");
+  EXPECT_THROW_WITH(calibration_views(spec, kCam, {}, {.max_tilt_rad = INFINITY}),
+                    std::invalid_argument, "max_tilt_rad");
+  EXPECT_THROW_WITH(calibration_views(spec, kCam, {.k2 = std::nan("")}, {}), std::invalid_argument,
+                    "finite");
   core::PinholeCamera bad = kCam;
   bad.fx = 0;
   EXPECT_THROW(calibration_views(spec, bad, {}, {}), std::invalid_argument);
   // A rig whose second camera looks the other way: each camera alone could see the board, but no
   // pose shows it to both; rejected draws end in a clear error rather than a hang.
-  const RigCamera rig[2] = {{{kCam, {}}, core::Pose::Identity()},
-                            {{kCam, {}}, core::Pose(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitY()))}};
+  const RigCamera rig[2] = {
+      {{kCam, {}}, core::Pose::Identity()},
+      {{kCam, {}}, core::Pose(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitY()))}};
   EXPECT_THROW_WITH(calibration_views(spec, rig, {}), std::invalid_argument, "see a common region");
 }
 
@@ -285,7 +302,8 @@ TEST(RenderBoardView, EdgesIntegrateToTheirProjectedPosition) {
   core::Pose T = core::Pose::Identity();
   T.translation() = Eigen::Vector3d(0.1234, 0.0771, -z);  // edges at arbitrary sub-pixel phases
   Random rng(1);
-  const core::ImageU8 img = render_board_view(r, plate, kCam, {}, T, {.supersample = 3, .sigma_grey = 0}, rng);
+  const core::ImageU8 img =
+      render_board_view(r, plate, kCam, {}, T, {.supersample = 3, .sigma_grey = 0}, rng);
   const double tx = T.translation().x(), ty = T.translation().y();
   auto col = [&](double x) { return kCam.fx * (x - tx) / z + kCam.cx; };
   auto row = [&](double y) { return kCam.fy * (y - ty) / z + kCam.cy; };
@@ -299,22 +317,27 @@ TEST(RenderBoardView, EdgesIntegrateToTheirProjectedPosition) {
   };
   double worst = 0, shift_sum = 0, growth_sum = 0;
   int edges = 0;
-  for (int b = 0; b <= spec.inner_rows; ++b) {  // vertical edges x = i·s, along square row b's middle
+  for (int b = 0; b <= spec.inner_rows;
+       ++b) {  // vertical edges x = i·s, along square row b's middle
     const int v = static_cast<int>(std::lround(row((b - 0.5) * s)));
     for (int i = 0; i < spec.inner_cols; ++i) {
       const double e = col(i * s);
-      const double found = integrate([&](int u) { return double(img.at(u, v, 0)); }, static_cast<int>(std::floor(e)) - 4);
+      const double found = integrate([&](int u) { return double(img.at(u, v, 0)); },
+                                     static_cast<int>(std::floor(e)) - 4);
       worst = std::max(worst, std::abs(found - e));
       shift_sum += found - e;
-      growth_sum += (found - e) * ((i + b) % 2 == 0 ? 1 : -1);  // > 0: black squares (a + b even) grow
+      growth_sum +=
+          (found - e) * ((i + b) % 2 == 0 ? 1 : -1);  // > 0: black squares (a + b even) grow
       ++edges;
     }
   }
-  for (int a = 0; a <= spec.inner_cols; ++a) {  // horizontal edges y = j·s, along square column a's middle
+  for (int a = 0; a <= spec.inner_cols;
+       ++a) {  // horizontal edges y = j·s, along square column a's middle
     const int u = static_cast<int>(std::lround(col((a - 0.5) * s)));
     for (int j = 0; j < spec.inner_rows; ++j) {
       const double e = row(j * s);
-      const double found = integrate([&](int v) { return double(img.at(u, v, 0)); }, static_cast<int>(std::floor(e)) - 4);
+      const double found = integrate([&](int v) { return double(img.at(u, v, 0)); },
+                                     static_cast<int>(std::floor(e)) - 4);
       worst = std::max(worst, std::abs(found - e));
       shift_sum += found - e;
       growth_sum += (found - e) * ((a + j) % 2 == 0 ? 1 : -1);
@@ -369,18 +392,21 @@ TEST(RenderBoardView, BadInputsThrow) {
   const core::Mesh plate = make_chessboard_plate(spec);
   const core::Pose T = calibration_views(spec, kCam, {}, {.count = 1}).front();
   Random rng(1);
-  EXPECT_THROW_WITH(render_board_view(r, core::Mesh{}, kCam, {}, T, {}, rng), std::invalid_argument, "empty");
-  EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {}, T, {.supersample = 0}, rng), std::invalid_argument,
-                    "supersample");
+  EXPECT_THROW_WITH(render_board_view(r, core::Mesh{}, kCam, {}, T, {}, rng), std::invalid_argument,
+                    "empty");
+  EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {}, T, {.supersample = 0}, rng),
+                    std::invalid_argument, "supersample");
   EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {}, T, {.sigma_grey = std::nan("")}, rng),
                     std::invalid_argument, "sigma_grey");
-  EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {.p1 = INFINITY}, T, {}, rng), std::invalid_argument, "finite");
+  EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {.p1 = INFINITY}, T, {}, rng),
+                    std::invalid_argument, "finite");
   core::Pose bad = T;
   bad.translation().x() = std::nan("");
-  EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {}, bad, {}, rng), std::invalid_argument, "rigid");
+  EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {}, bad, {}, rng), std::invalid_argument,
+                    "rigid");
   // A lens that folds over inside the image cannot be rendered exactly.
-  EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {.k1 = -0.9}, T, {}, rng), std::invalid_argument,
-                    "does not invert");
+  EXPECT_THROW_WITH(render_board_view(r, plate, kCam, {.k1 = -0.9}, T, {}, rng),
+                    std::invalid_argument, "does not invert");
 }
 
 }  // namespace

@@ -23,7 +23,8 @@ const core::PinholeCamera kCam{525 * 1.02, 525, 322.3, 237.9, 640, 480, 0.05, 20
 const LensDistortion kWebcam{-0.12, 0.08, 0.0008, -0.0005, 0};
 
 cv::Ptr<cv::aruco::CharucoBoard> opencv_board(const CharucoSpec& s) {
-  return cv::aruco::CharucoBoard::create(s.inner_cols + 1, s.inner_rows + 1, float(s.square_m), float(s.marker_m),
+  return cv::aruco::CharucoBoard::create(s.inner_cols + 1, s.inner_rows + 1, float(s.square_m),
+                                         float(s.marker_m),
                                          cv::aruco::getPredefinedDictionary(s.dictionary));
 }
 
@@ -55,9 +56,11 @@ TEST(CharucoTarget, OpenCvFindsMarkersAndCornersAtTheirTrueProjections) {
   const core::Mesh plate = make_charuco_plate(spec);
   const RigCamera rig[1] = {{{kCam, kWebcam}, core::Pose::Identity()}};
   // Within 0.75 m: farther, the 22 mm markers' cells shrink below 3 px and markers get lost.
-  const auto views = calibration_views(spec, rig, {.count = 8, .min_distance_m = 0.4, .max_distance_m = 0.75, .seed = 21});
+  const auto views = calibration_views(
+      spec, rig, {.count = 8, .min_distance_m = 0.4, .max_distance_m = 0.75, .seed = 21});
   const cv::Mat K = (cv::Mat_<double>(3, 3) << kCam.fx, 0, kCam.cx, 0, kCam.fy, kCam.cy, 0, 0, 1);
-  const cv::Mat D = (cv::Mat_<double>(1, 5) << kWebcam.k1, kWebcam.k2, kWebcam.p1, kWebcam.p2, kWebcam.k3);
+  const cv::Mat D =
+      (cv::Mat_<double>(1, 5) << kWebcam.k1, kWebcam.k2, kWebcam.p1, kWebcam.p2, kWebcam.k3);
   const auto object = charuco_corners(spec);
   Random rng(2);
   std::vector<Eigen::Vector2d> errors;
@@ -88,8 +91,9 @@ TEST(CharucoTarget, OpenCvFindsMarkersAndCornersAtTheirTrueProjections) {
       }
       const int half = std::clamp(static_cast<int>(0.7 * nearest), 2, 5);
       std::vector<cv::Point2f> one{c - cv::Point2f(0.5f, 0.5f)};
-      cv::cornerSubPix(grey, one, cv::Size(half, half), cv::Size(-1, -1),
-                       cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
+      cv::cornerSubPix(
+          grey, one, cv::Size(half, half), cv::Size(-1, -1),
+          cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 100, 1e-4));
       raw_shift += Eigen::Vector2d(c.x - one[0].x, c.y - one[0].y);
       ++raw_count;
       c = one[0];
@@ -109,14 +113,16 @@ TEST(CharucoTarget, OpenCvFindsMarkersAndCornersAtTheirTrueProjections) {
     const Eigen::Vector3d t = T_camera_board.translation();
     std::vector<cv::Point2f> truth;
     cv::projectPoints(pts, rvec, cv::Vec3d(t.x(), t.y(), t.z()), K, D, truth);
-    for (std::size_t i = 0; i < truth.size(); ++i) errors.emplace_back(corners[i].x - truth[i].x, corners[i].y - truth[i].y);
+    for (std::size_t i = 0; i < truth.size(); ++i)
+      errors.emplace_back(corners[i].x - truth[i].x, corners[i].y - truth[i].y);
   }
   ASSERT_GT(errors.size(), 300u);
   // OpenCV 4.6's shift: (½, ½) up to its 0.1 px stopping accuracy (a release with the fix: 0).
   raw_shift /= double(raw_count);
   RecordProperty("opencv_shift_x_px", std::to_string(raw_shift.x()));
   RecordProperty("opencv_shift_y_px", std::to_string(raw_shift.y()));
-  EXPECT_TRUE((raw_shift - Eigen::Vector2d(0.5, 0.5)).norm() < 0.1 || raw_shift.norm() < 0.1) << raw_shift.transpose();
+  EXPECT_TRUE((raw_shift - Eigen::Vector2d(0.5, 0.5)).norm() < 0.1 || raw_shift.norm() < 0.1)
+      << raw_shift.transpose();
   double sum = 0, worst = 0;
   Eigen::Vector2d bias = Eigen::Vector2d::Zero();
   for (const auto& e : errors) {
@@ -133,9 +139,11 @@ TEST(CharucoTarget, OpenCvFindsMarkersAndCornersAtTheirTrueProjections) {
 }
 
 TEST(CharucoTarget, BadSpecsSayWhatToDo) {
-  EXPECT_THROW_WITH(make_charuco_plate({.square_m = 0.03, .marker_m = 0.03}), std::invalid_argument, "must be < square_m");
+  EXPECT_THROW_WITH(make_charuco_plate({.square_m = 0.03, .marker_m = 0.03}), std::invalid_argument,
+                    "must be < square_m");
   // DICT_4X4_50 has 50 markers; 16 x 11 squares have 88 white ones.
-  EXPECT_THROW_WITH(charuco_corners({.inner_cols = 15, .inner_rows = 10}), std::invalid_argument, "larger dictionary");
+  EXPECT_THROW_WITH(charuco_corners({.inner_cols = 15, .inner_rows = 10}), std::invalid_argument,
+                    "larger dictionary");
   EXPECT_THROW_WITH(charuco_corners({.dictionary = 99}), std::invalid_argument, "dictionary=99");
   EXPECT_THROW_WITH(make_charuco_plate({}, 8), std::invalid_argument, "px_per_square");
   EXPECT_THROW_WITH(charuco_corners({.marker_m = std::nan("")}), std::invalid_argument, "marker_m");

@@ -36,7 +36,8 @@ enum class CalibrationPattern { chessboard, charuco };
 /// "camera", "stereo", "hand-eye", "depth-color" (the CLI's names).
 [[nodiscard]] WSM_SIM_EXPORT const char* to_string(CalibrationKind kind);
 /// The kind named as to_string gives it; nullopt for any other text.
-[[nodiscard]] WSM_SIM_EXPORT std::optional<CalibrationKind> parse_calibration_kind(std::string_view name);
+[[nodiscard]] WSM_SIM_EXPORT std::optional<CalibrationKind> parse_calibration_kind(
+    std::string_view name);
 
 /// The data sets' cameras, realistic and deliberately not ideal (fx ≠ fy, the principal point off
 /// centre, webcam-like distortion). The colour / left / eye-in-hand camera: 640 × 480, fx = 535.5,
@@ -65,8 +66,8 @@ struct CalibrationDatasetParams {
   int views = 0;  ///< 0: the kind's default, 20 (camera, stereo, depth-color) or 15 (hand-eye)
   std::uint64_t seed = 1;  ///< views, image noise and pose noise all follow from it
   CalibrationPattern pattern = CalibrationPattern::chessboard;
-  ChessboardSpec board{};   ///< the chessboard
-  CharucoSpec charuco{};    ///< the ChArUco board (its markers need ≥ 3 px per cell: keep it near)
+  ChessboardSpec board{};  ///< the chessboard
+  CharucoSpec charuco{};   ///< the ChArUco board (its markers need ≥ 3 px per cell: keep it near)
   ImageNoise noise{};      ///< of every 8-bit image (camera, left/right, colour)
   /// Where the board is (its count and seed are replaced by `views` and `seed`); nullopt: the
   /// kind's default, CalibrationViewParams{} but for the distances: 0.35 ... 0.7 m for hand-eye
@@ -88,10 +89,10 @@ struct CalibrationDatasetParams {
   // depth-color
   DistortedCamera depth_camera = tof_camera();
   core::Pose T_color_depth = tof_T_color_depth();
-  TofNoise tof{};                   ///< depth noise (apply_tof_noise)
-  bool tof_noise = true;            ///< false: exact rendered depth
-  double ir_sigma_grey = 3.0;       ///< grey noise of the TOF amplitude image (noisier than colour)
-  double wall_distance_m = 2.0;     ///< a plain wall behind the board, along the colour camera's axis
+  TofNoise tof{};                ///< depth noise (apply_tof_noise)
+  bool tof_noise = true;         ///< false: exact rendered depth
+  double ir_sigma_grey = 3.0;    ///< grey noise of the TOF amplitude image (noisier than colour)
+  double wall_distance_m = 2.0;  ///< a plain wall behind the board, along the colour camera's axis
 };
 
 /// What write_calibration_dataset wrote.
@@ -119,11 +120,11 @@ struct CalibrationDatasetInfo {
 ///   edges.
 /// "pattern" is {type "chessboard", inner_cols, inner_rows, square_m, ...} or {type "charuco",
 /// ..., marker_m, dictionary (OpenCV's id)}, with the board frame's definition. Every truth.json
-/// also holds "kind", "seed", "views" (the image names per view) and the noise parameters. The same parameters give byte-identical files. Throws std::invalid_argument for bad
-/// parameters (see calibration_views, render_board_view) and io::FileError when a file cannot be
-/// written.
-WSM_SIM_EXPORT CalibrationDatasetInfo write_calibration_dataset(render::Renderer& renderer,
-                                                                const std::filesystem::path& dir,
-                                                                const CalibrationDatasetParams& params);
+/// also holds "kind", "seed", "views" (the image names per view) and the noise parameters. The same
+/// parameters give byte-identical files. Throws std::invalid_argument for bad parameters (see
+/// calibration_views, render_board_view) and io::FileError when a file cannot be written.
+WSM_SIM_EXPORT CalibrationDatasetInfo
+write_calibration_dataset(render::Renderer& renderer, const std::filesystem::path& dir,
+                          const CalibrationDatasetParams& params);
 
 }  // namespace wsm::sim

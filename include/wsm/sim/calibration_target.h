@@ -40,13 +40,15 @@ struct ChessboardSpec {
 /// 0 ≤ z ≤ thickness_m), as OpenCV's object points (i·s, j·s, 0). The corners come in the order
 /// cv::findChessboardCorners returns them for a camera looking at the board upright (board x to
 /// the image's right, y down): index j·inner_cols + i. Throws std::invalid_argument for a bad spec.
-[[nodiscard]] WSM_SIM_EXPORT std::vector<Eigen::Vector3d> chessboard_corners(const ChessboardSpec& spec);
+[[nodiscard]] WSM_SIM_EXPORT std::vector<Eigen::Vector3d> chessboard_corners(
+    const ChessboardSpec& spec);
 
 /// The plate as a textured mesh in the board frame: the printed face (squares, margin) is one
 /// quad whose texture has `px_per_square` texels per square (4 ... 256), so square edges fall on
 /// texel boundaries and bilinear texture filtering blurs them symmetrically, without moving them;
 /// sides and back are plain white. Throws std::invalid_argument for a bad spec or texel count.
-[[nodiscard]] WSM_SIM_EXPORT core::Mesh make_chessboard_plate(const ChessboardSpec& spec, int px_per_square = 40);
+[[nodiscard]] WSM_SIM_EXPORT core::Mesh make_chessboard_plate(const ChessboardSpec& spec,
+                                                              int px_per_square = 40);
 
 /// plumb_bob (OpenCV, Brown-Conrady) distortion of normalized coordinates (x, y) = (X/Z, Y/Z),
 /// r² = x² + y²: x_d = x·(1 + k1 r² + k2 r⁴ + k3 r⁶) + 2 p1 x y + p2 (r² + 2x²), y_d = y·(...) +
@@ -62,20 +64,21 @@ struct DistortedCamera {
 };
 
 /// The forward plumb_bob model above (undistorted → distorted normalized coordinates).
-[[nodiscard]] WSM_SIM_EXPORT Eigen::Vector2d distort(const LensDistortion& d, const Eigen::Vector2d& xy);
+[[nodiscard]] WSM_SIM_EXPORT Eigen::Vector2d distort(const LensDistortion& d,
+                                                     const Eigen::Vector2d& xy);
 
 /// The inverse of `distort`: the undistorted normalized point whose distortion is `xy_d`, by
 /// Newton's method from x = x_d (the model has no closed-form inverse). nullopt when it does not
-/// converge (residual below 1e-13) or lands where the model folds over (its Jacobian's determinant ≤ 0: beyond
-/// the radius where strong barrel distortion turns back), i.e. `xy_d` is not the image of a
-/// unique ray.
+/// converge (residual below 1e-13) or lands where the model folds over (its Jacobian's determinant
+/// ≤ 0: beyond the radius where strong barrel distortion turns back), i.e. `xy_d` is not the image
+/// of a unique ray.
 [[nodiscard]] WSM_SIM_EXPORT std::optional<Eigen::Vector2d> undistort(const LensDistortion& d,
                                                                       const Eigen::Vector2d& xy_d);
 
 /// The pixel of a camera-frame point through the distorted camera, as cv::projectPoints gives it;
 /// nullopt for points not in front (z ≤ 0) or not finite. The pixel may lie outside the image.
-[[nodiscard]] WSM_SIM_EXPORT std::optional<Eigen::Vector2d> project(const DistortedCamera& camera,
-                                                                    const Eigen::Vector3d& p_camera);
+[[nodiscard]] WSM_SIM_EXPORT std::optional<Eigen::Vector2d> project(
+    const DistortedCamera& camera, const Eigen::Vector3d& p_camera);
 
 /// Image imperfections: render at `supersample`× (1 ... 8) the resolution in each axis and
 /// average each pixel's supersample² samples (a box filter over the pixel's area, as a sensor
@@ -92,9 +95,9 @@ struct CalibrationViewParams {
   int count = 20;
   double min_distance_m = 0.45;  ///< camera centre to the centre of the inner corners
   double max_distance_m = 1.0;
-  double max_tilt_rad = 0.7;     ///< angle between the optical axis and the board's z axis
-  double max_roll_rad = 0.8;     ///< about the optical axis, from upright (see calibration_views)
-  double min_margin_px = 15;     ///< of every inner corner from the image border
+  double max_tilt_rad = 0.7;  ///< angle between the optical axis and the board's z axis
+  double max_roll_rad = 0.8;  ///< about the optical axis, from upright (see calibration_views)
+  double min_margin_px = 15;  ///< of every inner corner from the image border
   std::uint64_t seed = 1;
 };
 
@@ -123,16 +126,15 @@ struct RigCamera {
 /// [0, 1.2] rad or roll outside [0, π], a board that does not fit into the image (with the
 /// margin) at max_distance_m even facing the camera (the message says the distance it needs), or
 /// 5000 rejected draws in a row (constraints that leave almost no pose).
-[[nodiscard]] WSM_SIM_EXPORT std::vector<core::Pose> calibration_views(const ChessboardSpec& spec,
-                                                                       const core::PinholeCamera& camera,
-                                                                       const LensDistortion& distortion,
-                                                                       const CalibrationViewParams& params);
+[[nodiscard]] WSM_SIM_EXPORT std::vector<core::Pose> calibration_views(
+    const ChessboardSpec& spec, const core::PinholeCamera& camera, const LensDistortion& distortion,
+    const CalibrationViewParams& params);
 
 /// The same for a rig: T_board_first (the first camera's pose) such that the board is seen
 /// whole, as above, by every camera (stereo pairs, depth + colour).
-[[nodiscard]] WSM_SIM_EXPORT std::vector<core::Pose> calibration_views(const ChessboardSpec& spec,
-                                                                       std::span<const RigCamera> rig,
-                                                                       const CalibrationViewParams& params);
+[[nodiscard]] WSM_SIM_EXPORT std::vector<core::Pose> calibration_views(
+    const ChessboardSpec& spec, std::span<const RigCamera> rig,
+    const CalibrationViewParams& params);
 
 /// Renders the plate (board frame = world) seen by a camera with lens distortion, in front of a
 /// plain mid-grey background, lit from the camera (render::RenderParams::shading): the renderer
@@ -144,7 +146,8 @@ struct RigCamera {
 /// Returns grey as RGB (three equal channels), camera.width × camera.height. Throws
 /// std::invalid_argument for a bad camera, noise, non-rigid pose, an empty plate, or a
 /// distortion that does not invert over the whole image.
-[[nodiscard]] WSM_SIM_EXPORT core::ImageU8 render_board_view(render::Renderer& renderer, const core::Mesh& plate,
+[[nodiscard]] WSM_SIM_EXPORT core::ImageU8 render_board_view(render::Renderer& renderer,
+                                                             const core::Mesh& plate,
                                                              const core::PinholeCamera& camera,
                                                              const LensDistortion& distortion,
                                                              const core::Pose& T_board_camera,

@@ -46,13 +46,13 @@ struct CharucoSpec {
 /// each marker's cells drawn from OpenCV's dictionary at the corners OpenCV's board gives it;
 /// sides and back white. Render it with render_board_view. Throws std::invalid_argument for a
 /// bad spec or texel count.
-[[nodiscard]] WSM_SIM_EXPORT core::Mesh make_charuco_plate(const CharucoSpec& spec, int px_per_square = 60);
+[[nodiscard]] WSM_SIM_EXPORT core::Mesh make_charuco_plate(const CharucoSpec& spec,
+                                                           int px_per_square = 60);
 
 /// calibration_views for a ChArUco board: the same placement as for a chessboard of the same
 /// corners (every corner inside the image with the margin, the squares' outer corners inside),
 /// as T_board_camera in the ChArUco board frame above.
-[[nodiscard]] WSM_SIM_EXPORT std::vector<core::Pose> calibration_views(const CharucoSpec& spec,
-                                                                       std::span<const RigCamera> rig,
-                                                                       const CalibrationViewParams& params);
+[[nodiscard]] WSM_SIM_EXPORT std::vector<core::Pose> calibration_views(
+    const CharucoSpec& spec, std::span<const RigCamera> rig, const CalibrationViewParams& params);
 
 }  // namespace wsm::sim
