@@ -175,7 +175,7 @@ if(WSM_BUILD_CLI)
     PASS_REGULAR_EXPRESSION "kind: +stereo rig.*baseline: 0\\.1[12][0-9]* m.*\"baseline_m\": 0\\.1[12][0-9]*,.*\"valid_fraction\": 0\\.[2-9]")
   add_test(NAME cli_calibrate_hand_eye COMMAND sh ${cli_dir}/calibrate_hand_eye.sh $<TARGET_FILE:wsm>)
   set_tests_properties(cli_calibrate_hand_eye PROPERTIES
-    PASS_REGULAR_EXPRESSION "reprojection 0\\.[0-9]+ px \\(park \\+ refinement\\).*frames: +gripper -> camera.*has no pose for image view_003\\.png.*exit status 2")
+    PASS_REGULAR_EXPRESSION "reprojection 0\\.[0-9]+ px \\(park\\).*frames: +gripper -> camera.*has no pose for image view_003\\.png.*exit status 2")
   add_test(NAME cli_calibrate_depth_color COMMAND sh ${cli_dir}/calibrate_depth_color.sh $<TARGET_FILE:wsm>)
   set_tests_properties(cli_calibrate_depth_color PROPERTIES
     PASS_REGULAR_EXPRESSION "residual: +rms 0\\.[0-9]+ px in the colour image.*frames: +color_camera -> depth_camera.*registered: 640x480, 9[0-9]\\.[0-9] % of the colour pixels have depth.*X\\.yaml.*exit status 2")

@@ -54,7 +54,7 @@ struct HandEyeOptions {
   std::string camera;
   PatternOptions pattern;
   std::string method = "park";
-  bool no_refine = false;
+  bool refine = false;
   std::string out;
 };
 
@@ -88,7 +88,9 @@ void add_calibrate_hand_eye_command(CLI::App& calibrate, const GlobalOptions& gl
   cmd->add_option("--method", opt->method, "Closed form: tsai | park | horaud | andreff | daniilidis")
       ->capture_default_str()
       ->check(CLI::IsMember({"tsai", "park", "horaud", "andreff", "daniilidis"}));
-  cmd->add_flag("--no-refine", opt->no_refine, "Keep the closed form; skip the joint reprojection refinement");
+  cmd->add_flag("--refine", opt->refine,
+                "Refine by the reprojection error of all corners, the arm poses taken as exact (for arms far more "
+                "precise than the camera; with usual kinematic noise the closed form is better)");
   cmd->add_option("--out", opt->out, "Write T_gripper_camera (YAML: T, translation, quaternion, residuals)")->required();
   cmd->footer(
       "Move the arm to 10-20 stations that tilt the camera about different axes (15-45 degrees); pure translations\n"
@@ -122,7 +124,7 @@ void add_calibrate_hand_eye_command(CLI::App& calibrate, const GlobalOptions& gl
     }
     sensing::HandEyeParams params;
     params.method = sensing::parse_hand_eye_method(opt->method);
-    params.refine = !opt->no_refine;
+    params.refine = opt->refine;
     auto solve = timer.scope("calibrate");
     const auto cal = sensing::calibrate_hand_eye(pairs, spec, camera, params);
     solve.stop();

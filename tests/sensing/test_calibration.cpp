@@ -252,8 +252,10 @@ TEST(CalibrateHandEye, EveryMethodRecoversTheCameraOnTheGripper) {
       params.method = method;
       params.refine = refine;
       const auto cal = calibrate_hand_eye(pairs, spec, camera, params);
-      // Issue 12's goal (2 mm, 0.2°) for the refined result; the closed forms alone get 3 mm.
-      const double t_tol = refine ? 0.002 : 0.003, r_tol = (refine ? 0.2 : 0.3) * kDeg;
+      // Issue 12's goal (2 mm, 0.2°) for the default (Park's closed form) and the refinement;
+      // the other closed forms within 3 mm (Andreff's linear solution: 2.2 mm here).
+      const bool goal = refine || method == HandEyeMethod::park;
+      const double t_tol = goal ? 0.002 : 0.003, r_tol = (goal ? 0.2 : 0.3) * kDeg;
       EXPECT_LT(core::translation_error_m(cal.T_gripper_camera, scene.X), t_tol) << to_string(method) << refine;
       EXPECT_LT(core::rotation_error_rad(cal.T_gripper_camera, scene.X), r_tol) << to_string(method) << refine;
       EXPECT_LT(core::translation_error_m(cal.T_base_board, scene.W), 0.003) << to_string(method);

@@ -32,9 +32,12 @@ enum class HandEyeMethod {
 struct HandEyeParams {
   HandEyeMethod method = HandEyeMethod::park;
   /// Refine the closed form by minimising the reprojection error of every board corner over
-  /// the camera-on-gripper and board-on-base poses together (Levenberg-Marquardt): it weighs
-  /// the views by what they measure, where the closed forms weigh each motion alike.
-  bool refine = true;
+  /// the camera-on-gripper and board-on-base poses together (Levenberg-Marquardt), taking the
+  /// arm poses as exact. Off by default: with realistic kinematic noise (0.2 mm, 0.02° per
+  /// axis) it came out worse than Park's closed form on every simulated data set measured
+  /// (eval_calibration: 1.6 vs 0.9 mm median), since it fits the arm's errors into X; it
+  /// helps when the arm is far more precise than the camera's corner measurements.
+  bool refine = false;
   /// Motions whose rotation is below this angle carry no information about the rotation of X
   /// (AX = XB with a pure translation); the motions must rotate about at least two axes
   /// `min_axis_separation_rad` apart, else the problem is degenerate.
