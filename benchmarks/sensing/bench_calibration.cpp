@@ -59,6 +59,7 @@ const Renders& renders() {
   return r;
 }
 
+// The 20 views in turn, one per iteration.
 void BM_DetectChessboard(benchmark::State& state) {
   const auto& r = renders();
   std::size_t k = 0;
