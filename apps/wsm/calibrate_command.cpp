@@ -45,21 +45,6 @@ sensing::CameraCalibrationParams model_params(const ModelOptions& opt) {
   return p;
 }
 
-nlohmann::json camera_json(const io::CameraInfo& info) {
-  const auto& c = info.camera;
-  return {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height},
-          {"distortion_model", info.distortion_model}, {"distortion", info.distortion}};
-}
-
-void print_camera(const char* label, const nlohmann::json& c) {
-  const auto& d = c["distortion"];
-  std::printf("%s fx %.2f  fy %.2f  cx %.2f  cy %.2f px (%dx%d), distortion", label, c["fx"].get<double>(),
-              c["fy"].get<double>(), c["cx"].get<double>(), c["cy"].get<double>(), c["width"].get<int>(),
-              c["height"].get<int>());
-  for (const auto& x : d) std::printf(" %.5f", x.get<double>());
-  std::printf("\n");
-}
-
 struct CameraOptions {
   std::vector<std::string> images;
   PatternOptions pattern;

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "calibrate_common.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
 
+#include "json_out.h"
 #include "wsm/core/parallel.h"
 #include "wsm/io/image_io.h"
 
@@ -80,6 +83,38 @@ std::vector<std::string> image_list(const std::vector<std::string>& args, const 
                                 (prefix.empty() ? std::string() : " named " + prefix + "*") + " in the arguments");
   }
   return files;
+}
+
+nlohmann::json camera_json(const io::CameraInfo& info) {
+  const auto& c = info.camera;
+  return {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height},
+          {"distortion_model", info.distortion_model}, {"distortion", info.distortion}};
+}
+
+void print_camera(const char* label, const nlohmann::json& c) {
+  std::printf("%s fx %.2f  fy %.2f  cx %.2f  cy %.2f px (%dx%d)", label, c["fx"].get<double>(), c["fy"].get<double>(),
+              c["cx"].get<double>(), c["cy"].get<double>(), c["width"].get<int>(), c["height"].get<int>());
+  if (!c["distortion"].empty()) {
+    std::printf(", distortion %s", c["distortion_model"].get<std::string>().c_str());
+    for (const auto& x : c["distortion"]) std::printf(" %.5f", x.get<double>());
+  }
+  std::printf("\n");
+}
+
+nlohmann::json transform_json(const core::Pose& T) {
+  const Eigen::Quaterniond q(T.linear());
+  return {{"matrix", pose_row_major(T)},
+          {"translation_m", vec3(T.translation())},
+          {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
+          {"rotation_deg", Eigen::AngleAxisd(T.linear()).angle() * 180.0 / M_PI}};
+}
+
+void print_transform(const char* label, const nlohmann::json& transform) {
+  const auto& t = transform["translation_m"];
+  const auto& q = transform["quaternion_xyzw"];
+  std::printf("%s translation (%.4f, %.4f, %.4f) m, quaternion xyzw (%.5f, %.5f, %.5f, %.5f)\n", label,
+              t[0].get<double>(), t[1].get<double>(), t[2].get<double>(), q[0].get<double>(), q[1].get<double>(),
+              q[2].get<double>(), q[3].get<double>());
 }
 
 std::string base_name(const std::string& path) { return std::filesystem::path(path).filename().string(); }

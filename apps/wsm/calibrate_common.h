@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "wsm/core/pose.h"
+#include "wsm/io/intrinsics.h"
 #include "wsm/sensing/camera_calibration.h"
 
 namespace wsm::cli {
@@ -35,6 +37,14 @@ void add_pattern_options(CLI::App& cmd, PatternOptions& opt);
 /// images must have the same size, returned in `width` / `height`.
 [[nodiscard]] std::vector<sensing::PatternView> detect_views(const std::vector<std::string>& files,
                                                              const sensing::PatternSpec& spec, int& width, int& height);
+
+/// {"fx","fy","cx","cy","width","height","distortion_model","distortion"}, and its text line.
+[[nodiscard]] nlohmann::json camera_json(const io::CameraInfo& info);
+void print_camera(const char* label, const nlohmann::json& camera);
+
+/// {"matrix" (16 row-major), "translation_m", "quaternion_xyzw", "rotation_deg"}, and its text line.
+[[nodiscard]] nlohmann::json transform_json(const core::Pose& T);
+void print_transform(const char* label, const nlohmann::json& transform);
 
 /// File name without folders (how views are named in reports).
 [[nodiscard]] std::string base_name(const std::string& path);

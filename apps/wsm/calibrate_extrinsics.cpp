@@ -25,21 +25,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
 
-nlohmann::json transform_json(const core::Pose& T) {
-  const Eigen::Quaterniond q(T.linear());
-  return {{"matrix", pose_row_major(T)},
-          {"translation_m", vec3(T.translation())},
-          {"quaternion_xyzw", {q.x(), q.y(), q.z(), q.w()}},
-          {"rotation_deg", Eigen::AngleAxisd(T.linear()).angle() * kDeg}};
-}
-
-void print_transform(const char* label, const core::Pose& T) {
-  const Eigen::Vector3d t = T.translation();
-  const Eigen::Quaterniond q(T.linear());
-  std::printf("%s translation (%.4f, %.4f, %.4f) m, quaternion xyzw (%.5f, %.5f, %.5f, %.5f)\n", label, t.x(), t.y(),
-              t.z(), q.x(), q.y(), q.z(), q.w());
-}
-
 void check_camera_size(const io::CameraInfo& camera, int width, int height, const std::string& what) {
   if (camera.camera.width != width || camera.camera.height != height) {
     throw std::invalid_argument(what + " is calibrated for " + std::to_string(camera.camera.width) + "x" +
@@ -177,8 +162,8 @@ void add_calibrate_hand_eye_command(CLI::App& calibrate, const GlobalOptions& gl
                     s["not_found"].get<std::string>().c_str());
       }
     }
-    print_transform("gripper->camera:", cal.T_gripper_camera);
-    print_transform("base->board:    ", cal.T_base_board);
+    print_transform("gripper->camera:", j["T_gripper_camera"]);
+    print_transform("base->board:    ", j["T_base_board"]);
     std::printf("residual:        rms %.2f mm, %.3f deg between stations; reprojection %.3f px (%s%s)\n",
                 cal.rms_translation_m * 1000, cal.rms_rotation_rad * kDeg, cal.reprojection_rms_px,
                 opt->method.c_str(), cal.refined ? " + refinement" : "");
@@ -281,7 +266,7 @@ void add_calibrate_depth_color_command(CLI::App& calibrate, const GlobalOptions&
     }
     if (global.quiet) return;
     print_views(j["views"]);
-    print_transform("colour->depth:", cal.T_color_depth);
+    print_transform("colour->depth:", j["T_color_depth"]);
     std::printf("residual:      rms %.3f px in the colour image over %d corners (%s)\n", cal.reprojection_rms_px,
                 cal.points, opt->method.c_str());
     std::printf("wrote:         %s\n", opt->out.c_str());

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "calibrate_common.h"
 #include "json_out.h"
 #include "wsm/io/file_access.h"
 #include "wsm/io/intrinsics.h"
@@ -15,25 +16,6 @@
 
 namespace wsm::cli {
 
-namespace {
-
-nlohmann::json camera_json(const io::CameraInfo& info) {
-  const auto& c = info.camera;
-  return {{"fx", c.fx}, {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"width", c.width}, {"height", c.height},
-          {"distortion_model", info.distortion_model}, {"distortion", info.distortion}};
-}
-
-void print_camera(const char* label, const nlohmann::json& c) {
-  std::printf("%s fx %.3f  fy %.3f  cx %.3f  cy %.3f px, %dx%d", label, c["fx"].get<double>(), c["fy"].get<double>(),
-              c["cx"].get<double>(), c["cy"].get<double>(), c["width"].get<int>(), c["height"].get<int>());
-  if (!c["distortion"].empty()) {
-    std::printf(", %s", c["distortion_model"].get<std::string>().c_str());
-    for (const auto& x : c["distortion"]) std::printf(" %.5f", x.get<double>());
-  }
-  std::printf("\n");
-}
-
-}  // namespace
 
 std::optional<nlohmann::json> describe_calibration(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -58,10 +40,7 @@ std::optional<nlohmann::json> describe_calibration(const std::string& path) {
     j["kind"] = "transform";
     j["parent_frame"] = t.parent_frame;
     j["child_frame"] = t.child_frame;
-    j["matrix"] = pose_row_major(t.T_parent_child);
-    j["translation_m"] = vec3(t.T_parent_child.translation());
-    const Eigen::Quaterniond q(t.T_parent_child.linear());
-    j["quaternion_xyzw"] = {q.x(), q.y(), q.z(), q.w()};
+    j["transform"] = transform_json(t.T_parent_child);
     j["method"] = t.method;
     j["rms_error"] = t.rms_error;
     j["rms_error_unit"] = t.rms_error_unit;
@@ -81,13 +60,9 @@ void print_calibration(const nlohmann::json& j) {
     print_camera("rectified:", j["rectified"]);
     std::printf("baseline: %.5f m\n", j["baseline_m"].get<double>());
   } else if (j["kind"] == "transform") {
-    const auto& t = j["translation_m"];
-    const auto& q = j["quaternion_xyzw"];
     std::printf("frames:  %s -> %s\n", j["parent_frame"].get<std::string>().c_str(),
                 j["child_frame"].get<std::string>().c_str());
-    std::printf("pose:    translation (%.5f, %.5f, %.5f) m, quaternion xyzw (%.6f, %.6f, %.6f, %.6f)\n",
-                t[0].get<double>(), t[1].get<double>(), t[2].get<double>(), q[0].get<double>(), q[1].get<double>(),
-                q[2].get<double>(), q[3].get<double>());
+    print_transform("pose:   ", j["transform"]);
     std::printf("method:  %s, rms %.4f %s\n", j["method"].get<std::string>().c_str(), j["rms_error"].get<double>(),
                 j["rms_error_unit"].get<std::string>().c_str());
   } else {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "calibration_cv.h"
 
+#include <Eigen/SVD>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
@@ -145,6 +146,23 @@ cv::Mat translation_mat(const core::Pose& pose) {
 void to_rvec_tvec(const core::Pose& pose, cv::Mat& rvec, cv::Mat& tvec) {
   cv::Rodrigues(rotation_mat(pose), rvec);
   tvec = translation_mat(pose);
+}
+
+core::Pose mean_pose(const std::vector<core::Pose>& poses) {
+  if (poses.empty()) throw std::invalid_argument("[wsm::mean_pose] no poses");
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();
+  for (const auto& p : poses) {
+    sum += p.linear();
+    t += p.translation();
+  }
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d U = svd.matrixU();
+  if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
+  core::Pose mean = core::Pose::Identity();
+  mean.linear() = U * svd.matrixV().transpose();
+  mean.translation() = t / static_cast<double>(poses.size());
+  return mean;
 }
 
 std::string join_names(const std::vector<std::string>& names) {

@@ -41,6 +41,10 @@ void to_rvec_tvec(const core::Pose& pose, cv::Mat& rvec, cv::Mat& tvec);
 [[nodiscard]] cv::Mat rotation_mat(const core::Pose& pose);
 [[nodiscard]] cv::Mat translation_mat(const core::Pose& pose);
 
+/// The mean of poses: translations averaged, rotations by their chordal mean (the rotation
+/// nearest the sum of the matrices). Throws std::invalid_argument for none.
+[[nodiscard]] core::Pose mean_pose(const std::vector<core::Pose>& poses);
+
 /// "a, b, c" (at most 8 names, then "and N more").
 [[nodiscard]] std::string join_names(const std::vector<std::string>& names);
 

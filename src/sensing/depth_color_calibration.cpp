@@ -2,7 +2,6 @@
 #include "wsm/sensing/depth_color_calibration.h"
 
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
@@ -43,22 +42,6 @@ struct Common {
   std::size_t view = 0;
   PatternDetection color, depth;
 };
-
-core::Pose mean_pose(const std::vector<core::Pose>& poses) {
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  for (const auto& p : poses) {
-    sum += p.linear();
-    t += p.translation();
-  }
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d U = svd.matrixU();
-  if ((U * svd.matrixV().transpose()).determinant() < 0) U.col(2) *= -1;
-  core::Pose mean = core::Pose::Identity();
-  mean.linear() = U * svd.matrixV().transpose();
-  mean.translation() = t / static_cast<double>(poses.size());
-  return mean;
-}
 
 }  // namespace
 

@@ -3,7 +3,6 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <stdexcept>
@@ -73,27 +72,6 @@ void check_motions(const std::vector<core::Pose>& T_base_gripper, const std::vec
         "; the camera's pose on the gripper is then undetermined. Add stations that tilt the gripper about two "
         "different axes by 15 deg or more");
   }
-}
-
-core::Pose rotation_mean(const std::vector<core::Pose>& poses) {
-  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d t = Eigen::Vector3d::Zero();
-  for (const auto& p : poses) {
-    sum += p.linear();
-    t += p.translation();
-  }
-  // The chordal mean: the rotation nearest the summed matrices.
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(sum, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
-  if (R.determinant() < 0) {
-    Eigen::Matrix3d U = svd.matrixU();
-    U.col(2) *= -1;
-    R = U * svd.matrixV().transpose();
-  }
-  core::Pose mean = core::Pose::Identity();
-  mean.linear() = R;
-  mean.translation() = t / static_cast<double>(poses.size());
-  return mean;
 }
 
 core::Pose perturbed(const core::Pose& pose, const Eigen::Matrix<double, 6, 1>& delta) {
@@ -236,7 +214,7 @@ HandEyeCalibration calibrate_hand_eye(const std::vector<HandEyePair>& pairs, con
   }
   std::vector<core::Pose> boards;
   for (std::size_t n = 0; n < used.size(); ++n) boards.push_back(gripper[n] * X * board_in_camera[n]);
-  core::Pose W = rotation_mean(boards);
+  core::Pose W = mean_pose(boards);
 
   const cv::Mat K = camera_matrix(camera.camera), D = distortion_of(camera);
   std::vector<Station> stations;
