@@ -37,6 +37,12 @@ class Undistorter {
 /// Throws std::invalid_argument naming `where` unless every coefficient is finite.
 void validate_distortion(const LensDistortion& d, const char* where);
 
+/// A board's print, all white: (squares_x + 2·margin) × (squares_y + 2·margin) squares of
+/// `px_per_square` texels, RGB. Throws std::invalid_argument naming `where` when it would
+/// exceed 8000 texels a side.
+[[nodiscard]] core::ImageU8 blank_print(int squares_x, int squares_y, int margin, int px_per_square,
+                                        const char* where);
+
 struct DistortedRender {
   core::ImageF32 grey;  ///< 0 ... 255, each pixel the mean of supersample² samples over its area
   core::ImageF32

@@ -117,17 +117,11 @@ core::Mesh make_chessboard_plate(const ChessboardSpec& spec, int px_per_square) 
   }
   const int m = spec.margin_squares;
   const int squares_x = spec.inner_cols + 1, squares_y = spec.inner_rows + 1;
-  const int print_w = (squares_x + 2 * m) * px_per_square,
-            print_h = (squares_y + 2 * m) * px_per_square;
-  if (print_w > 8000 || print_h > 8000) {
-    throw std::invalid_argument(core::format_message(where, "texture ", print_w, " x ", print_h,
-                                                     " texels exceeds 8000: lower px_per_square"));
-  }
-  core::ImageU8 print(print_w, print_h, 3, kWhite);
-  for (int r = 0; r < print_h; ++r) {
+  core::ImageU8 print = detail::blank_print(squares_x, squares_y, m, px_per_square, where);
+  for (int r = 0; r < print.height; ++r) {
     const int b = r / px_per_square - m;  // square row, 0 at the top
     if (b < 0 || b >= squares_y) continue;
-    for (int c = 0; c < print_w; ++c) {
+    for (int c = 0; c < print.width; ++c) {
       const int a = c / px_per_square - m;
       if (a < 0 || a >= squares_x || (a + b) % 2 != 0) continue;
       for (int k = 0; k < 3; ++k) print.at(c, r, k) = kBlack;
@@ -212,6 +206,16 @@ std::optional<Eigen::Vector2d> project(const DistortedCamera& c, const Eigen::Ve
 }
 
 namespace detail {
+
+core::ImageU8 blank_print(int squares_x, int squares_y, int margin, int px_per_square, const char* where) {
+  const int print_w = (squares_x + 2 * margin) * px_per_square,
+            print_h = (squares_y + 2 * margin) * px_per_square;
+  if (print_w > 8000 || print_h > 8000) {
+    throw std::invalid_argument(core::format_message(where, "texture ", print_w, " x ", print_h,
+                                                     " texels exceeds 8000: lower px_per_square"));
+  }
+  return core::ImageU8(print_w, print_h, 3, kWhite);
+}
 
 void validate_distortion(const LensDistortion& d, const char* where) {
   if (!std::isfinite(d.k1) || !std::isfinite(d.k2) || !std::isfinite(d.p1) ||

@@ -85,13 +85,8 @@ core::Mesh make_charuco_plate(const CharucoSpec& spec, int px_per_square) {
   }
   const int m = spec.margin_squares;
   const int squares_x = spec.inner_cols + 1, squares_y = spec.inner_rows + 1;
-  const int print_w = (squares_x + 2 * m) * px_per_square,
-            print_h = (squares_y + 2 * m) * px_per_square;
-  if (print_w > 8000 || print_h > 8000) {
-    throw std::invalid_argument(core::format_message(where, "texture ", print_w, " x ", print_h,
-                                                     " texels exceeds 8000: lower px_per_square"));
-  }
-  core::ImageU8 print(print_w, print_h, 3, detail::kWhite);
+  core::ImageU8 print = detail::blank_print(squares_x, squares_y, m, px_per_square, where);
+  const int print_w = print.width, print_h = print.height;
   auto paint = [&](int c, int r) {
     for (int k = 0; k < 3; ++k) print.at(c, r, k) = detail::kBlack;
   };
