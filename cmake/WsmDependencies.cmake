@@ -31,6 +31,10 @@ macro(wsm_find_dependencies)
   wsm_require(OpenGL_EGL_FOUND "libegl-dev libgl-dev libopengl-dev libegl-mesa0 libgl1-mesa-dri"
               "OpenGL + EGL (GLVND headers and Mesa's EGL driver)")
 
+  # grasp: the 6D convex hull of contact wrenches (reentrant Qhull).
+  find_package(Qhull CONFIG QUIET)
+  wsm_require(Qhull_FOUND libqhull-dev "Qhull")
+
   # Header-only kd-tree (planes: normals of unorganized clouds).
   find_package(nanoflann QUIET)
   wsm_require(nanoflann_FOUND libnanoflann-dev "nanoflann")
