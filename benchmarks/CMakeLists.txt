@@ -27,6 +27,10 @@ add_executable(eval_calibration sensing/eval_calibration.cpp)
 target_link_libraries(eval_calibration PRIVATE wsm::sensing wsm::sim wsm::io)
 wsm_set_warnings(eval_calibration)
 
+add_executable(bench_grasp grasp/bench_grasp.cpp)
+target_link_libraries(bench_grasp PRIVATE wsm::grasp benchmark::benchmark)
+wsm_set_warnings(bench_grasp)
+
 add_executable(bench_depth_filter sensing/bench_depth_filter.cpp)
 target_link_libraries(bench_depth_filter PRIVATE wsm::sensing wsm::sim benchmark::benchmark)
 wsm_set_warnings(bench_depth_filter)
