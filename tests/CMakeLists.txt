@@ -176,6 +176,18 @@ if(WSM_BUILD_CLI)
   add_test(NAME cli_calibrate_hand_eye COMMAND sh ${cli_dir}/calibrate_hand_eye.sh $<TARGET_FILE:wsm>)
   set_tests_properties(cli_calibrate_hand_eye PROPERTIES
     PASS_REGULAR_EXPRESSION "reprojection 0\\.[0-9]+ px \\(park\\).*frames: +gripper -> camera.*has no pose for image view_003\\.png.*exit status 2")
+  # wsm grasps on YCB meshes (skipped without the shared data): the cracker box is a box and
+  # grasped across its 6.6 cm side only (12 candidates, all in force closure); the soup can is a
+  # cylinder. A missing file exits 2.
+  set(ycb "${WSM_TEST_DATA_DIR}/ycb_meshes_untextured")
+  add_test(NAME cli_grasps_ycb
+    COMMAND sh -c "test -f \"$1/003_cracker_box_textured.obj\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" grasps \"$1/003_cracker_box_textured.obj\" --json && \"$0\" grasps \"$1/005_tomato_soup_can_textured.obj\" --top 1"
+            $<TARGET_FILE:wsm> ${ycb})
+  set_tests_properties(cli_grasps_ycb PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "\"candidates\": 12,.*\"force_closure_candidates\": 12,.*\"force_closure\": true,.*\"primitives\": \\[[^{]*{[^}]*\"type\": \"box\".*primitive: +cylinder size 0\\.06[0-9]+ x 0\\.06[0-9]+ x 0\\.09[0-9]+ m.*in force closure")
+  add_test(NAME cli_grasps_missing_file
+    COMMAND sh -c "\"$0\" grasps no_such_object.obj; echo \"exit status $?\"" $<TARGET_FILE:wsm>)
+  set_tests_properties(cli_grasps_missing_file PROPERTIES PASS_REGULAR_EXPRESSION "no_such_object\\.obj.*exit status 2")
   add_test(NAME cli_calibrate_depth_color COMMAND sh ${cli_dir}/calibrate_depth_color.sh $<TARGET_FILE:wsm>)
   set_tests_properties(cli_calibrate_depth_color PROPERTIES
     PASS_REGULAR_EXPRESSION "residual: +rms 0\\.[0-9]+ px in the colour image.*frames: +color_camera -> depth_camera.*registered: 640x480, 9[0-9]\\.[0-9] % of the colour pixels have depth.*X\\.yaml.*exit status 2")
@@ -185,6 +197,7 @@ wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/te
              LIBS wsm::segment wsm::io wsm::sim)
 wsm_add_test(test_sensing SOURCES sensing/test_stereo.cpp LIBS wsm::sensing wsm::io wsm::sim)
 wsm_add_test(test_grasp SOURCES grasp/test_primitives.cpp grasp/test_wrench_space.cpp grasp/test_parallel_jaw.cpp
+             grasp/test_surface_samples.cpp
              LIBS wsm::grasp)
 wsm_add_test(test_sensing_depth SOURCES sensing/test_depth_filter.cpp sensing/test_plane_depth_correction.cpp LIBS wsm::sensing wsm::io wsm::sim)
 wsm_add_test(test_calibration SOURCES sensing/test_calibration.cpp sensing/test_calibration_sim.cpp

@@ -32,6 +32,7 @@ void add_view_command(CLI::App& app, const GlobalOptions& global);
 void add_config_command(CLI::App& app, const GlobalOptions& global);
 void add_demo_command(CLI::App& app, const GlobalOptions& global);
 void add_calibrate_command(CLI::App& app, const GlobalOptions& global);
+void add_grasps_command(CLI::App& app, const GlobalOptions& global);
 void add_depth_command(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace wsm::cli

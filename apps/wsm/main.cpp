@@ -36,6 +36,7 @@ int run(int argc, char** argv) {
   wsm::cli::add_register_command(app, global);
   wsm::cli::add_model_command(app, global);
   wsm::cli::add_access_command(app, global);
+  wsm::cli::add_grasps_command(app, global);
   wsm::cli::add_plan_command(app, global);
   wsm::cli::add_robot_command(app, global);
   wsm::cli::add_view_command(app, global);
