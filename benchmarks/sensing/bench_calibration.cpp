@@ -100,10 +100,26 @@ BENCHMARK(BM_RectifyPair)->Unit(benchmark::kMillisecond);
 void BM_RegisterDepthToColorQvga(benchmark::State& state) {
   io::CameraInfo tof;
   tof.camera = core::PinholeCamera{260, 260, 160, 120, 320, 240, 0.05, 20.0};
+  tof.distortion_model = "plumb_bob";
+  tof.distortion = {-0.04, 0.01, 0, 0, 0};
+  const core::ImageF32 depth(320, 240, 1, 0.8f);
+  const core::Pose T(Eigen::Translation3d(0.025, 0, 0));
+  // A stream of frames from one rig: the rays are computed once, outside the loop.
+  const sensing::DepthToColorRegistrar registrar(tof, truth_info(), T);
+  for (auto _ : state) benchmark::DoNotOptimize(registrar.register_depth(depth));
+}
+
+// The same frame registered alone (the rays computed on every call, as a one-shot command does).
+void BM_RegisterDepthToColorOneShot(benchmark::State& state) {
+  io::CameraInfo tof;
+  tof.camera = core::PinholeCamera{260, 260, 160, 120, 320, 240, 0.05, 20.0};
+  tof.distortion_model = "plumb_bob";
+  tof.distortion = {-0.04, 0.01, 0, 0, 0};
   const core::ImageF32 depth(320, 240, 1, 0.8f);
   const core::Pose T(Eigen::Translation3d(0.025, 0, 0));
   for (auto _ : state) benchmark::DoNotOptimize(sensing::register_depth_to_color(depth, tof, truth_info(), T));
 }
+BENCHMARK(BM_RegisterDepthToColorOneShot)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RegisterDepthToColorQvga)->Unit(benchmark::kMillisecond);
 
 }  // namespace
