@@ -51,8 +51,8 @@ io::CameraInfo camera_info_of(const cv::Mat& K, const cv::Mat& D, int width, int
   return info;
 }
 
-void check_detection(const PatternDetection& detection, std::size_t corners, int width, int height,
-                     const std::string& name) {
+void check_detection(const PatternDetection& detection, std::size_t corners, const std::string& name, int width,
+                     int height) {
   if (detection.ids.size() != detection.image_points.size()) {
     throw std::invalid_argument(name + ": the detection has " + std::to_string(detection.ids.size()) + " ids for " +
                                 std::to_string(detection.image_points.size()) + " points");
@@ -65,7 +65,8 @@ void check_detection(const PatternDetection& detection, std::size_t corners, int
     }
     seen[static_cast<std::size_t>(id)] = true;
     const auto& p = detection.image_points[k];
-    if (!p.allFinite() || p.x() < -0.5 || p.y() < -0.5 || p.x() > width - 0.5 || p.y() > height - 0.5) {
+    const bool outside = width > 0 && height > 0 && (p.x() < -0.5 || p.y() < -0.5 || p.x() > width - 0.5 || p.y() > height - 0.5);
+    if (!p.allFinite() || outside) {
       throw std::invalid_argument(name + ": corner " + std::to_string(id) + " is not finite or outside the " +
                                   std::to_string(width) + "x" + std::to_string(height) + " image");
     }

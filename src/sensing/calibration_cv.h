@@ -21,9 +21,9 @@ namespace wsm::sensing {
 [[nodiscard]] io::CameraInfo camera_info_of(const cv::Mat& K, const cv::Mat& D, int width, int height);
 
 /// Throws std::invalid_argument naming `name` when a detection has ids out of range, repeated,
-/// or points that are not finite or lie outside the width × height image.
-void check_detection(const PatternDetection& detection, std::size_t corners, int width, int height,
-                     const std::string& name);
+/// or points that are not finite or (with a width and height > 0) lie outside that image.
+void check_detection(const PatternDetection& detection, std::size_t corners, const std::string& name, int width = 0,
+                     int height = 0);
 [[nodiscard]] std::vector<cv::Point3f> object_points_of(const PatternDetection& detection,
                                                         const std::vector<Eigen::Vector3d>& board);
 [[nodiscard]] std::vector<cv::Point2f> image_points_of(const PatternDetection& detection);

@@ -70,7 +70,7 @@ CameraCalibration calibrate_camera(const std::vector<PatternView>& views, const 
     result.views[k].used = false;
     const auto& det = views[k].detection;
     if (det.found && det.image_points.size() >= 4) {
-      check_detection(det, board.size(), width, height, views[k].name);
+      check_detection(det, board.size(), views[k].name, width, height);
       used.push_back(k);
     } else {
       missing.push_back(views[k].name);
@@ -154,7 +154,7 @@ BoardPose estimate_board_pose(const PatternDetection& detection, const PatternSp
     throw std::invalid_argument("[wsm::estimate_board_pose] a board pose needs at least 4 detected corners, with ids");
   }
   const auto board = spec.object_points();
-  check_detection(detection, board.size(), 1 << 30, 1 << 30, "view");
+  check_detection(detection, board.size(), "view");
   const cv::Mat K = camera_matrix(camera.camera);
   const cv::Mat D = distortion_of(camera);
   const auto object = object_points_of(detection, board);

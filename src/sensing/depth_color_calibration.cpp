@@ -69,8 +69,8 @@ DepthColorCalibration calibrate_depth_to_color(const std::vector<DepthColorView>
     Common c;
     c.view = k;
     if (v.color.found && v.depth.found) {
-      check_detection(v.color, board.size(), color_camera.camera.width, color_camera.camera.height, v.name + " (colour)");
-      check_detection(v.depth, board.size(), depth_camera.camera.width, depth_camera.camera.height, v.name + " (depth)");
+      check_detection(v.color, board.size(), v.name + " (colour)", color_camera.camera.width, color_camera.camera.height);
+      check_detection(v.depth, board.size(), v.name + " (depth)", depth_camera.camera.width, depth_camera.camera.height);
       for (std::size_t a = 0; a < v.color.ids.size(); ++a) {
         for (std::size_t b = 0; b < v.depth.ids.size(); ++b) {
           if (v.color.ids[a] != v.depth.ids[b]) continue;

@@ -185,7 +185,7 @@ HandEyeCalibration calibrate_hand_eye(const std::vector<HandEyePair>& pairs, con
       missing.push_back(pairs[k].name);
       continue;
     }
-    check_detection(pairs[k].detection, board.size(), camera.camera.width, camera.camera.height, pairs[k].name);
+    check_detection(pairs[k].detection, board.size(), pairs[k].name, camera.camera.width, camera.camera.height);
     used.push_back(k);
     used_names.push_back(pairs[k].name);
     gripper.push_back(pairs[k].T_base_gripper);
