@@ -1,5 +1,11 @@
 # SPDX-License-Identifier: BSD-3-Clause
+# grasp sits just above core (it needs only geometry), so that recognize (grasp databases), scene
+# (bounding volumes of unknown clusters) and access (ranking planned grasps) can all use it.
 wsm_add_module(grasp
-  SOURCES primitives.cpp wrench_space.cpp parallel_jaw.cpp surface_samples.cpp
+  SOURCES
+    primitives.cpp
+    wrench_space.cpp
+    parallel_jaw.cpp
+    surface_samples.cpp
   PUBLIC_DEPS wsm::core
   PRIVATE_DEPS Qhull::qhull_r)
