@@ -5,7 +5,12 @@ wsm_add_module(grasp
   SOURCES
     primitives.cpp
     wrench_space.cpp
+    approaches.cpp
     parallel_jaw.cpp
     surface_samples.cpp
+    decomposition.cpp
+    point_groups.cpp
+    cluster_volume.cpp
+    footprint.cpp
   PUBLIC_DEPS wsm::core
   PRIVATE_DEPS Qhull::qhull_r)
