@@ -8,9 +8,5 @@ wsm_add_module(grasp
     approaches.cpp
     parallel_jaw.cpp
     surface_samples.cpp
-    decomposition.cpp
-    point_groups.cpp
-    cluster_volume.cpp
-    footprint.cpp
   PUBLIC_DEPS wsm::core
   PRIVATE_DEPS Qhull::qhull_r)
