@@ -121,7 +121,11 @@ void default_access(ObjectEntry& e, const core::Bounds3& b, double opening) {
     T.linear().col(1) = y;
     T.linear().col(2) = z;
     T.translation() = Eigen::Vector3d(mid.x(), mid.y(), c.height);
-    e.grasps.push_back({T, c.width, q});
+    Grasp g;
+    g.T_object_gripper = T;
+    g.width_m = c.width;
+    g.quality = q;
+    e.grasps.push_back(std::move(g));
   }
 }
 

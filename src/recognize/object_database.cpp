@@ -175,7 +175,13 @@ void save_database(const fs::path& dir, const ObjectDatabase& db) {
     o["accessible_directions"] = access;
     json grasps = json::array();
     for (const Grasp& g : e.grasps) {
-      grasps.push_back({{"T_object_gripper", pose_json(g.T_object_gripper)}, {"width_m", g.width_m}, {"quality", g.quality}});
+      grasps.push_back({{"T_object_gripper", pose_json(g.T_object_gripper)},
+                        {"width_m", g.width_m},
+                        {"quality", g.quality},
+                        {"epsilon", g.epsilon},
+                        {"volume", g.volume},
+                        {"force_closure", g.force_closure},
+                        {"preshape", g.preshape}});
     }
     o["grasps"] = grasps;
     io::write_file_atomic(od / "features.bin", encode_features(e));
@@ -253,8 +259,18 @@ ObjectDatabase load_database(const fs::path& dir) {
           e.access.push_back(d);
         }
         for (const json& g : o.value("grasps", json::array())) {
-          e.grasps.push_back({pose_of(g.at("T_object_gripper"), op.string()), g.value("width_m", 0.0),
-                              g.value("quality", 1.0)});
+          Grasp gr;
+          gr.T_object_gripper = pose_of(g.at("T_object_gripper"), op.string());
+          gr.width_m = g.value("width_m", 0.0);
+          gr.quality = g.value("quality", 1.0);
+          gr.epsilon = g.value("epsilon", 0.0);
+          gr.volume = g.value("volume", 0.0);
+          gr.force_closure = g.value("force_closure", false);
+          gr.preshape = g.value("preshape", std::string("default"));
+          if (!(gr.width_m >= 0) || !(gr.quality >= 0 && gr.quality <= 1) || !(gr.epsilon >= 0) || !(gr.volume >= 0)) {
+            throw io::FileError(op.string(), "a grasp needs width_m, epsilon, volume >= 0 and quality in [0, 1]");
+          }
+          e.grasps.push_back(std::move(gr));
         }
       } catch (const json::exception& ex) {
         throw io::FileError(op.string(), std::string("malformed: ") + ex.what());

@@ -385,6 +385,7 @@ struct ModelBuilder::Impl {
         mo.mesh.texture = {};  // the model keeps geometry only
         mo.mesh.uvs.clear();
         mo.access = e.access;
+        mo.grasps = e.grasps;
       }
       const ObjectTrack& t = tracks[i];
       mo.provenance.source = "recognized";

@@ -71,6 +71,28 @@ json plane_json(const ModelPlane& p) {
   return j;
 }
 
+json grasps_json(const std::vector<recognize::Grasp>& grasps) {
+  json out = json::array();
+  for (const recognize::Grasp& g : grasps) {
+    out.push_back({{"T_object_gripper", rows_json(g.T_object_gripper)},
+                   {"width_m", g.width_m},
+                   {"quality", g.quality},
+                   {"epsilon", g.epsilon},
+                   {"volume", g.volume},
+                   {"force_closure", g.force_closure},
+                   {"preshape", g.preshape}});
+  }
+  return out;
+}
+
+json volume_json(const grasp::Primitive& v) {
+  return {{"type", std::string(grasp::to_string(v.type))},
+          {"T_object_volume", rows_json(v.T_frame_primitive)},
+          {"size_m", vector_json(v.size)},
+          {"rms_m", v.rms_m},
+          {"points", v.points}};
+}
+
 std::string mesh_file_name(const ModelObject& o) {
   return std::to_string(o.id) + "_" + o.name + ".ply";
 }
@@ -116,6 +138,17 @@ void validate(const WorkspaceModel& m) {
       if (!unit(a.direction)) fail("access[", k, "].direction is not a finite unit vector");
       if (!(a.quality >= 0 && a.quality <= 1))
         fail("access[", k, "].quality=", a.quality, " must be in [0, 1]");
+    }
+    for (std::size_t k = 0; k < o.grasps.size(); ++k) {
+      const recognize::Grasp& g = o.grasps[k];
+      if (!core::is_rigid(g.T_object_gripper, kRigidTolerance)) fail("grasps[", k, "].T_object_gripper is not a finite rigid transform");
+      if (!(g.width_m >= 0) || !(g.quality >= 0 && g.quality <= 1) || !(g.epsilon >= 0) || !(g.volume >= 0)) {
+        fail("grasps[", k, "] needs width_m, epsilon, volume >= 0 and quality in [0, 1]");
+      }
+    }
+    if (o.volume) {
+      if (!core::is_rigid(o.volume->T_frame_primitive, kRigidTolerance)) fail("volume's pose is not a finite rigid transform");
+      if (!o.volume->size.allFinite() || !(o.volume->size.minCoeff() > 0)) fail("volume's size must be finite and > 0");
     }
   }
   for (std::size_t i = 0; i < m.planes.size(); ++i) {
@@ -429,6 +462,45 @@ WorkspaceModel read_workspace_json(const fs::path& dir) {
         throw io::FileError(file, wa + ".quality must be in [0, 1]");
       o.access.push_back(a);
     }
+    // Grasps and the bounding volume are optional (files written before them have none).
+    if (const auto it = oj.find("grasps"); it != oj.end()) {
+      const json& grasps = array_of(*it, file, what + ".grasps");
+      for (std::size_t k = 0; k < grasps.size(); ++k) {
+        const std::string wg = what + item(".grasps", k);
+        const json& gj = grasps[k];
+        recognize::Grasp g;
+        g.T_object_gripper = pose_of(member(gj, "T_object_gripper", file, wg), file, wg + ".T_object_gripper");
+        g.width_m = number_of(member(gj, "width_m", file, wg), file, wg + ".width_m");
+        g.quality = number_of(member(gj, "quality", file, wg), file, wg + ".quality");
+        if (const auto e = gj.find("epsilon"); e != gj.end()) g.epsilon = number_of(*e, file, wg + ".epsilon");
+        if (const auto v = gj.find("volume"); v != gj.end()) g.volume = number_of(*v, file, wg + ".volume");
+        if (const auto f = gj.find("force_closure"); f != gj.end()) g.force_closure = bool_of(*f, file, wg + ".force_closure");
+        if (const auto ps = gj.find("preshape"); ps != gj.end()) g.preshape = string_of(*ps, file, wg + ".preshape");
+        if (!(g.width_m >= 0) || !(g.quality >= 0 && g.quality <= 1) || !(g.epsilon >= 0) || !(g.volume >= 0)) {
+          throw io::FileError(file, wg + " needs width_m, epsilon, volume >= 0 and quality in [0, 1]");
+        }
+        o.grasps.push_back(std::move(g));
+      }
+    }
+    if (const auto it = oj.find("volume"); it != oj.end()) {
+      const std::string wv = what + ".volume";
+      grasp::Primitive v;
+      const std::string type = string_of(member(*it, "type", file, wv), file, wv + ".type");
+      if (type == "box") v.type = grasp::PrimitiveType::box;
+      else if (type == "cylinder") v.type = grasp::PrimitiveType::cylinder;
+      else if (type == "sphere") v.type = grasp::PrimitiveType::sphere;
+      else throw io::FileError(file, wv + ".type must be box, cylinder or sphere, not '" + type + "'");
+      v.T_frame_primitive = pose_of(member(*it, "T_object_volume", file, wv), file, wv + ".T_object_volume");
+      v.size = vector_of<3>(member(*it, "size_m", file, wv), file, wv + ".size_m");
+      if (!(v.size.minCoeff() > 0)) throw io::FileError(file, wv + ".size_m must be > 0");
+      if (const auto r = it->find("rms_m"); r != it->end()) v.rms_m = number_of(*r, file, wv + ".rms_m");
+      if (const auto n = it->find("points"); n != it->end()) {
+        const int points = int_of(*n, file, wv + ".points");
+        if (points < 0) throw io::FileError(file, wv + ".points must be >= 0");
+        v.points = static_cast<std::size_t>(points);
+      }
+      o.volume = v;
+    }
     o.provenance = provenance_of(oj, file, what);
     m.objects.push_back(std::move(o));
   }
@@ -541,6 +613,8 @@ void save_workspace(const fs::path& dir, const WorkspaceModel& model) {
                             {"mesh", mesh},
                             {"accessible_directions", std::move(access)},
                             {"provenance", provenance_json(o.provenance)}});
+    if (!o.grasps.empty()) j["objects"].back()["grasps"] = grasps_json(o.grasps);
+    if (o.volume) j["objects"].back()["volume"] = volume_json(*o.volume);
   }
   if (!model.views.empty()) {
     j["views"] = json::array();

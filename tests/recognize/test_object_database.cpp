@@ -47,6 +47,12 @@ TEST(ObjectDatabase, RoundTrip) {
   ObjectDatabase db;
   db.objects.push_back(build_object_entry("box", cereal_box().mesh, {.views = 8}));
   db.objects.push_back(build_object_entry("plain", core::make_box({0.1, 0.1, 0.1}), {.views = 4}));
+  ASSERT_FALSE(db.objects[0].grasps.empty());
+  Grasp& planned = db.objects[0].grasps[0];  // as the grasp planner fills it
+  planned.epsilon = 0.031;
+  planned.volume = 2.5e-5;
+  planned.force_closure = true;
+  planned.preshape = "pinch-box-face";
   save_database(dir.path(), db);
   const ObjectDatabase back = load_database(dir.path());
   ASSERT_EQ(back.objects.size(), 2U);
@@ -65,6 +71,12 @@ TEST(ObjectDatabase, RoundTrip) {
     ASSERT_EQ(a.grasps.size(), b.grasps.size());
     for (std::size_t g = 0; g < a.grasps.size(); ++g) {
       EXPECT_TRUE(a.grasps[g].T_object_gripper.isApprox(b.grasps[g].T_object_gripper, 1e-12));
+      EXPECT_EQ(a.grasps[g].width_m, b.grasps[g].width_m);
+      EXPECT_EQ(a.grasps[g].quality, b.grasps[g].quality);
+      EXPECT_EQ(a.grasps[g].epsilon, b.grasps[g].epsilon);
+      EXPECT_EQ(a.grasps[g].volume, b.grasps[g].volume);
+      EXPECT_EQ(a.grasps[g].force_closure, b.grasps[g].force_closure);
+      EXPECT_EQ(a.grasps[g].preshape, b.grasps[g].preshape);
     }
   }
   EXPECT_EQ(back.find("plain"), 1);

@@ -2,6 +2,7 @@
 // The workspace model on disk: a simulated scene's ground truth read from the `wsm sim` folder
 // against the generator's Scene (objects, poses, the table / floor / wall rectangles against
 // the generator's own meshes), the save → load round trip, invalid models, malformed files.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -247,6 +248,25 @@ void expect_same_model(const WorkspaceModel& a, const WorkspaceModel& b) {
       EXPECT_EQ(x.access[k].direction, y.access[k].direction);
       EXPECT_EQ(x.access[k].quality, y.access[k].quality);
     }
+    ASSERT_EQ(x.grasps.size(), y.grasps.size());
+    for (std::size_t k = 0; k < x.grasps.size(); ++k) {
+      const recognize::Grasp &g = x.grasps[k], &h = y.grasps[k];
+      EXPECT_TRUE(poses_near(g.T_object_gripper, h.T_object_gripper, 1e-12));
+      EXPECT_EQ(g.width_m, h.width_m);
+      EXPECT_EQ(g.quality, h.quality);
+      EXPECT_EQ(g.epsilon, h.epsilon);
+      EXPECT_EQ(g.volume, h.volume);
+      EXPECT_EQ(g.force_closure, h.force_closure);
+      EXPECT_EQ(g.preshape, h.preshape);
+    }
+    ASSERT_EQ(x.volume.has_value(), y.volume.has_value());
+    if (x.volume) {
+      EXPECT_EQ(x.volume->type, y.volume->type);
+      EXPECT_TRUE(poses_near(x.volume->T_frame_primitive, y.volume->T_frame_primitive, 1e-12));
+      EXPECT_EQ(x.volume->size, y.volume->size);
+      EXPECT_EQ(x.volume->rms_m, y.volume->rms_m);
+      EXPECT_EQ(x.volume->points, y.volume->points);
+    }
   }
   ASSERT_EQ(a.planes.size(), b.planes.size());
   for (std::size_t i = 0; i < a.planes.size(); ++i) {
@@ -285,6 +305,28 @@ struct Saved {
         model.objects[static_cast<std::size_t>(t)].T_world_object.translation();
     model.locality = octree::LocalitySphere{centre, 0.3};
     model.obstacles = small_tree(centre);
+    // A planned grasp on the target, and an unknown object modelled by its bounding volume.
+    recognize::Grasp g;
+    g.T_object_gripper.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    g.T_object_gripper.translation() = Eigen::Vector3d(0.01, -0.02, 0.05);
+    g.width_m = 0.061;
+    g.quality = 0.75;
+    g.epsilon = 0.0312;
+    g.volume = 1.5e-4;
+    g.force_closure = true;
+    g.preshape = "pinch-box-face";
+    model.objects[static_cast<std::size_t>(t)].grasps = {g};
+    for (ModelObject& o : model.objects) {
+      if (o.known) continue;
+      grasp::Primitive v;
+      v.type = grasp::PrimitiveType::cylinder;
+      v.T_frame_primitive.translation() = Eigen::Vector3d(0, 0, 0.05);
+      v.size = Eigen::Vector3d(0.07, 0.07, 0.1);
+      v.rms_m = 0.0012;
+      v.points = 812;
+      o.volume = v;
+      break;
+    }
     save_workspace(out.path(), model);
   }
 };
@@ -306,6 +348,9 @@ TEST(WorkspaceFile, SaveThenLoadGivesTheSameModel) {
   EXPECT_EQ(j.at("format").get<std::string>(), "wsm-workspace");
   EXPECT_EQ(j.at("version").get<int>(), 1);
 
+  const auto has = [](const json& o, const char* key) { return o.contains(key); };
+  EXPECT_TRUE(std::any_of(j.at("objects").begin(), j.at("objects").end(), [&](const json& o) { return has(o, "grasps"); }));
+  EXPECT_TRUE(std::any_of(j.at("objects").begin(), j.at("objects").end(), [&](const json& o) { return has(o, "volume"); }));
   expect_same_model(s.model, load_workspace(s.out.path()));
   expect_same_model(s.model,
                     load_workspace(s.out / "workspace.json"));  // the file names its folder
@@ -399,6 +444,18 @@ TEST(WorkspaceFile, SaveRejectsInvalidModelsBeforeWritingAnything) {
   }
   {
     WorkspaceModel m = one_box_model();
+    m.objects[0].grasps.resize(1);
+    m.objects[0].grasps[0].quality = 2;
+    EXPECT_THROW_WITH(save_workspace(out.path(), m), std::invalid_argument,
+                      "grasps[0] needs width_m, epsilon, volume >= 0 and quality in [0, 1]");
+  }
+  {
+    WorkspaceModel m = one_box_model();
+    m.objects[0].volume = grasp::Primitive{};  // size 0
+    EXPECT_THROW_WITH(save_workspace(out.path(), m), std::invalid_argument, "volume's size must be finite and > 0");
+  }
+  {
+    WorkspaceModel m = one_box_model();
     m.planes.push_back({"table", {}});
     m.planes[0].plane.normal = {0, 0, 0};
     EXPECT_THROW_WITH(save_workspace(out.path(), m), std::invalid_argument,
@@ -471,6 +528,25 @@ TEST(WorkspaceFile, MalformedWorkspaceJsonIsAFileErrorNamingTheProblem) {
                [](json& j) { j["objects"][0]["mesh"] = "models/none.ply"; });
   expect_error("objects[0].accessible_directions[0].quality must be in [0, 1]",
                [](json& j) { j["objects"][0]["accessible_directions"][0]["quality"] = 1.5; });
+  expect_error("objects[0].grasps[0].T_object_gripper is not a rigid transform", [](json& j) {
+    j["objects"][0]["grasps"] = json::parse(R"([{"T_object_gripper": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                                              "width_m": 0.05, "quality": 0.5}])");
+  });
+  expect_error("objects[0].grasps[0] needs width_m, epsilon, volume >= 0 and quality in [0, 1]", [](json& j) {
+    j["objects"][0]["grasps"] = json::parse(R"([{"T_object_gripper": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                                              "width_m": 0.05, "quality": 0.5, "epsilon": -1}])");
+  });
+  expect_error("objects[0].grasps[0] has no \"width_m\"", [](json& j) {
+    j["objects"][0]["grasps"] = json::parse(R"([{"T_object_gripper": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]}])");
+  });
+  expect_error("objects[0].volume.type must be box, cylinder or sphere, not 'cone'", [](json& j) {
+    j["objects"][0]["volume"] = json::parse(R"({"type": "cone", "T_object_volume": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                                              "size_m": [0.1, 0.1, 0.1]})");
+  });
+  expect_error("objects[0].volume.size_m must be > 0", [](json& j) {
+    j["objects"][0]["volume"] = json::parse(R"({"type": "box", "T_object_volume": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                                              "size_m": [0.1, 0, 0.1]})");
+  });
   expect_error("planes[0].normal is not a unit vector", [](json& j) {
     j["planes"][0]["normal"] = {0, 0, 3};
   });

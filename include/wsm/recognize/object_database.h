@@ -8,7 +8,9 @@
 //   DIR/database.json          {"format", "version", "objects": [names]}
 //   DIR/<name>/object.json     name, mesh, texture, height_m, radius_m, views, features
 //                              {file, count}, accessible_directions [{direction, quality}],
-//                              grasps [{T_object_gripper (16 numbers, row-major), width_m, quality}]
+//                              grasps [{T_object_gripper (16 numbers, row-major), width_m, quality,
+//                              epsilon, volume, force_closure, preshape}] (the last four
+//                              optional on reading)
 //   DIR/<name>/mesh.ply        metres, object frame (with UVs when textured)
 //   DIR/<name>/texture.png     when textured
 //   DIR/<name>/features.bin    little-endian: "WSMF", u32 version 1, u32 count, u32 descriptor
@@ -39,10 +41,18 @@ struct AccessDirection {
 
 /// A parallel-jaw grasp: the gripper frame in the object frame (gripper +z is the approach,
 /// pointing into the object; +y the closing axis), the jaw opening it needs and a quality.
+///
+/// Grasps planned by the grasp module (`wsm db build --plan-grasps`, seed 002 §IV-C) also carry
+/// their wrench-space figures; the default mid-height grasps have force_closure false and
+/// epsilon 0 (nothing was computed for them), and preshape "default".
 struct Grasp {
   core::Pose T_object_gripper = core::Pose::Identity();
   double width_m = 0;
-  double quality = 1;
+  double quality = 1;          ///< in [0, 1]: planned grasps, epsilon over the object's best
+  double epsilon = 0;          ///< Ferrari-Canny epsilon (grasp::GraspQuality)
+  double volume = 0;           ///< grasp-wrench-space volume
+  bool force_closure = false;
+  std::string preshape = "default";
 };
 
 struct ObjectEntry {

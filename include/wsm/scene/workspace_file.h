@@ -11,7 +11,12 @@
 //                                     area_m2}],
 //                         "objects": [{id, name, known, target, T_world_object (4 rows of 4),
 //                                      mesh "models/<id>_<name>.ply",
-//                                      accessible_directions [{direction [3], quality}]}],
+//                                      accessible_directions [{direction [3], quality}],
+//                                      optional: grasps [{T_object_gripper, width_m, quality,
+//                                      epsilon, volume, force_closure, preshape}] (planned,
+//                                      best first), volume {type box|cylinder|sphere,
+//                                      T_object_volume, size_m [3], rms_m, points} (an unknown
+//                                      cluster's bounding volume)}],
 //                         "locality": {centre [3], radius_m}     (when the model has one),
 //                         "obstacles": "obstacles.bt"            (when the model has one)}
 //   DIR/models/<id>_<name>.ply   each object's mesh, object frame, metres (textures not kept)

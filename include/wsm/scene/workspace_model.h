@@ -12,6 +12,7 @@
 #include "wsm/core/mesh.h"
 #include "wsm/core/plane.h"
 #include "wsm/core/pose.h"
+#include "wsm/grasp/primitives.h"
 #include "wsm/octree/build.h"
 #include "wsm/octree/octree.h"
 #include "wsm/recognize/object_database.h"
@@ -57,6 +58,14 @@ struct ModelObject {
   /// Accessible directions in the object frame (seed 000 Fig. 11); empty means "derive the
   /// defaults from the mesh bounds" (recognize::default_access_directions).
   std::vector<recognize::AccessDirection> access;
+  /// Planned grasps in the object frame, best first (a database entry's, or generated on the
+  /// fly from `volume` for an unknown cluster); empty: the accessibility analysis samples grasps
+  /// along the accessible directions itself (seed 000 §4).
+  std::vector<recognize::Grasp> grasps;
+  /// For an unknown object measured as a cluster of points: the bounding volume it is modelled
+  /// by (seed 002 §IV-B), in the object frame; `mesh` is then that volume's surface. Unset for
+  /// objects with a solid model.
+  std::optional<grasp::Primitive> volume;
   Provenance provenance{};
 };
 
