@@ -197,7 +197,7 @@ wsm_add_test(test_segment SOURCES segment/test_euclidean_clusters.cpp segment/te
              LIBS wsm::segment wsm::io wsm::sim)
 wsm_add_test(test_sensing SOURCES sensing/test_stereo.cpp LIBS wsm::sensing wsm::io wsm::sim)
 wsm_add_test(test_grasp SOURCES grasp/test_primitives.cpp grasp/test_wrench_space.cpp grasp/test_parallel_jaw.cpp
-             grasp/test_surface_samples.cpp
+             grasp/test_surface_samples.cpp grasp/test_primitive_mesh.cpp
              LIBS wsm::grasp)
 wsm_add_test(test_sensing_depth SOURCES sensing/test_depth_filter.cpp sensing/test_plane_depth_correction.cpp LIBS wsm::sensing wsm::io wsm::sim)
 wsm_add_test(test_calibration SOURCES sensing/test_calibration.cpp sensing/test_calibration_sim.cpp

@@ -8,5 +8,6 @@ wsm_add_module(grasp
     approaches.cpp
     parallel_jaw.cpp
     surface_samples.cpp
+    primitive_mesh.cpp
   PUBLIC_DEPS wsm::core
   PRIVATE_DEPS Qhull::qhull_r)
