@@ -213,7 +213,7 @@ set(WSM_TEST_CATALOG_DB "${CMAKE_CURRENT_BINARY_DIR}/catalog-db")
 add_test(NAME recognize_catalog_db COMMAND build_catalog_db ${WSM_TEST_CATALOG_DB})
 set_tests_properties(recognize_catalog_db PROPERTIES FIXTURES_SETUP catalog_db TIMEOUT 600)
 wsm_add_test(test_recognize
-  SOURCES recognize/test_object_database.cpp recognize/test_recognizer.cpp recognize/test_edge_templates.cpp
+  SOURCES recognize/test_object_database.cpp recognize/test_planned_grasps.cpp recognize/test_recognizer.cpp recognize/test_edge_templates.cpp
           recognize/test_cad_matcher.cpp
           recognize/test_recognition_real.cpp
   LIBS wsm::recognize wsm::segment wsm::sensing wsm::sim wsm::io

@@ -11,6 +11,7 @@
 #include "wsm/core/format.h"
 #include "wsm/core/organized_normals.h"
 #include "wsm/recognize/object_database.h"
+#include "wsm/recognize/planned_grasps.h"
 #include "wsm/render/renderer.h"
 
 namespace wsm::recognize {
@@ -158,6 +159,11 @@ ObjectEntry build_object_entry(const std::string& name, const core::Mesh& mesh, 
   e.height_m = b.max.z() - b.min.z();
   e.radius_m = 0.5 * (b.max - b.min).norm();
   default_access(e, b, p.gripper_max_opening_m);
+  if (p.plan_grasps) {
+    GraspPlanParams gp;
+    gp.hand.max_opening_m = p.gripper_max_opening_m;
+    e.grasps = plan_object_grasps(mesh, gp);
+  }
 
   render::Renderer renderer;
   const render::MeshId id = renderer.add_mesh(mesh);

@@ -38,8 +38,13 @@ TEST(ObjectDatabase, FeaturesLieOnTheModelSurface) {
   EXPECT_GT(on_surface, static_cast<int>(e.features.size() * 95 / 100));
   // Seed 000 Fig. 11: the box (about 19 x 7 cm) is reachable across its narrow side only.
   ASSERT_FALSE(e.access.empty());
-  EXPECT_EQ(e.access.size(), e.grasps.size());
-  for (const Grasp& g : e.grasps) EXPECT_LE(g.width_m, 0.085 + 1e-9);
+  // Its planned grasps (seed 002 §IV-C) close across the 7 cm side, all in force closure.
+  ASSERT_FALSE(e.grasps.empty());
+  for (const Grasp& g : e.grasps) {
+    EXPECT_LE(g.width_m, 0.085 + 1e-9);
+    EXPECT_TRUE(g.force_closure);
+    EXPECT_GT(g.epsilon, 0);
+  }
 }
 
 TEST(ObjectDatabase, RoundTrip) {

@@ -99,6 +99,11 @@ struct BuildParams {
   double merge_distance_m = 0.003;
   double merge_descriptor_distance = 120;
   double gripper_max_opening_m = 0.085;  ///< for the default accessible directions and grasps
+  /// The grasps are planned on the mesh's shape primitives and scored by their wrench-space
+  /// epsilon (recognize::plan_object_grasps with its defaults, the jaws opening to
+  /// gripper_max_opening_m: seed 002 §IV-C's grasp database). False: one unscored grasp at
+  /// mid-height per accessible direction (preshape "default").
+  bool plan_grasps = true;
 };
 
 /// The default accessible directions of an object whose mesh has `bounds` (object frame,
@@ -113,7 +118,7 @@ struct BuildParams {
 /// frame (keypoints whose neighbourhood touches the silhouette are dropped: their descriptors
 /// mix in the background) and merges features seen from several views. Accessible directions
 /// default to ±x, ±y (and +z) of the object frame where the object's width across fits the
-/// gripper (seed 000 Fig. 11), each with a grasp at mid-height. Needs a working renderer
+/// gripper (seed 000 Fig. 11); the grasps are planned (BuildParams::plan_grasps). Needs a working renderer
 /// (headless EGL). Throws std::invalid_argument for an empty mesh or bad parameters.
 [[nodiscard]] WSM_RECOGNIZE_EXPORT ObjectEntry build_object_entry(const std::string& name, const core::Mesh& mesh,
                                                                   const BuildParams& params = {});
