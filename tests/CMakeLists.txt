@@ -199,6 +199,9 @@ wsm_add_test(test_sensing SOURCES sensing/test_stereo.cpp LIBS wsm::sensing wsm:
 wsm_add_test(test_grasp SOURCES grasp/test_primitives.cpp grasp/test_wrench_space.cpp grasp/test_parallel_jaw.cpp
              grasp/test_surface_samples.cpp grasp/test_primitive_mesh.cpp
              LIBS wsm::grasp)
+# Decomposition of the simulator's objects and bounding volumes of one-sided views (issue 13).
+wsm_add_test(test_grasp_volumes SOURCES grasp/test_decomposition.cpp grasp/test_cluster_volume.cpp
+             LIBS wsm::grasp wsm::sim wsm::core)
 wsm_add_test(test_sensing_depth SOURCES sensing/test_depth_filter.cpp sensing/test_plane_depth_correction.cpp LIBS wsm::sensing wsm::io wsm::sim)
 wsm_add_test(test_calibration SOURCES sensing/test_calibration.cpp sensing/test_calibration_sim.cpp
              LIBS wsm::sensing wsm::io wsm::sim opencv_core opencv_calib3d)

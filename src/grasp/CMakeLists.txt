@@ -9,5 +9,10 @@ wsm_add_module(grasp
     parallel_jaw.cpp
     surface_samples.cpp
     primitive_mesh.cpp
+    decomposition.cpp
+    point_groups.cpp
+    cluster_volume.cpp
+    footprint.cpp
+    volume_split.cpp
   PUBLIC_DEPS wsm::core
   PRIVATE_DEPS Qhull::qhull_r)

@@ -209,23 +209,27 @@ Primitive cylinder_about(const std::vector<Eigen::Vector3d>& points, Eigen::Vect
 
 }  // namespace
 
-double surface_distance(const Primitive& primitive, const Eigen::Vector3d& p) {
+double signed_distance(const Primitive& primitive, const Eigen::Vector3d& p) {
   const Eigen::Vector3d q = primitive.T_frame_primitive.inverse() * p;
   const Eigen::Vector3d half = primitive.size / 2;
   switch (primitive.type) {
     case PrimitiveType::box: {
       const Eigen::Vector3d d = q.cwiseAbs() - half;
       const double outside = d.cwiseMax(0.0).norm();
-      return outside > 0 ? outside : -d.maxCoeff();
+      return outside > 0 ? outside : d.maxCoeff();
     }
     case PrimitiveType::cylinder: {
       const double dr = std::hypot(q.x(), q.y()) - half.x(), dh = std::abs(q.z()) - half.z();
       if (dr > 0 || dh > 0) return std::hypot(std::max(dr, 0.0), std::max(dh, 0.0));
-      return -std::max(dr, dh);
+      return std::max(dr, dh);
     }
-    case PrimitiveType::sphere: return std::abs(q.norm() - half.x());
+    case PrimitiveType::sphere: return q.norm() - half.x();
   }
   return 0;
+}
+
+double surface_distance(const Primitive& primitive, const Eigen::Vector3d& p) {
+  return std::abs(signed_distance(primitive, p));
 }
 
 Primitive fit_box(const std::vector<Eigen::Vector3d>& input, const PrimitiveFitParams& params) {

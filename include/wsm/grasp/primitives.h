@@ -60,5 +60,8 @@ struct PrimitiveFitParams {
 
 /// Distance of a point (same frame as the primitive) to the primitive's surface, metres.
 [[nodiscard]] WSM_GRASP_EXPORT double surface_distance(const Primitive& primitive, const Eigen::Vector3d& p);
+/// The same distance, negative inside the primitive's volume (for containment: a bounding
+/// volume, or a part of a decomposition that another part's root reaches into).
+[[nodiscard]] WSM_GRASP_EXPORT double signed_distance(const Primitive& primitive, const Eigen::Vector3d& p);
 
 }  // namespace wsm::grasp

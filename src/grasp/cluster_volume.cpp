@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Upright bounding volumes of a table cluster (seed 002 §IV-B). Everything is done in a table
+// frame (z along the normal), where an upright volume is a 2D footprint times a height range:
+// the box is the footprint's minimum-area rectangle, the cylinder a circle through the side's
+// visible arc. Only the side is used for the circle because a one-sided view sees the front of
+// a can's wall and its top: the arc fixes the centre and radius that the unseen back shares,
+// while the top's interior points would pull a fit inward.
+#include "wsm/grasp/cluster_volume.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "footprint.h"
+#include "wsm/core/checks.h"
+#include "wsm/core/format.h"
+
+namespace wsm::grasp {
+
+namespace {
+
+constexpr const char* kWhere = "wsm::grasp::fit_cluster_volume";
+
+void check_params(const ClusterVolumeParams& p) {
+  if (p.min_points < 4)
+    throw std::invalid_argument(
+        core::format_message(kWhere, "min_points=", p.min_points, " must be >= 4"));
+  core::require_finite_nonnegative(kWhere, "top_band_m", p.top_band_m);
+  if (p.circle_iterations < 0 || p.circle_iterations > 1000) {
+    throw std::invalid_argument(core::format_message(
+        kWhere, "circle_iterations=", p.circle_iterations, " must be in [0, 1000]"));
+  }
+  if (!(p.box_preference > 0 && p.box_preference <= 1)) {
+    throw std::invalid_argument(
+        core::format_message(kWhere, "box_preference=", p.box_preference, " must be in (0, 1]"));
+  }
+}
+
+// A right-handed frame whose z is `z` (unit).
+Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& z) {
+  const Eigen::Vector3d helper =
+      std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d x = helper.cross(z).normalized();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  return R;
+}
+
+double rms_to_surface(const Primitive& volume, const std::vector<Eigen::Vector3d>& points) {
+  double sum = 0;
+  for (const auto& p : points) {
+    const double d = surface_distance(volume, p);
+    sum += d * d;
+  }
+  return std::sqrt(sum / static_cast<double>(points.size()));
+}
+
+}  // namespace
+
+ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
+                                 const core::Plane& table, const ClusterVolumeParams& params) {
+  check_params(params);
+  const double normal_norm = table.normal.norm();
+  if (!table.normal.allFinite() || !(normal_norm > 1e-9)) {
+    throw std::invalid_argument(core::format_message(
+        kWhere, "table normal (", table.normal.transpose(), ") must be finite and non-zero"));
+  }
+  if (!std::isfinite(table.offset)) {
+    throw std::invalid_argument(
+        core::format_message(kWhere, "table offset=", table.offset, " must be finite"));
+  }
+  ClusterVolume out;
+  std::vector<Eigen::Vector3d> points;
+  points.reserve(input.size());
+  for (const auto& p : input) {
+    if (p.allFinite()) {
+      points.push_back(p);
+    } else {
+      ++out.non_finite;
+    }
+  }
+  if (points.size() < params.min_points) {
+    throw std::invalid_argument(core::format_message(
+        kWhere, points.size(), " finite points, fewer than min_points=", params.min_points));
+  }
+  // The table frame: z up along the normal, origin on the plane below the points' mean (keeps
+  // the 2D coordinates small, for the hull's and the circle's conditioning).
+  const Eigen::Vector3d n = table.normal / normal_norm;
+  const double offset = table.offset / normal_norm;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const auto& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  const Eigen::Vector3d origin = mean - (n.dot(mean) + offset) * n;
+  const Eigen::Matrix3d R = frame_with_z(n);
+  std::vector<Eigen::Vector2d> footprint(points.size());
+  std::vector<double> heights(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector3d q = R.transpose() * (points[i] - origin);
+    footprint[i] = q.head<2>();
+    heights[i] = q.z();
+  }
+  std::vector<double> sorted = heights;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
+                   sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const double top = *std::max_element(heights.begin(), heights.end());
+  if (median < 0 || !(top > 1e-6)) {  // a micrometre: rounding of points on the plane
+    throw std::invalid_argument(core::format_message(
+        kWhere, "the points lie below the table or on it (median height ", median, " m, top ", top,
+        " m): the table normal must point up, towards the objects"));
+  }
+  // Down to the table: the unseen underside of an object standing on it (or to the lowest
+  // point, when noise puts some below the plane).
+  const double bottom = std::min(0.0, *std::min_element(heights.begin(), heights.end()));
+  out.height_m = top;
+  const auto pose_at = [&](const Eigen::Matrix3d& axes_local, const Eigen::Vector3d& centre_local) {
+    core::Pose T = core::Pose::Identity();
+    T.linear() = R * axes_local;
+    T.translation() = origin + R * centre_local;
+    return T;
+  };
+  const double mid = 0.5 * (top + bottom);
+
+  // The side points (below the top face): the walls seen, which the box's sides and the
+  // cylinder's circle should follow. Seen from straight above there is no side: the top's rim
+  // (the footprint's hull) stands in for it.
+  const std::vector<Eigen::Vector2d> hull = detail::convex_hull(footprint);
+  std::vector<Eigen::Vector2d> side;
+  side.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    if (heights[i] < top - params.top_band_m) side.push_back(footprint[i]);
+  }
+  if (side.size() < 8) side = hull;
+
+  // Box: the footprint's minimum-area rectangle (or one within 10 % of its area that the walls
+  // follow more closely) × [bottom, top].
+  const detail::Rectangle2 rect = detail::bounding_rectangle(hull, side, 0.1);
+  Primitive box;
+  box.type = PrimitiveType::box;
+  Eigen::Matrix3d box_axes = Eigen::Matrix3d::Identity();
+  box_axes.col(0) << rect.axis_x, 0;
+  box_axes.col(1) << -rect.axis_x.y(), rect.axis_x.x(), 0;
+  box.T_frame_primitive = pose_at(box_axes, Eigen::Vector3d(rect.centre.x(), rect.centre.y(), mid));
+  box.size = Eigen::Vector3d(rect.size.x(), rect.size.y(), top - bottom);
+  box.points = points.size();
+  box.rms_m = rms_to_surface(box, points);
+  out.volumes.push_back(box);
+
+  // Cylinder and sphere only for a footprint with area: a segment has no circle.
+  const double diagonal = rect.size.norm();
+  if (hull.size() >= 3 && rect.size.minCoeff() > 1e-9) {
+    const detail::Circle2 circle = detail::fit_circle(side, params.circle_iterations);
+    // A nearly straight wall fits a huge circle: no cylinder wider than 10× the footprint.
+    if (circle.valid && circle.radius < 10 * diagonal) {
+      double radius = 0;
+      for (const auto& f : footprint) radius = std::max(radius, (f - circle.centre).norm());
+      Primitive cyl;
+      cyl.type = PrimitiveType::cylinder;
+      cyl.T_frame_primitive = pose_at(Eigen::Matrix3d::Identity(),
+                                      Eigen::Vector3d(circle.centre.x(), circle.centre.y(), mid));
+      cyl.size = Eigen::Vector3d(2 * radius, 2 * radius, top - bottom);
+      cyl.points = points.size();
+      cyl.rms_m = rms_to_surface(cyl, points);
+      out.volumes.push_back(cyl);
+    }
+    // The sphere's centre from grasp's sphere fit (algebraic, then geometric), its radius grown
+    // to the farthest point. Its fit rejects points without volume; then there is no sphere.
+    Primitive sphere;
+    bool have_sphere = false;
+    try {
+      sphere = fit_sphere(
+          points, {.min_points = params.min_points, .refine_iterations = params.circle_iterations});
+      have_sphere = sphere.size.allFinite() && sphere.size.x() < 10 * diagonal;
+    } catch (const std::invalid_argument&) {
+      have_sphere = false;
+    }
+    if (have_sphere) {
+      double radius = 0;
+      const Eigen::Vector3d c = sphere.T_frame_primitive.translation();
+      for (const auto& p : points) radius = std::max(radius, (p - c).norm());
+      sphere.size = Eigen::Vector3d::Constant(2 * radius);
+      sphere.points = points.size();
+      sphere.rms_m = rms_to_surface(sphere, points);
+      out.volumes.push_back(sphere);
+    }
+  }
+  const auto score = [&](const Primitive& p) {
+    return p.type == PrimitiveType::box ? p.rms_m : p.rms_m / params.box_preference;
+  };
+  std::stable_sort(out.volumes.begin(), out.volumes.end(),
+                   [&](const Primitive& a, const Primitive& b) { return score(a) < score(b); });
+  return out;
+}
+
+}  // namespace wsm::grasp
