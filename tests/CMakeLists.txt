@@ -199,6 +199,10 @@ wsm_add_test(test_sensing SOURCES sensing/test_stereo.cpp LIBS wsm::sensing wsm:
 wsm_add_test(test_grasp SOURCES grasp/test_primitives.cpp grasp/test_wrench_space.cpp grasp/test_parallel_jaw.cpp
              grasp/test_surface_samples.cpp grasp/test_primitive_mesh.cpp
              LIBS wsm::grasp)
+# Hands and grasps simulated against meshes (analytic boxes, cans, balls; YCB meshes when
+# ../shared/data is there).
+wsm_add_test(test_grasp_mesh SOURCES grasp/test_approaches.cpp grasp/test_hand.cpp grasp/test_mesh_grasp.cpp
+             LIBS wsm::grasp wsm::io)
 # Decomposition of the simulator's objects and bounding volumes of one-sided views (issue 13).
 wsm_add_test(test_grasp_volumes SOURCES grasp/test_decomposition.cpp grasp/test_cluster_volume.cpp
              LIBS wsm::grasp wsm::sim wsm::core)

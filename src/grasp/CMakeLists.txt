@@ -7,6 +7,10 @@ wsm_add_module(grasp
     wrench_space.cpp
     approaches.cpp
     parallel_jaw.cpp
+    hand.cpp
+    box_sweep.cpp
+    mesh_grasp.cpp
+    mesh_grasp_plan.cpp
     surface_samples.cpp
     primitive_mesh.cpp
     decomposition.cpp

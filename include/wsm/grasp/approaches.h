@@ -52,7 +52,7 @@ struct Approach {
 /// A zero extent gives approaches with half_width_m = 0 (the caller decides whether a flat
 /// primitive is graspable). Throws std::invalid_argument for steps < 1, a negative or
 /// non-finite margin or depth, or a primitive of non-finite or negative size or non-finite pose.
-[[nodiscard]] WSM_GRASP_EXPORT std::vector<Approach> primitive_approaches(const Primitive& primitive,
-                                                                          const ApproachParams& params = {});
+[[nodiscard]] WSM_GRASP_EXPORT std::vector<Approach> primitive_approaches(
+    const Primitive& primitive, const ApproachParams& params = {});
 
 }  // namespace wsm::grasp
