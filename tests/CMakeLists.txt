@@ -188,6 +188,9 @@ if(WSM_BUILD_CLI)
   add_test(NAME cli_grasps_missing_file
     COMMAND sh -c "\"$0\" grasps no_such_object.obj; echo \"exit status $?\"" $<TARGET_FILE:wsm>)
   set_tests_properties(cli_grasps_missing_file PROPERTIES PASS_REGULAR_EXPRESSION "no_such_object\\.obj.*exit status 2")
+  add_test(NAME cli_grasps_clusters COMMAND sh ${cli_dir}/grasps_clusters.sh $<TARGET_FILE:wsm> ${WSM_TEST_DATA_DIR})
+  set_tests_properties(cli_grasps_clusters PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "\"clusters\": \\[.*\"subject\": \"cluster 0\".*\"subject\": \"cluster 1\".*the table has 2 clusters.*exit status 2")
   add_test(NAME cli_calibrate_depth_color COMMAND sh ${cli_dir}/calibrate_depth_color.sh $<TARGET_FILE:wsm>)
   set_tests_properties(cli_calibrate_depth_color PROPERTIES
     PASS_REGULAR_EXPRESSION "residual: +rms 0\\.[0-9]+ px in the colour image.*frames: +color_camera -> depth_camera.*registered: 640x480, 9[0-9]\\.[0-9] % of the colour pixels have depth.*X\\.yaml.*exit status 2")
@@ -227,6 +230,10 @@ wsm_add_test(test_recognize
   PROPERTIES FIXTURES_REQUIRED catalog_db ENVIRONMENT "WSM_TEST_CATALOG_DB=${WSM_TEST_CATALOG_DB}")
 
 if(WSM_BUILD_CLI)
+  # wsm grasps on a database entry's stored (planned) grasps, and bad object names.
+  add_test(NAME cli_grasps_db COMMAND sh ${cli_dir}/grasps_db.sh $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
+  set_tests_properties(cli_grasps_db PROPERTIES FIXTURES_REQUIRED catalog_db
+    PASS_REGULAR_EXPRESSION "\"grasp_source\": \"database\".*\"force_closure\": true,.*\"preshape\": \"pinch-box-face\".*no_such_box: not in the database .*cereal_box_0.*exit status 2.*give INPUT.*exit status 2")
   # wsm db build / info: the catalog with few views (fast), listed back with its view count.
   add_test(NAME cli_db_build_and_info
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" db build --sim-catalog --views 6 --out \"$d/db\" -q && \"$0\" db info \"$d/db\"; rc=$?; rm -rf \"$d\"; exit $rc"

@@ -1,37 +1,130 @@
 // SPDX-License-Identifier: BSD-3-Clause
-// `wsm grasps`: shape primitives fitted to an object (a mesh, or a cluster's points) and the
-// parallel-jaw grasps on the best one, ranked by their wrench-space epsilon (issue 13, seed 002
-// §IV-C). The grasp frames are in the input's frame.
+// `wsm grasps`: shape primitives of an object (a mesh, a database entry, a cluster's points) or
+// the bounding volumes of the clusters on a scene's table, and the parallel-jaw grasps on them
+// ranked by their wrench-space epsilon (issue 13, seed 002 §IV-B/C). Grasp frames are the
+// gripper's at the fingertips (as the database stores them), in the input's frame.
+#include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 
 #include "commands.h"
+#include "grasp_subjects.h"
 #include "json_out.h"
-#include "load_input.h"
-#include "wsm/core/stage_timer.h"
-#include "wsm/grasp/parallel_jaw.h"
+#include "wsm/grasp/cluster_volume.h"
 #include "wsm/grasp/primitives.h"
-#include "wsm/grasp/surface_samples.h"
+#include "wsm/recognize/planned_grasps.h"
 
 namespace wsm::cli {
+namespace {
+
+struct GraspOptions {
+  SubjectOptions subject;
+  std::string hand = "parallel";
+  double max_opening_m = grasp::ParallelJawHand{}.max_opening_m;
+  double friction = grasp::ParallelJawHand{}.friction;
+  std::size_t top = 10;
+  bool replan = false;
+};
+
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+
+// One subject's primitives and grasps, as JSON (the fields of the issue's format).
+nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
+  nlohmann::json j;
+  j["subject"] = s.label;
+  j["points"] = s.points.size();
+  auto t0 = std::chrono::steady_clock::now();
+  // A cluster seen from one side gets the upright bounding volume on its table (the fast path,
+  // seed 002 §IV-B); a whole object its best-fitting primitives (§IV-C).
+  const std::vector<grasp::Primitive> primitives =
+      s.table ? grasp::fit_cluster_volume(s.points, *s.table).volumes : grasp::fit_primitives(s.points);
+  const double primitives_ms = ms_since(t0);
+  t0 = std::chrono::steady_clock::now();
+  std::vector<recognize::Grasp> grasps;
+  std::string source = "planned";
+  const bool stored_planned = !s.stored.empty() && s.stored.front().preshape != "default";
+  if (stored_planned && !o.replan) {
+    grasps = s.stored;
+    source = "database";
+  } else {
+    recognize::GraspPlanParams params;
+    params.hand.max_opening_m = o.max_opening_m;
+    params.hand.friction = o.friction;
+    params.force_closure_only = false;  // list every candidate; force closure is reported per grasp
+    params.max_grasps = std::numeric_limits<std::size_t>::max();
+    grasps = recognize::grasps_on_primitive(primitives.front(), params);
+  }
+  const double grasps_ms = ms_since(t0);
+  j["grasp_source"] = source;
+  j["primitives"] = nlohmann::json::array();
+  for (const grasp::Primitive& p : primitives) {
+    j["primitives"].push_back({{"type", std::string(grasp::to_string(p.type))},
+                               {"T", pose_row_major(p.T_frame_primitive)},
+                               {"size", vec3(p.size)},
+                               {"rms_m", p.rms_m}});
+  }
+  j["grasps"] = nlohmann::json::array();
+  std::size_t closures = 0;
+  for (std::size_t k = 0; k < grasps.size(); ++k) {
+    const recognize::Grasp& g = grasps[k];
+    closures += g.force_closure ? 1 : 0;
+    if (k >= o.top) continue;
+    j["grasps"].push_back({{"T_object_grasp", pose_row_major(g.T_object_gripper)},
+                           {"epsilon", g.epsilon},
+                           {"volume", g.volume},
+                           {"force_closure", g.force_closure},
+                           {"preshape", g.preshape},
+                           {"opening_m", g.width_m},
+                           {"quality", g.quality}});
+  }
+  j["candidates"] = grasps.size();
+  j["force_closure_candidates"] = closures;
+  j["timing_ms"] = {{"primitives", primitives_ms}, {"grasps", grasps_ms}};
+  return j;
+}
+
+void print_subject(const nlohmann::json& j, double max_opening_m, std::size_t top) {
+  std::printf("%s: %zu points\n", j["subject"].get<std::string>().c_str(), j["points"].get<std::size_t>());
+  for (const auto& p : j["primitives"]) {
+    const auto size = p["size"].get<std::vector<double>>();
+    std::printf("  primitive:  %-8s size %.4f x %.4f x %.4f m, rms %.2f mm\n", p["type"].get<std::string>().c_str(), size[0],
+                size[1], size[2], p["rms_m"].get<double>() * 1000);
+  }
+  std::printf("  grasps:     %zu candidates (%s), %zu in force closure (jaws open to %.3f m)\n",
+              j["candidates"].get<std::size_t>(), j["grasp_source"].get<std::string>().c_str(),
+              j["force_closure_candidates"].get<std::size_t>(), max_opening_m);
+  std::size_t k = 0;
+  for (const auto& g : j["grasps"]) {
+    if (k++ >= top) break;
+    const auto T = g["T_object_grasp"].get<std::vector<double>>();  // row-major 4 x 4
+    std::printf("    #%-2zu %-20s epsilon %.4f, opening %.3f m, approach (%.2f, %.2f, %.2f) at (%.3f, %.3f, %.3f)%s\n", k,
+                g["preshape"].get<std::string>().c_str(), g["epsilon"].get<double>(), g["opening_m"].get<double>(), T[2],
+                T[6], T[10], T[3], T[7], T[11], g["force_closure"].get<bool>() ? "" : " (no force closure)");
+  }
+  std::printf("  timing:     primitives %.2f ms, grasps %.2f ms\n", j["timing_ms"]["primitives"].get<double>(),
+              j["timing_ms"]["grasps"].get<double>());
+}
+
+}  // namespace
 
 void add_grasps_command(CLI::App& app, const GlobalOptions& global) {
-  auto* cmd = app.add_subcommand("grasps", "Shape primitives of an object and its parallel-jaw grasps, ranked by "
-                                           "wrench-space quality");
-  struct Options {
-    std::string input;
-    std::string hand = "parallel";
-    double max_opening_m = grasp::ParallelJawHand{}.max_opening_m;
-    double friction = grasp::ParallelJawHand{}.friction;
-    std::size_t samples = 3000;
-    std::size_t top = 10;
-  };
-  auto opt = std::make_shared<Options>();
-  cmd->add_option("INPUT", opt->input, "A mesh (.obj .ply .stl ...: sampled over its surface) or a cluster's points "
-                                       "(.pcd, .ply), metres")
-      ->required();
+  auto* cmd = app.add_subcommand("grasps", "Shape primitives or bounding volumes of an object and its parallel-jaw grasps, "
+                                           "ranked by wrench-space quality");
+  auto opt = std::make_shared<GraspOptions>();
+  cmd->add_option("INPUT", opt->subject.input,
+                  "A mesh (.obj .ply .stl ...: sampled over its surface), one object's points (.pcd, .ply), or with "
+                  "--cluster a scene cloud or dataset whose table's clusters to grasp; metres");
+  cmd->add_option("--db", opt->subject.db, "An object database (wsm db build): grasp its --model");
+  cmd->add_option("--model", opt->subject.model, "The database object (with --db); its stored grasps are listed");
+  cmd->add_option("--cluster", opt->subject.cluster,
+                  "K or all: the cluster(s) on INPUT's table (as `wsm segment` numbers them, largest first), each "
+                  "modelled by its upright bounding volume");
+  cmd->add_flag("--world", opt->subject.world, "With --cluster: a dataset input in its world frame");
   cmd->add_option("--hand", opt->hand, "The hand: parallel (a two-finger parallel gripper)")
       ->capture_default_str()
       ->check(CLI::IsMember({"parallel"}));
@@ -39,86 +132,44 @@ void add_grasps_command(CLI::App& app, const GlobalOptions& global) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--friction", opt->friction, "Coulomb friction of the pads")->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--samples", opt->samples, "Points sampled on a mesh's surface")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--samples", opt->subject.samples, "Points sampled on a mesh's surface")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--top", opt->top, "How many grasps to list")->capture_default_str();
+  cmd->add_flag("--replan", opt->replan, "With --db: plan again instead of listing the stored grasps");
   cmd->footer(
-      "Examples:\n"
+      "Grasp frames: the gripper at its fingertips, z the approach, y the closing axis (as wsm db stores\n"
+      "them), in the input's frame. Examples:\n"
       "  wsm grasps $D/ycb_meshes_untextured/003_cracker_box_textured.obj --json\n"
-      "  wsm grasps cluster.pcd --max-opening 0.085");
+      "  wsm grasps $D/pcl_table_scenes/table_scene_mug_stereo_textured.pcd --cluster all\n"
+      "  wsm grasps --db db --model cereal_box_0");
   cmd->callback([opt, &global] {
     core::StageTimer timer;
-    auto load = timer.scope("load");
-    const LoadedInput in = load_input(opt->input, {});
-    std::vector<Eigen::Vector3d> points;
-    if (in.kind == InputKind::mesh) {
-      points = grasp::surface_samples(in.mesh, opt->samples);
-    } else if (in.kind == InputKind::cloud) {
-      for (const auto& p : in.cloud.positions) {
-        if (p.allFinite()) points.push_back(p.cast<double>());
-      }
-    } else {
-      throw std::invalid_argument(opt->input + " is not a mesh or a point cloud (give one object's mesh or cluster)");
-    }
-    load.stop();
-    auto fit = timer.scope("primitives");
-    const std::vector<grasp::Primitive> primitives = grasp::fit_primitives(points);
-    fit.stop();
-    auto gen = timer.scope("grasps");
-    grasp::ParallelJawHand hand;
-    hand.max_opening_m = opt->max_opening_m;
-    hand.friction = opt->friction;
-    const grasp::Primitive& best = primitives.front();
-    const auto grasps = grasp::parallel_jaw_grasps(best, hand);
-    gen.stop();
-
+    const std::vector<GraspSubject> subjects = load_grasp_subjects(opt->subject, timer);
     nlohmann::json j;
-    j["input"] = opt->input;
-    j["points"] = points.size();
-    j["hand"] = {{"type", opt->hand}, {"max_opening_m", hand.max_opening_m}, {"friction", hand.friction}};
-    j["primitives"] = nlohmann::json::array();
-    for (const auto& p : primitives) {
-      j["primitives"].push_back({{"type", std::string(grasp::to_string(p.type))},
-                                 {"T", pose_row_major(p.T_frame_primitive)},
-                                 {"size", vec3(p.size)},
-                                 {"rms_m", p.rms_m}});
+    j["input"] = opt->subject.input.empty() ? opt->subject.db : opt->subject.input;
+    j["hand"] = {{"type", opt->hand}, {"max_opening_m", opt->max_opening_m}, {"friction", opt->friction}};
+    std::vector<nlohmann::json> planned;
+    for (const GraspSubject& s : subjects) {
+      auto stage = timer.scope("plan");
+      planned.push_back(plan_subject(s, *opt));
     }
-    j["grasps"] = nlohmann::json::array();
-    std::size_t closures = 0;
-    for (std::size_t k = 0; k < grasps.size(); ++k) {
-      const auto& g = grasps[k];
-      closures += g.quality.force_closure ? 1 : 0;
-      if (k >= opt->top) continue;
-      j["grasps"].push_back({{"T_object_grasp", pose_row_major(best.T_frame_primitive * g.T_primitive_grasp)},
-                             {"epsilon", g.quality.epsilon},
-                             {"volume", g.quality.volume},
-                             {"force_closure", g.quality.force_closure},
-                             {"preshape", g.preshape},
-                             {"opening_m", g.opening_m}});
+    if (opt->subject.cluster == "all") {
+      j["clusters"] = planned;
+      j["timing_ms"] = timings_json(timer);
+    } else {
+      j.update(planned.front());
+      j["timing_ms"].update(timings_json(timer));
     }
-    j["candidates"] = grasps.size();
-    j["force_closure_candidates"] = closures;
-    j["timing_ms"] = timings_json(timer);
     if (global.json) {
       std::cout << j.dump(2) << '\n';
       return;
     }
     if (global.quiet) return;
-    std::printf("input:      %s (%zu points)\n", opt->input.c_str(), points.size());
-    for (const auto& p : primitives) {
-      std::printf("primitive:  %-8s size %.4f x %.4f x %.4f m, rms %.2f mm\n", grasp::to_string(p.type).data(),
-                  p.size.x(), p.size.y(), p.size.z(), p.rms_m * 1000);
-    }
-    std::printf("grasps:     %zu candidates on the %s, %zu in force closure (jaws open to %.3f m)\n", grasps.size(),
-                grasp::to_string(best.type).data(), closures, hand.max_opening_m);
-    for (std::size_t k = 0; k < grasps.size() && k < opt->top; ++k) {
-      const auto& g = grasps[k];
-      const core::Pose T = best.T_frame_primitive * g.T_primitive_grasp;
-      const Eigen::Vector3d a = T.linear().col(2);
-      std::printf("  #%-2zu %-20s epsilon %.4f, opening %.3f m, approach (%.2f, %.2f, %.2f) at (%.3f, %.3f, %.3f)\n", k + 1,
-                  g.preshape.c_str(), g.quality.epsilon, g.opening_m, a.x(), a.y(), a.z(), T.translation().x(),
-                  T.translation().y(), T.translation().z());
-    }
-    std::printf("timing:     %s\n", timing_text(j["timing_ms"]).c_str());
+    std::printf("input:      %s\n", j["input"].get<std::string>().c_str());
+    if (planned.empty()) std::printf("no clusters on the table\n");
+    for (const auto& p : planned) print_subject(p, opt->max_opening_m, opt->top);
+    std::printf("timing:     %s\n", timing_text(timings_json(timer)).c_str());
   });
 }
 
