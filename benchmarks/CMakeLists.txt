@@ -28,8 +28,14 @@ target_link_libraries(eval_calibration PRIVATE wsm::sensing wsm::sim wsm::io)
 wsm_set_warnings(eval_calibration)
 
 add_executable(bench_grasp grasp/bench_grasp.cpp)
-target_link_libraries(bench_grasp PRIVATE wsm::grasp benchmark::benchmark)
+target_link_libraries(bench_grasp PRIVATE wsm::grasp wsm::sim benchmark::benchmark)
 wsm_set_warnings(bench_grasp)
+# Decomposition of the YCB meshes and bounding volumes of the PCL table scenes' clusters (issue
+# 13; not a Google Benchmark: prints the tables).
+add_executable(eval_grasp_volumes grasp/eval_grasp_volumes.cpp)
+target_link_libraries(eval_grasp_volumes PRIVATE wsm::grasp wsm::segment wsm::io wsm::sim)
+target_compile_definitions(eval_grasp_volumes PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
+wsm_set_warnings(eval_grasp_volumes)
 
 add_executable(bench_depth_filter sensing/bench_depth_filter.cpp)
 target_link_libraries(bench_depth_filter PRIVATE wsm::sensing wsm::sim benchmark::benchmark)

@@ -37,7 +37,7 @@ struct DecompositionParams {
   /// sum of the halves' bounding-box volumes (Huebner, Ruthotto, Kragic 2008, minimum volume
   /// bounding box decomposition for grasping), if that sum is at most this fraction of the
   /// group's box volume.
-  double split_volume_ratio = 0.8;
+  double split_volume_ratio = 0.9;
   PrimitiveFitParams fit{};
 };
 
