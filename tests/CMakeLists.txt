@@ -178,13 +178,14 @@ if(WSM_BUILD_CLI)
     PASS_REGULAR_EXPRESSION "reprojection 0\\.[0-9]+ px \\(park\\).*frames: +gripper -> camera.*has no pose for image view_003\\.png.*exit status 2")
   # wsm grasps on YCB meshes (skipped without the shared data): the cracker box is a box and
   # grasped across its 6.6 cm side only (12 candidates, all in force closure); the soup can is a
-  # cylinder. A missing file exits 2.
+  # cylinder; the mustard bottle decomposes into a box body and a sphere cap, and the
+  # three-finger hand finds force-closure grasps on it. A missing file exits 2.
   set(ycb "${WSM_TEST_DATA_DIR}/ycb_meshes_untextured")
   add_test(NAME cli_grasps_ycb
-    COMMAND sh -c "test -f \"$1/003_cracker_box_textured.obj\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" grasps \"$1/003_cracker_box_textured.obj\" --json && \"$0\" grasps \"$1/005_tomato_soup_can_textured.obj\" --top 1"
+    COMMAND sh -c "test -f \"$1/003_cracker_box_textured.obj\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" grasps \"$1/003_cracker_box_textured.obj\" --json && \"$0\" grasps \"$1/005_tomato_soup_can_textured.obj\" --top 1 && \"$0\" grasps \"$1/006_mustard_bottle_textured.obj\" --hand three-finger --top 1"
             $<TARGET_FILE:wsm> ${ycb})
   set_tests_properties(cli_grasps_ycb PROPERTIES SKIP_RETURN_CODE 77
-    PASS_REGULAR_EXPRESSION "\"candidates\": 12,.*\"force_closure_candidates\": 12,.*\"force_closure\": true,.*\"primitives\": \\[[^{]*{[^}]*\"type\": \"box\".*primitive: +cylinder size 0\\.06[0-9]+ x 0\\.06[0-9]+ x 0\\.09[0-9]+ m.*in force closure")
+    PASS_REGULAR_EXPRESSION "\"candidates\": 12,.*\"force_closure_candidates\": 12,.*\"force_closure\": true,.*\"primitives\": \\[[^{]*{[^}]*\"type\": \"box\".*primitive: +cylinder size 0\\.06[0-9]+ x 0\\.06[0-9]+ x 0\\.09[0-9]+ m.*in force closure.*primitive: +box.*primitive: +sphere.*candidates \\(simulated\\), [1-9][0-9]* in force closure")
   add_test(NAME cli_grasps_missing_file
     COMMAND sh -c "\"$0\" grasps no_such_object.obj; echo \"exit status $?\"" $<TARGET_FILE:wsm>)
   set_tests_properties(cli_grasps_missing_file PROPERTIES PASS_REGULAR_EXPRESSION "no_such_object\\.obj.*exit status 2")

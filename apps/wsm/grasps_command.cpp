@@ -3,6 +3,7 @@
 // the bounding volumes of the clusters on a scene's table, and the parallel-jaw grasps on them
 // ranked by their wrench-space epsilon (issue 13, seed 002 §IV-B/C). Grasp frames are the
 // gripper's at the fingertips (as the database stores them), in the input's frame.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
@@ -14,8 +15,13 @@
 #include "grasp_subjects.h"
 #include "json_out.h"
 #include "wsm/grasp/cluster_volume.h"
+#include "wsm/grasp/decomposition.h"
+#include "wsm/grasp/hand.h"
+#include "wsm/grasp/mesh_grasp.h"
+#include "wsm/grasp/parallel_jaw.h"
+#include "wsm/grasp/primitive_mesh.h"
 #include "wsm/grasp/primitives.h"
-#include "wsm/recognize/planned_grasps.h"
+#include "wsm/recognize/object_database.h"
 
 namespace wsm::cli {
 namespace {
@@ -33,34 +39,87 @@ double ms_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
 }
 
-// One subject's primitives and grasps, as JSON (the fields of the issue's format).
+// One listed grasp. `frame`: "contacts" (origin midway between the contacts, as the grasp
+// module gives it) or "fingertips" (the gripper frame the database stores).
+struct ListedGrasp {
+  core::Pose T_object_grasp = core::Pose::Identity();
+  double epsilon = 0, volume = 0, opening_m = 0;
+  bool force_closure = false;
+  std::string preshape;
+};
+
+// The subject's primitives: an upright bounding volume for a cluster on its table (the fast
+// path, seed 002 §IV-B); a decomposition into parts for a mesh (§IV-C: a mug's body and
+// handle); the best-fitting primitives of one object's points.
+std::vector<grasp::Primitive> subject_primitives(const GraspSubject& s) {
+  if (s.table) return grasp::fit_cluster_volume(s.points, *s.table).volumes;
+  if (s.mesh) {
+    std::vector<grasp::Primitive> parts;
+    for (const grasp::DecompositionPart& part : grasp::decompose(s.points).parts) parts.push_back(part.primitive);
+    return parts;
+  }
+  return grasp::fit_primitives(s.points);
+}
+
+// Grasps simulated against the object model (its mesh, or the best primitive's surface), from
+// the approaches of the given primitives, GraspIt!-style (seed 002 §IV-C).
+std::vector<ListedGrasp> simulated_grasps(const core::Mesh& model, const std::vector<grasp::Primitive>& primitives,
+                                          const grasp::Hand& hand) {
+  std::vector<ListedGrasp> out;
+  for (const grasp::MeshGrasp& g : grasp::plan_mesh_grasps(model, primitives, hand).grasps) {
+    double opening = 0;  // the widest gap between two contacts, across the hand
+    for (std::size_t a = 0; a < g.contacts.size(); ++a) {
+      for (std::size_t b = a + 1; b < g.contacts.size(); ++b) {
+        opening = std::max(opening, (g.contacts[a].point - g.contacts[b].point).norm());
+      }
+    }
+    out.push_back({g.T_object_grasp, g.quality.epsilon, g.quality.volume, opening, g.quality.force_closure, g.preshape});
+  }
+  return out;
+}
+
 nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
   nlohmann::json j;
   j["subject"] = s.label;
   j["points"] = s.points.size();
   auto t0 = std::chrono::steady_clock::now();
-  // A cluster seen from one side gets the upright bounding volume on its table (the fast path,
-  // seed 002 §IV-B); a whole object its best-fitting primitives (§IV-C).
-  const std::vector<grasp::Primitive> primitives =
-      s.table ? grasp::fit_cluster_volume(s.points, *s.table).volumes : grasp::fit_primitives(s.points);
+  const std::vector<grasp::Primitive> primitives = subject_primitives(s);
   const double primitives_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
-  std::vector<recognize::Grasp> grasps;
-  std::string source = "planned";
+  std::vector<ListedGrasp> grasps;
+  std::string source = "simulated", frame = "contacts";
+  grasp::ParallelJawHand jaw;
+  jaw.max_opening_m = o.max_opening_m;
+  jaw.friction = o.friction;
   const bool stored_planned = !s.stored.empty() && s.stored.front().preshape != "default";
-  if (stored_planned && !o.replan) {
-    grasps = s.stored;
+  if (stored_planned && !o.replan && o.hand == "parallel") {
     source = "database";
+    frame = "fingertips";
+    for (const recognize::Grasp& g : s.stored) {
+      grasps.push_back({g.T_object_gripper, g.epsilon, g.volume, g.width_m, g.force_closure, g.preshape});
+    }
+  } else if (o.hand == "parallel" && !s.mesh) {
+    // The fast path for measured points: the jaws closed on the best primitive itself.
+    source = "primitive";
+    const grasp::Primitive& best = primitives.front();
+    for (const grasp::GraspCandidate& c : grasp::parallel_jaw_grasps(best, jaw)) {
+      grasps.push_back({best.T_frame_primitive * c.T_primitive_grasp, c.quality.epsilon, c.quality.volume, c.opening_m,
+                        c.quality.force_closure, c.preshape});
+    }
   } else {
-    recognize::GraspPlanParams params;
-    params.hand.max_opening_m = o.max_opening_m;
-    params.hand.friction = o.friction;
-    params.force_closure_only = false;  // list every candidate; force closure is reported per grasp
-    params.max_grasps = std::numeric_limits<std::size_t>::max();
-    grasps = recognize::grasps_on_primitive(primitives.front(), params);
+    grasp::ThreeFingerHandParams three;
+    three.friction = o.friction;
+    const grasp::Hand hand = o.hand == "parallel" ? grasp::parallel_jaw_hand(jaw) : grasp::three_finger_hand(three);
+    if (s.mesh) {
+      grasps = simulated_grasps(*s.mesh, primitives, hand);
+    } else {
+      source = "simulated on the primitive";
+      grasps = simulated_grasps(grasp::primitive_mesh(primitives.front()), {primitives.front()}, hand);
+    }
   }
   const double grasps_ms = ms_since(t0);
   j["grasp_source"] = source;
+  j["grasp_frame"] = frame;
   j["primitives"] = nlohmann::json::array();
   for (const grasp::Primitive& p : primitives) {
     j["primitives"].push_back({{"type", std::string(grasp::to_string(p.type))},
@@ -71,16 +130,15 @@ nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
   j["grasps"] = nlohmann::json::array();
   std::size_t closures = 0;
   for (std::size_t k = 0; k < grasps.size(); ++k) {
-    const recognize::Grasp& g = grasps[k];
+    const ListedGrasp& g = grasps[k];
     closures += g.force_closure ? 1 : 0;
     if (k >= o.top) continue;
-    j["grasps"].push_back({{"T_object_grasp", pose_row_major(g.T_object_gripper)},
+    j["grasps"].push_back({{"T_object_grasp", pose_row_major(g.T_object_grasp)},
                            {"epsilon", g.epsilon},
                            {"volume", g.volume},
                            {"force_closure", g.force_closure},
                            {"preshape", g.preshape},
-                           {"opening_m", g.width_m},
-                           {"quality", g.quality}});
+                           {"opening_m", g.opening_m}});
   }
   j["candidates"] = grasps.size();
   j["force_closure_candidates"] = closures;
@@ -125,10 +183,12 @@ void add_grasps_command(CLI::App& app, const GlobalOptions& global) {
                   "K or all: the cluster(s) on INPUT's table (as `wsm segment` numbers them, largest first), each "
                   "modelled by its upright bounding volume");
   cmd->add_flag("--world", opt->subject.world, "With --cluster: a dataset input in its world frame");
-  cmd->add_option("--hand", opt->hand, "The hand: parallel (a two-finger parallel gripper)")
+  cmd->add_option("--hand", opt->hand,
+                  "The hand: parallel (a two-finger parallel gripper, Franka-like) or three-finger (preshapes basic, "
+                  "pinch, tripod)")
       ->capture_default_str()
-      ->check(CLI::IsMember({"parallel"}));
-  cmd->add_option("--max-opening", opt->max_opening_m, "Widest gap between the jaws, metres")
+      ->check(CLI::IsMember({"parallel", "three-finger"}));
+  cmd->add_option("--max-opening", opt->max_opening_m, "Widest gap between the parallel jaws, metres")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--friction", opt->friction, "Coulomb friction of the pads")->capture_default_str()->check(CLI::NonNegativeNumber);
@@ -138,10 +198,14 @@ void add_grasps_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--top", opt->top, "How many grasps to list")->capture_default_str();
   cmd->add_flag("--replan", opt->replan, "With --db: plan again instead of listing the stored grasps");
   cmd->footer(
-      "Grasp frames: the gripper at its fingertips, z the approach, y the closing axis (as wsm db stores\n"
-      "them), in the input's frame. Examples:\n"
+      "Meshes are decomposed into primitives and the hand's approach and closing simulated against the\n"
+      "mesh; clusters and point sets get the parallel jaws closed on their best primitive (the fast\n"
+      "path). Grasp frames (input's frame): z the approach, y the closing axis, origin midway between\n"
+      "the contacts (grasp_frame \"contacts\"), or at the fingertips for a database's stored grasps\n"
+      "(\"fingertips\"). Examples:\n"
       "  wsm grasps $D/ycb_meshes_untextured/003_cracker_box_textured.obj --json\n"
       "  wsm grasps $D/pcl_table_scenes/table_scene_mug_stereo_textured.pcd --cluster all\n"
+      "  wsm grasps $D/ycb_meshes_untextured/005_tomato_soup_can_textured.obj --hand three-finger\n"
       "  wsm grasps --db db --model cereal_box_0");
   cmd->callback([opt, &global] {
     core::StageTimer timer;
