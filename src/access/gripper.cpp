@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsm/access/gripper.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -54,6 +55,15 @@ core::Mesh parallel_jaw_mesh(const GripperParams& p, double opening_m) {
             {0, 0, -L - p.palm_depth_m - 0.5 * p.wrist_length_m});
   }
   return m;
+}
+
+grasp::ParallelJawHand planning_hand(const GripperParams& p) {
+  p.validate("wsm::access::planning_hand");
+  grasp::ParallelJawHand h;
+  h.max_opening_m = p.max_opening_m;
+  h.finger_length_m = p.finger_length_m;
+  h.pad_depth_m = std::min(h.pad_depth_m, p.finger_length_m);
+  return h;
 }
 
 }  // namespace wsm::access

@@ -5,6 +5,7 @@
 
 #include "wsm/access/export.h"
 #include "wsm/core/mesh.h"
+#include "wsm/grasp/parallel_jaw.h"
 
 namespace wsm::access {
 
@@ -35,5 +36,12 @@ struct GripperParams {
 /// faces at y = ±opening_m / 2). Throws std::invalid_argument for invalid params or an
 /// opening outside (0, max_opening_m].
 [[nodiscard]] WSM_ACCESS_EXPORT core::Mesh parallel_jaw_mesh(const GripperParams& params, double opening_m);
+
+/// The hand that plans grasps for this gripper (seed 002 §IV-C, the on-the-fly grasps of a
+/// bounding volume): the same stroke and finger length; the pads, which the boxes do not
+/// describe, are the planner's defaults (grasp::ParallelJawHand: 18 mm deep, friction 0.5,
+/// soft-finger torsion), the pad depth at most the finger length. Throws
+/// std::invalid_argument for invalid params.
+[[nodiscard]] WSM_ACCESS_EXPORT grasp::ParallelJawHand planning_hand(const GripperParams& params);
 
 }  // namespace wsm::access
