@@ -60,6 +60,10 @@ void decompose_and_print(const std::string& name, const core::Mesh& mesh, std::s
   const grasp::Decomposition d = grasp::decompose(pts, params);
   const double ms = elapsed_ms(t0);
   const auto single = grasp::fit_primitives(pts).front();
+  const core::Bounds3 b = mesh.bounds();
+  std::printf("%-28s mesh bounds %.1f x %.1f x %.1f mm\n", name.c_str(),
+              1000 * (b.max.x() - b.min.x()), 1000 * (b.max.y() - b.min.y()),
+              1000 * (b.max.z() - b.min.z()));
   std::printf(
       "%-28s %zu parts (%s), coverage %5.1f %% (%4.1f %% enclosed), rms %4.2f mm, %6.1f ms; one "
       "primitive: %s rms "

@@ -230,10 +230,13 @@ Decomposition decompose(const std::vector<Eigen::Vector3d>& input,
       continue;  // a degenerate fragment stays unexplained
     }
     const Candidate& best = *fits.best;
-    // Several parts in one volume: cut the group in two (if two more parts fit the budget).
+    // Several parts in one volume: cut the group in two, if both halves fit the budget of
+    // primitives next to the big groups already waiting (which bounds the number of cuts).
     const bool swallows = static_cast<double>(best.interior) >
                           params.max_interior_fraction * static_cast<double>(group.size());
-    if (swallows && fits.box && primitives.size() + 2 <= params.max_primitives) {
+    const auto waiting = static_cast<std::size_t>(std::count_if(
+        pending.begin(), pending.end(), [&](const auto& g) { return g.size() >= min_part; }));
+    if (swallows && fits.box && primitives.size() + waiting + 2 <= params.max_primitives) {
       detail::VolumeSplit split = detail::min_volume_split(
           input, group, fits.box->primitive.T_frame_primitive.linear(), min_part, tol);
       if (split.valid && split.volume_ratio <= params.split_volume_ratio) {

@@ -258,6 +258,16 @@ TEST(ClusterVolume, BadInputsSayWhy) {
                     std::invalid_argument, "box_preference=0");
   EXPECT_THROW_WITH(fit_cluster_volume(pts, table.plane, {.top_band_m = nan}),
                     std::invalid_argument, "top_band_m=nan");
+  // Tiny: exactly min_points points still give a volume that holds them.
+  const std::vector<Eigen::Vector3d> ten(pts.begin(), pts.begin() + 10);
+  EXPECT_TRUE(holds_all(fit_cluster_volume(ten, table.plane).best(), ten));
+  // One point repeated above the table: a box without footprint, up to it.
+  const std::vector<Eigen::Vector3d> same(20,
+                                          table.T_world_table * Eigen::Vector3d(0.01, 0.02, 0.05));
+  const ClusterVolume one = fit_cluster_volume(same, table.plane);
+  ASSERT_EQ(one.volumes.size(), 1u);
+  EXPECT_NEAR(one.best().size.z(), 0.05, 1e-9);
+  EXPECT_NEAR(one.best().size.head<2>().norm(), 0.0, 1e-9);
   // A vertical line of points: the box (no footprint area), no cylinder or sphere.
   std::vector<Eigen::Vector3d> pole;
   for (int k = 1; k <= 50; ++k)

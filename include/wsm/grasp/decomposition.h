@@ -82,9 +82,9 @@ struct Decomposition {
 /// its body's cylinder leaves outside.
 /// Stopping rule: it stops when the largest group left is smaller than the minimum part size
 /// above (status complete), or when max_primitives parts exist (status primitive_limit if a
-/// big enough group is left); a split needs room for two more parts. A group no primitive can
-/// be fitted to (degenerate), or whose best primitive holds fewer points than a part needs,
-/// stays unexplained. Non-finite points are skipped.
+/// big enough group is left); a split needs room for two more parts besides the big groups
+/// waiting. A group no primitive can be fitted to (degenerate), or whose best primitive holds
+/// fewer points than a part needs, stays unexplained. Non-finite points are skipped.
 /// Throws std::invalid_argument naming the value for fewer than fit.min_points finite points,
 /// points no primitive fits (all on a line, or at one point), and bad parameters.
 /// Deterministic; thread-safe.
