@@ -91,7 +91,7 @@ SweptBox swept(const core::Pose& T_object_hand, const HandBox& b,
 }
 
 MeshGrasp simulate(const MeshGraspTarget& target, const Hand& hand, const Preshape& preshape,
-                   const core::Pose& T_start, const MeshGraspParams& params) {
+                   const core::Pose& T_start, const MeshGraspParams& params, bool score_partial) {
   MeshGrasp g;
   g.preshape = preshape.name;
   g.T_object_hand = T_start;
@@ -162,7 +162,7 @@ MeshGrasp simulate(const MeshGraspTarget& target, const Hand& hand, const Presha
   }
   // 4. Quality: finger pads are soft contacts; torques about the object's centre scaled by
   // its largest radius (Ferrari and Canny's choice).
-  if (g.contacts.size() >= 2) {
+  if (g.contacts.size() >= 2 && (score_partial || g.status == MeshGraspStatus::ok)) {
     WrenchSpaceParams wp;
     wp.model = ContactModel::soft_finger;
     wp.friction = hand.friction;
@@ -188,7 +188,7 @@ MeshGrasp simulate_grasp(const MeshGraspTarget& target, const Hand& hand, std::s
         core::format_message(kWhere, "T_object_hand_start is not a finite rigid motion:\n",
                              T_object_hand_start.matrix()));
   }
-  return detail::simulate(target, hand, p, T_object_hand_start, params);
+  return detail::simulate(target, hand, p, T_object_hand_start, params, true);
 }
 
 }  // namespace wsm::grasp

@@ -76,8 +76,8 @@ MeshGraspPlan plan_mesh_grasps(const MeshGraspTarget& target,
 
   std::vector<MeshGrasp> sims(candidates.size());
   core::parallel_chunks(candidates.size(), params.threads, [&](std::size_t k) {
-    sims[k] =
-        detail::simulate(target, hand, *candidates[k].preshape, candidates[k].T_start, params);
+    sims[k] = detail::simulate(target, hand, *candidates[k].preshape, candidates[k].T_start, params,
+                               false);
     sims[k].approach = candidates[k].kind;
   });
 
