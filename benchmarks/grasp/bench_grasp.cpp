@@ -3,16 +3,24 @@
 // primitive fits on noisy surface samples of a box, parallel-jaw candidates with their
 // wrench-space quality on primitives, the decomposition of a mug into primitives, and the
 // bounding volumes of a one-sided cluster.
+// Offline planning on meshes (seed 002 §IV-C): one grasp simulated against a mesh, the mesh's
+// collision hierarchy, and plan_mesh_grasps on the YCB meshes of ../shared/data (skipped when
+// absent) with both hands.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Geometry>
+#include <cstdio>
+#include <filesystem>
 #include <random>
 
+#include "wsm/core/mesh_primitives.h"
 #include "wsm/grasp/cluster_volume.h"
 #include "wsm/grasp/decomposition.h"
+#include "wsm/grasp/mesh_grasp.h"
 #include "wsm/grasp/parallel_jaw.h"
 #include "wsm/grasp/primitives.h"
 #include "wsm/grasp/surface_samples.h"
+#include "wsm/io/mesh_io.h"
 #include "wsm/sim/objects.h"
 
 namespace {
@@ -63,6 +71,95 @@ void BM_ParallelJawGrasps(benchmark::State& state) {
   state.SetLabel(std::string(grasp::to_string(p.type)) + ", " + std::to_string(n) + " candidates");
 }
 BENCHMARK(BM_ParallelJawGrasps)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
+// A hand pose from its x and z axes, at `at`.
+core::Pose hand_pose(const Eigen::Vector3d& x, const Eigen::Vector3d& z, const Eigen::Vector3d& at) {
+  core::Pose T = core::Pose::Identity();
+  T.linear().col(0) = x;
+  T.linear().col(1) = z.cross(x);
+  T.linear().col(2) = z;
+  T.translation() = at;
+  return T;
+}
+
+// One grasp simulated on a mesh of about YCB density: 0 = the parallel jaw down onto a
+// 4 x 5 x 10 cm box (12 triangles), 1 = the three-finger tripod onto a 4 cm ball of 128 x 64
+// facets (16 256 triangles, like a YCB mesh), 2 = the three-finger cylindrical grasp around a
+// 256-sided can. Each includes the wrench-space quality.
+void BM_SimulateGrasp(benchmark::State& state) {
+  const int which = static_cast<int>(state.range(0));
+  const core::Mesh mesh = which == 0   ? core::make_box({0.04, 0.05, 0.10})
+                          : which == 1 ? core::make_sphere(0.04, 128, 64)
+                                       : core::make_cylinder(0.034, 0.10, 256);
+  const grasp::MeshGraspTarget target(mesh);
+  const grasp::Hand hand = which == 0 ? grasp::parallel_jaw_hand() : grasp::three_finger_hand();
+  const char* preshape = which == 0 ? "pinch" : which == 1 ? "tripod" : "basic";
+  const core::Pose start = which == 2 ? hand_pose(Eigen::Vector3d::UnitZ(), -Eigen::Vector3d::UnitX(), {0.3, 0, 0.05})
+                                      : hand_pose(Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitZ(), {0, 0, 0.3});
+  bool closure = false;
+  for (auto _ : state) {
+    const grasp::MeshGrasp g = grasp::simulate_grasp(target, hand, preshape, start);
+    closure = g.quality.force_closure;
+    benchmark::DoNotOptimize(g);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(std::string(preshape) + ", " + std::to_string(mesh.triangles.size()) + " triangles" +
+                 (closure ? ", force closure" : ""));
+}
+BENCHMARK(BM_SimulateGrasp)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+const char* const kYcb[] = {"003_cracker_box", "004_sugar_box", "005_tomato_soup_can", "006_mustard_bottle"};
+
+std::filesystem::path ycb_path(int object) {
+  return std::filesystem::path(WSM_BENCH_DATA_DIR) / "ycb_meshes_untextured" /
+         (std::string(kYcb[object]) + "_textured.obj");
+}
+
+// The collision hierarchy of a YCB mesh (built once per object).
+void BM_MeshGraspTarget(benchmark::State& state) {
+  const auto path = ycb_path(static_cast<int>(state.range(0)));
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("shared data absent: " + path.string()).c_str());
+    return;
+  }
+  io::MeshLoadParams load;
+  load.load_texture = false;
+  const core::Mesh mesh = io::load_mesh(path, load);
+  for (auto _ : state) benchmark::DoNotOptimize(grasp::MeshGraspTarget(mesh));
+  state.SetLabel(std::string(kYcb[state.range(0)]) + ", " + std::to_string(mesh.triangles.size()) + " triangles");
+}
+BENCHMARK(BM_MeshGraspTarget)->DenseRange(0, 3)->Unit(benchmark::kMillisecond);
+
+// Offline planning of one YCB object: the mesh's hierarchy, primitives fitted to 3000 surface
+// samples (the best one), every approach x preshape simulated. Args: object, hand (0 parallel
+// jaw, 1 three-finger).
+void BM_PlanMeshGrasps(benchmark::State& state) {
+  const int object = static_cast<int>(state.range(0));
+  const auto path = ycb_path(object);
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError(("shared data absent: " + path.string()).c_str());
+    return;
+  }
+  io::MeshLoadParams load;
+  load.load_texture = false;
+  const core::Mesh mesh = io::load_mesh(path, load);
+  const grasp::Hand hand = state.range(1) == 0 ? grasp::parallel_jaw_hand() : grasp::three_finger_hand();
+  grasp::MeshGraspPlan plan;
+  for (auto _ : state) {
+    const grasp::MeshGraspTarget target(mesh);
+    const std::vector<grasp::Primitive> prims = {grasp::fit_primitives(grasp::surface_samples(mesh, 3000)).front()};
+    plan = grasp::plan_mesh_grasps(target, prims, hand);
+    benchmark::DoNotOptimize(plan);
+  }
+  char label[160];
+  std::snprintf(label, sizeof label, "%s %s: %zu candidates, %zu grasps, %zu force closure, best epsilon %.4f",
+                kYcb[object], hand.name.c_str(), plan.candidates, plan.grasps.size(), plan.force_closure,
+                plan.grasps.empty() ? 0.0 : plan.grasps.front().quality.epsilon);
+  state.SetLabel(label);
+  state.counters["candidates"] = static_cast<double>(plan.candidates);
+  state.counters["force_closure"] = static_cast<double>(plan.force_closure);
+}
+BENCHMARK(BM_PlanMeshGrasps)->ArgsProduct({{0, 1, 2, 3}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 // Decomposition (seed 002 §IV-C, offline per database object): the simulator's mug, 4000
 // surface samples, into its body cylinder and handle.
