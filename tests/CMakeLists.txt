@@ -313,9 +313,11 @@ wsm_add_test(test_scene
   PROPERTIES FIXTURES_REQUIRED catalog_db ENVIRONMENT "WSM_TEST_CATALOG_DB=${WSM_TEST_CATALOG_DB}")
 
 # Accessibility by visibility tests (seed 000 §4): walls, thin poles, neighbours, unknown
-# space and the ranking of eq. (1) on scenes with known answers.
+# space and the ranking of eq. (1) on scenes with known answers; planned grasps (seed 002 §IV-C)
+# filtered by neighbours at run time, and a bounding volume's on-the-fly grasps.
 wsm_add_test(test_access
   SOURCES access/test_accessibility.cpp access/test_gripper.cpp access/test_access_sim.cpp
+          access/test_planned_grasps.cpp
   LIBS wsm::access wsm::sim)
 
 # Robot model (issue 9): the built-in arm, the Panda and the iiwa 14 against their URDFs (FK at

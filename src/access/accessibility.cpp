@@ -29,7 +29,7 @@ std::string planned_failures(const AccessResult& r) {
                               " not accessible, ", r.planned_count(PlannedGraspStatus::collides),
                               " colliding with the environment, ", r.planned_count(PlannedGraspStatus::palm_meets_target),
                               " with the palm past the target's face, ", r.planned_count(PlannedGraspStatus::too_wide),
-                              " too wide");
+                              " too wide, ", r.planned_count(PlannedGraspStatus::off_target), " off the target");
 }
 
 }  // namespace
@@ -85,6 +85,7 @@ std::string_view to_string(PlannedGraspStatus status) {
   switch (status) {
     case PlannedGraspStatus::accepted: return "accepted";
     case PlannedGraspStatus::too_wide: return "too_wide";
+    case PlannedGraspStatus::off_target: return "off_target";
     case PlannedGraspStatus::not_accessible: return "not_accessible";
     case PlannedGraspStatus::collides: return "collides";
     case PlannedGraspStatus::palm_meets_target: return "palm_meets_target";

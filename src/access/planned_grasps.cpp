@@ -86,6 +86,16 @@ void test_planned_grasps(AccessViews& views, const std::vector<recognize::Grasp>
         result.planned.push_back(rec);
         continue;
       }
+      // A grasp of another object, or of another pose of this one: its fingertips, which the
+      // view's edges are sized to hold with the hand around them, do not reach the target.
+      const Eigen::Vector3d tip_object = grasps[static_cast<std::size_t>(index)].T_object_gripper.translation();
+      const core::Bounds3& b = views.target_bounds();
+      const Eigen::Vector3d grow = Eigen::Vector3d::Constant(params.clearance_m);
+      if ((tip_object.array() < (b.min - grow).array()).any() || (tip_object.array() > (b.max + grow).array()).any()) {
+        rec.status = PlannedGraspStatus::off_target;
+        result.planned.push_back(rec);
+        continue;
+      }
       if (!dr.accessible && !params.database_grasps) {
         // Seed 000 §4.1: the target cannot be pulled out along this line.
         rec.status = PlannedGraspStatus::not_accessible;

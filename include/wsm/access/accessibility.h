@@ -157,6 +157,7 @@ enum class GraspSource {
 enum class PlannedGraspStatus {
   accepted,           ///< a GraspCandidate
   too_wide,           ///< its width exceeds the jaws' stroke
+  off_target,         ///< its fingertips lie outside the target's bounds grown by clearance_m
   not_accessible,     ///< the target is not fully visible along its approach (m < n, seed 000 §4.1)
   collides,           ///< the gripper meets the environment before it reaches the grasp
   palm_meets_target,  ///< the palm would pass the target's face (the grasp is deeper than the fingers)
