@@ -22,6 +22,7 @@
 #include "wsm/grasp/primitive_mesh.h"
 #include "wsm/grasp/primitives.h"
 #include "wsm/recognize/object_database.h"
+#include "wsm/recognize/planned_grasps.h"
 
 namespace wsm::cli {
 namespace {
@@ -102,7 +103,8 @@ nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
     // The fast path for measured points: the jaws closed on the best primitive itself.
     source = "primitive";
     const grasp::Primitive& best = primitives.front();
-    for (const grasp::GraspCandidate& c : grasp::parallel_jaw_grasps(best, jaw)) {
+    const grasp::GraspGenParams generation = s.table ? recognize::fast_grasp_params().generation : grasp::GraspGenParams{};
+    for (const grasp::GraspCandidate& c : grasp::parallel_jaw_grasps(best, jaw, generation)) {
       grasps.push_back({best.T_frame_primitive * c.T_primitive_grasp, c.quality.epsilon, c.quality.volume, c.opening_m,
                         c.quality.force_closure, c.preshape});
     }

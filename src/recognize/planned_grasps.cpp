@@ -8,6 +8,13 @@
 
 namespace wsm::recognize {
 
+GraspPlanParams fast_grasp_params() {
+  GraspPlanParams p;
+  p.generation.cone_edges = 4;
+  p.generation.offset_steps = 1;
+  return p;
+}
+
 std::vector<Grasp> grasps_on_primitive(const grasp::Primitive& primitive, const GraspPlanParams& params) {
   if (params.max_grasps == 0) throw std::invalid_argument("[wsm::recognize::grasps_on_primitive] max_grasps must be >= 1");
   const std::vector<grasp::GraspCandidate> candidates = grasp::parallel_jaw_grasps(primitive, params.hand, params.generation);

@@ -64,3 +64,26 @@ TEST(PlannedGrasps, BadInputsAreRejected) {
 
 }  // namespace
 }  // namespace wsm::recognize
+
+namespace wsm::recognize {
+namespace {
+
+TEST(PlannedGrasps, TheFastPathKeepsTheGraspsAcrossTheNarrowSideWithAnEpsilonAFewPercentLower) {
+  grasp::Primitive box;  // a cracker box's bounding volume
+  box.size = {0.16, 0.06, 0.21};
+  const std::vector<Grasp> full = grasps_on_primitive(box);
+  const std::vector<Grasp> fast = grasps_on_primitive(box, fast_grasp_params());
+  ASSERT_FALSE(fast.empty());
+  ASSERT_FALSE(full.empty());
+  EXPECT_LT(fast.size(), full.size());  // one position per edge, not three
+  for (const Grasp& g : fast) {
+    EXPECT_TRUE(g.force_closure);
+    EXPECT_NEAR(g.width_m, 0.06, 1e-9);
+  }
+  // The 4-edge pyramid lies inside the 8-edge one: never a larger epsilon, and close to it.
+  EXPECT_LE(fast.front().epsilon, full.front().epsilon + 1e-12);
+  EXPECT_GT(fast.front().epsilon, 0.9 * full.front().epsilon);
+}
+
+}  // namespace
+}  // namespace wsm::recognize

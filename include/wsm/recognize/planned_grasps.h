@@ -30,6 +30,13 @@ struct GraspPlanParams {
   bool force_closure_only = true;
 };
 
+/// The fast path's preset, for an unknown cluster's bounding volume at run time (seed 002 §IV-B):
+/// friction cones of 4 edges instead of 8 — the 6D hull of a two-pad pinch has 12 wrenches
+/// instead of 20, about 8 times faster here, with an epsilon 3 % lower (the pyramid inscribed in
+/// the cone is smaller) — and one position per free edge or axis instead of three. A bounding
+/// volume is centimetres off the object it stands for; finer sampling of it buys nothing.
+[[nodiscard]] WSM_RECOGNIZE_EXPORT GraspPlanParams fast_grasp_params();
+
 /// The planned grasps on `primitive` (given in the object frame), best epsilon first, at most
 /// params.max_grasps: T_object_gripper with the gripper origin at the fingertips (half a pad
 /// beyond the pads' contact midpoint along the approach), width_m the gap at contact, quality
