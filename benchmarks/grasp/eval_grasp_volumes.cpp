@@ -9,8 +9,8 @@
 //   candidate's score, time per cluster (median of repeated fits). In the milk scene, milk.pcd
 //   is the carton's ground-truth segmentation: the fraction of its points the carton's volume
 //   holds.
-//   eval_grasp_volumes [--samples N] [--repeat R] [--split-ratio F] [--max-interior F] [--inlier-mm
-//   D]
+//   eval_grasp_volumes [--samples N] [--repeat R]
+//                      [--split-ratio F] [--max-interior F] [--inlier-mm D] [--max-fit-points N]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -139,6 +139,9 @@ int main(int argc, char** argv) {
       params.split_volume_ratio = std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--max-interior") == 0)
       params.max_interior_fraction = std::atof(argv[i + 1]);
+    if (std::strcmp(argv[i], "--max-fit-points") == 0) {
+      params.max_fit_points = static_cast<std::size_t>(std::atol(argv[i + 1]));
+    }
     if (std::strcmp(argv[i], "--inlier-mm") == 0)
       params.inlier_distance_m = 0.001 * std::atof(argv[i + 1]);
     if (std::strcmp(argv[i], "--samples") == 0)

@@ -59,6 +59,11 @@ void check_params(const DecompositionParams& p) {
     throw std::invalid_argument(core::format_message(
         kWhere, "split_volume_ratio=", p.split_volume_ratio, " must be in [0, 1]"));
   }
+  if (p.max_fit_points < p.fit.min_points) {
+    throw std::invalid_argument(
+        core::format_message(kWhere, "max_fit_points=", p.max_fit_points,
+                             " must be >= fit.min_points=", p.fit.min_points));
+  }
   if (p.fit.min_points < 4) {
     throw std::invalid_argument(
         core::format_message(kWhere, "fit.min_points=", p.fit.min_points, " must be >= 4"));
@@ -70,11 +75,14 @@ void check_params(const DecompositionParams& p) {
   }
 }
 
+// points[idx], or an even stride of `limit` of them when there are more: deterministic, and a
+// stride through ascending indices of surface samples or scan points keeps every region.
 std::vector<Eigen::Vector3d> gather(const std::vector<Eigen::Vector3d>& points,
-                                    const std::vector<std::uint32_t>& idx) {
+                                    const std::vector<std::uint32_t>& idx, std::size_t limit) {
+  const std::size_t n = idx.size(), m = std::min(n, limit);
   std::vector<Eigen::Vector3d> out;
-  out.reserve(idx.size());
-  for (const std::uint32_t i : idx) out.push_back(points[i]);
+  out.reserve(m);
+  for (std::size_t k = 0; k < m; ++k) out.push_back(points[idx[k * n / m]]);
   return out;
 }
 
@@ -109,7 +117,7 @@ double median_of(std::vector<double> v) {
 // Throws std::invalid_argument (from the fitter) when the group has no such primitive.
 Candidate robust_fit(PrimitiveType type, const std::vector<Eigen::Vector3d>& points,
                      const std::vector<std::uint32_t>& group, const DecompositionParams& params) {
-  Primitive primitive = fit_type(type, gather(points, group), params.fit);
+  Primitive primitive = fit_type(type, gather(points, group, params.max_fit_points), params.fit);
   std::vector<double> d(group.size());
   const auto distances = [&] {
     for (std::size_t k = 0; k < group.size(); ++k)
@@ -126,7 +134,7 @@ Candidate robust_fit(PrimitiveType type, const std::vector<Eigen::Vector3d>& poi
     }
     if (inliers.size() < params.fit.min_points || inliers == current) break;
     try {
-      primitive = fit_type(type, gather(points, inliers), params.fit);
+      primitive = fit_type(type, gather(points, inliers, params.max_fit_points), params.fit);
     } catch (const std::invalid_argument&) {
       break;  // the inliers alone are degenerate (e.g. one face): keep the last fit
     }

@@ -210,7 +210,9 @@ Primitive cylinder_about(const std::vector<Eigen::Vector3d>& points, Eigen::Vect
 }  // namespace
 
 double signed_distance(const Primitive& primitive, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d q = primitive.T_frame_primitive.inverse() * p;
+  // The inverse of a rigid pose, without forming it: the hot loop of every fit's error.
+  const Eigen::Vector3d q =
+      primitive.T_frame_primitive.linear().transpose() * (p - primitive.T_frame_primitive.translation());
   const Eigen::Vector3d half = primitive.size / 2;
   switch (primitive.type) {
     case PrimitiveType::box: {

@@ -197,6 +197,10 @@ TEST(Decompose, BadInputsSayWhy) {
                     "min_part_fraction=2");
   EXPECT_THROW_WITH(decompose(pts, {.robust_iterations = -1}), std::invalid_argument,
                     "robust_iterations=-1");
+  EXPECT_THROW_WITH(decompose(pts, {.max_fit_points = 5}), std::invalid_argument,
+                    "max_fit_points=5");
+  EXPECT_THROW_WITH(decompose(pts, {.split_volume_ratio = -0.5}), std::invalid_argument,
+                    "split_volume_ratio=-0.5");
 }
 
 }  // namespace
