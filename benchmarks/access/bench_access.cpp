@@ -28,6 +28,12 @@
 // `ground_truth/untextured` the same meshes without their textures (the simulator's objects
 // carry printed textures of up to 768 × 512 px; the depth renders do not need them, but a
 // mesh is uploaded as given on every call).
+// `planned/...`: the target carries its planned grasps (recognize::plan_object_grasps on its mesh
+// with access::planning_hand of the default gripper, as `wsm db build` plans them: the can is a
+// cylinder, 20 force-closure grasps around its side and down its axis), tested instead of
+// samples (seed 002 §IV-C at run time); `volume/...`: the target is an unknown cluster modelled
+// by that best-fitting primitive (its mesh the primitive's surface), whose grasps the analysis
+// plans on the fly (the fast path), counted in the time.
 // Each iteration is one whole analyze_access call, wall time; one renderer serves all of them,
 // warmed up (shaders compiled) before the first case, and each case makes one untimed call
 // first.
@@ -40,7 +46,8 @@
 // samples = accessible × 2 × samples_per_axis, the gripper samples the grasp search considers
 // (an upper bound: samples across a part wider than the jaws are dropped before their test);
 // sample_ms = directions_ms / samples, the "time per sample" (all of the directions'
-// time spread over the samples). The two per-direction means do not give a sample's own cost:
+// time spread over the samples); planned cases: planned (grasps tested), accepted,
+// not_accessible, collides, palm (palm_meets_target: the filtered ones by reason), volume_ms (the on-the-fly planning). The two per-direction means do not give a sample's own cost:
 // the directions differ more in what they render than in their samples (a blocked direction
 // looks into the clutter); the `1sample` cases do.
 //   bench_access --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -57,7 +64,9 @@
 #include "support/octree_eval.h"
 #include "wsm/access/accessibility.h"
 #include "wsm/octree/build.h"
+#include "wsm/grasp/primitive_mesh.h"
 #include "wsm/octree/octree.h"
+#include "wsm/recognize/planned_grasps.h"
 #include "wsm/scene/workspace_model.h"
 #include "wsm/sim/scene.h"
 #include "wsm/sim/sensors.h"
@@ -183,6 +192,27 @@ const octree::Octree& obstacles(double finest_m, int views) {
 }
 
 enum class Obstacles { octree, ground_truth, target_only };
+enum class Grasps { sampled, planned, volume };
+
+// The target's planned grasps and best-fitting primitive, planned once as `wsm db build` does.
+struct TargetPlan {
+  std::vector<recognize::Grasp> grasps;
+  grasp::Primitive primitive;
+};
+
+const TargetPlan& target_plan() {
+  static const TargetPlan p = [] {
+    const SceneData& d = scene_data();
+    recognize::GraspPlanParams gp;
+    gp.hand = access::planning_hand(access::GripperParams{});
+    std::vector<grasp::Primitive> primitives;
+    TargetPlan t;
+    t.grasps = recognize::plan_object_grasps(d.known.objects[d.target].mesh, gp, &primitives);
+    t.primitive = primitives.front();
+    return t;
+  }();
+  return p;
+}
 
 struct Case {
   Obstacles obstacles = Obstacles::octree;
@@ -192,6 +222,7 @@ struct Case {
   bool line_pass = true;
   int samples_per_axis = 10;
   bool textures = true;
+  Grasps grasps = Grasps::sampled;
 };
 
 void bm_access(benchmark::State& state, Case c) {
@@ -211,6 +242,13 @@ void bm_access(benchmark::State& state, Case c) {
       target = 0;
       break;
   }
+  scene::ModelObject& t = model.objects[target];
+  if (c.grasps == Grasps::planned) t.grasps = target_plan().grasps;
+  if (c.grasps == Grasps::volume) {
+    t.volume = target_plan().primitive;
+    t.mesh = grasp::primitive_mesh(*t.volume);
+    t.known = false;
+  }
   if (!c.textures) {
     for (scene::ModelObject& o : model.objects) {
       o.mesh.texture = {};
@@ -223,13 +261,14 @@ void bm_access(benchmark::State& state, Case c) {
   params.samples_per_axis = c.samples_per_axis;
   access::AccessResult r = access::analyze_access(renderer(), model, target, params);  // untimed
 
-  double prepare = 0, dirs_ms = 0, open_ms = 0, blocked_ms = 0;
+  double prepare = 0, dirs_ms = 0, open_ms = 0, blocked_ms = 0, volume_ms = 0;
   int open_n = 0, blocked_n = 0;
   for (auto _ : state) {
     r = access::analyze_access(renderer(), model, target, params);
     benchmark::DoNotOptimize(r.grasps.data());
     prepare += r.timing.prepare_ms;
     dirs_ms += r.timing.directions_ms;
+    volume_ms += r.timing.volume_grasps_ms;
     for (const access::DirectionResult& dr : r.directions) {
       (dr.accessible ? open_ms : blocked_ms) += dr.time_ms;
       ++(dr.accessible ? open_n : blocked_n);
@@ -253,7 +292,17 @@ void bm_access(benchmark::State& state, Case c) {
   if (dirs > 0) state.counters["dir_ms"] = dirs_ms / iterations / dirs;
   if (open_n > 0) state.counters["open_dir_ms"] = open_ms / open_n;
   if (blocked_n > 0) state.counters["blocked_dir_ms"] = blocked_ms / blocked_n;
-  if (samples > 0) state.counters["sample_ms"] = dirs_ms / iterations / samples;
+  if (samples > 0 && c.grasps == Grasps::sampled) state.counters["sample_ms"] = dirs_ms / iterations / samples;
+  if (c.grasps != Grasps::sampled) {
+    using S = access::PlannedGraspStatus;
+    state.counters["planned"] = static_cast<double>(r.planned.size());
+    state.counters["accepted"] = r.planned_count(S::accepted);
+    state.counters["not_accessible"] = r.planned_count(S::not_accessible);
+    state.counters["collides"] = r.planned_count(S::collides);
+    state.counters["palm"] = r.planned_count(S::palm_meets_target);
+    state.counters["volume_ms"] = Counter(volume_ms, Counter::kAvgIterations);
+    state.counters["samples"] = 0;
+  }
 }
 
 void register_all() {
@@ -282,6 +331,14 @@ void register_all() {
   add("ground_truth/untextured", {.obstacles = Obstacles::ground_truth, .textures = false});
   add("target_only", {.obstacles = Obstacles::target_only});
   add("target_only/no_line_pass", {.obstacles = Obstacles::target_only, .line_pass = false});
+  for (const Grasps g : {Grasps::planned, Grasps::volume}) {
+    const std::string kind = g == Grasps::planned ? "planned/" : "volume/";
+    add(kind + "octree_unknown/10mm/" + std::to_string(kViews) + "view", {.finest_m = 0.01, .grasps = g});
+    add(kind + "octree_occupied/10mm/" + std::to_string(kViews) + "view",
+        {.finest_m = 0.01, .unknown_is_obstacle = false, .grasps = g});
+    add(kind + "ground_truth", {.obstacles = Obstacles::ground_truth, .grasps = g});
+    add(kind + "target_only", {.obstacles = Obstacles::target_only, .grasps = g});
+  }
 }
 
 }  // namespace

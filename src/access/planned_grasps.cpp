@@ -123,9 +123,12 @@ void test_planned_grasps(AccessViews& views, const std::vector<recognize::Grasp>
         // environment all the way in (it only moves along the view).
         if (finite_or_inf(env_near.at(u, v)) - p.lead - params.clearance_m < tip) ++env_blocked;
         // The target is not in the fingers' way (their contacts were planned on its model),
-        // but the palm and what trails it must stop a clearance short of its face: pixels
-        // whose deepest surface is more than half a finger behind the tips are not fingers.
-        if (p.lead < -0.5 * L && tip + p.lead + params.clearance_m > tn) ++palm_blocked;
+        // but the palm and what trails it must not pass its face: pixels whose deepest surface
+        // is more than half a finger behind the tips are not fingers. No clearance here, unlike
+        // the sampled grasps, which choose their own depth: the planned depth is given, and a
+        // grasp at a can's widest line leaves the palm 3.4 mm off its side (37.6 mm radius, pad
+        // middles on the axis line, 50 mm fingers).
+        if (p.lead < -0.5 * L && tip + p.lead > tn) ++palm_blocked;
       }
       if (env_blocked > 0 || palm_blocked > 0) {
         rec.status = env_blocked > 0 ? PlannedGraspStatus::collides : PlannedGraspStatus::palm_meets_target;

@@ -409,6 +409,9 @@ TEST_F(PlannedAccess, BadPlannedGraspsAndParamsThrowNamingThem) {
   p = {};
   p.volume_max_grasps = 0;
   expect_message(m, p, "volume_max_grasps=0");
+  p = {};
+  p.volume_cone_edges = 2;
+  expect_message(m, p, "volume_cone_edges=2");
 
   // A bounding volume of zero size.
   scene::WorkspaceModel vol;

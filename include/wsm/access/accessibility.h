@@ -90,6 +90,11 @@ struct AccessParams {
   /// their direction exactly.
   double planned_direction_tolerance_rad = 0.005;
   std::size_t volume_max_grasps = 20;  ///< on-the-fly grasps kept per bounding volume, best first
+  /// Edges of the linearised friction cones of the on-the-fly grasps' wrench spaces
+  /// (grasp::GraspGenParams::cone_edges; the database plans with 8). With 4 the 6D hulls are
+  /// smaller: planning a 5 × 10 × 15 cm box's grasps takes 4 ms instead of 36, a can's 17
+  /// instead of 68 (2-core VM), their best epsilon 3-4 % lower, as many grasps kept.
+  int volume_cone_edges = 4;
 
   /// Throws std::invalid_argument naming `where` for non-finite or out-of-range values.
   void validate(const char* where) const;
@@ -174,7 +179,7 @@ struct PlannedGraspResult {
 };
 
 struct AccessTiming {
-  double prepare_ms = 0;     ///< environment meshes built and uploaded, locality sphere
+  double prepare_ms = 0;     ///< environment meshes built and uploaded, locality sphere, volume grasps
   double directions_ms = 0;  ///< every direction's renders and tests
   double volume_grasps_ms = 0;  ///< planning the bounding volume's grasps (GraspSource::volume)
   double total_ms = 0;
@@ -204,10 +209,9 @@ struct AccessResult {
 /// frame: the target fully visible along d (one view per distinct direction), the gripper,
 /// opened to the grasp's width plus clearance_m each side (at most its stroke), reaching the
 /// grasp pose along d without meeting the environment (the target is not in its way: the
-/// grasp's contacts were planned on its model; only the palm must stay a clearance short of
-/// its face). Otherwise, its accessible
-/// directions are the object's own (object frame), or the defaults from its mesh bounds when
-/// it has none. The environment is every plane (as a slab), every other object's solid model,
+/// grasp's contacts were planned on its model; only the palm must not pass its face).
+/// Otherwise, its accessible directions are the object's own (object frame), or the defaults
+/// from its mesh bounds when it has none. The environment is every plane (as a slab), every other object's solid model,
 /// and the obstacle octree's occupied cells (and unknown ones unless disallowed) that overlap
 /// the locality sphere (drawn as the boundary faces of the obstacle volume), except the parts
 /// of cells inside the target's own box grown by `target_margin_m` (occupied) or
