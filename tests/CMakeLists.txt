@@ -308,7 +308,7 @@ endif()
 # catalog database the recognition fixture writes.
 wsm_add_test(test_scene
   SOURCES scene/test_self_filter.cpp scene/test_self_filter_sim.cpp scene/test_object_fusion.cpp
-          scene/test_workspace_file.cpp scene/test_pipeline.cpp
+          scene/test_workspace_file.cpp scene/test_pipeline.cpp scene/test_cluster_objects.cpp
   LIBS wsm::scene wsm::sim wsm::sensing nlohmann_json::nlohmann_json
   PROPERTIES FIXTURES_REQUIRED catalog_db ENVIRONMENT "WSM_TEST_CATALOG_DB=${WSM_TEST_CATALOG_DB}")
 

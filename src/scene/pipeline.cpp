@@ -59,6 +59,7 @@ struct ModelBuilder::Impl {
   std::vector<FusedObject> objects;
   std::vector<ObjectTrack> tracks;
   std::unique_ptr<octree::OctreeBuilder> octree;
+  std::optional<VoxelPoints> unknown_points;  ///< the obstacle points on voxels, for the clusters
   std::vector<Eigen::Vector3f> obstacle_sample;
   std::size_t obstacle_seen = 0;
   Eigen::Vector3d obstacle_sum = Eigen::Vector3d::Zero();
@@ -89,6 +90,17 @@ struct ModelBuilder::Impl {
       }
     }
     for (const auto& e : db.objects) object_height_m = std::max(object_height_m, e.height_m + 0.02);
+    if (params.unknown_objects) {
+      if (!(params.clusters.voxel_m > 0)) {
+        throw std::invalid_argument("wsm::scene::ModelBuilder: clusters.voxel_m must be > 0 with unknown_objects (the views' "
+                                    "points are kept on its voxels), got " + std::to_string(params.clusters.voxel_m));
+      }
+      if (!(params.cluster_target_distance_m >= 0) || !std::isfinite(params.cluster_target_distance_m)) {
+        throw std::invalid_argument("wsm::scene::ModelBuilder: cluster_target_distance_m must be finite and >= 0, got " +
+                                    std::to_string(params.cluster_target_distance_m));
+      }
+      unknown_points.emplace(VoxelPointsParams{params.clusters.voxel_m, params.unknown_max_voxels});
+    }
     const std::vector<int> featureless = recognize::featureless_models(db);
     if (params.cad_matching && !featureless.empty()) {
       cad = std::make_unique<recognize::CadRecognizer>(db, featureless);
@@ -315,6 +327,7 @@ struct ModelBuilder::Impl {
       if (free_depth) ov.free_depth = std::move(*free_depth);
       r.obstacle_points = ov.points.size();
       add_obstacle_points(ov.points);
+      if (unknown_points) unknown_points->add(ov.points, r.index);
       if (!octree) octree = std::make_unique<octree::OctreeBuilder>(params.octree, octree::LocalitySphere{});
       octree->add_view(ov);
       if (octree_first < 0) octree_first = r.index;
@@ -353,6 +366,39 @@ struct ModelBuilder::Impl {
       if (hit >= 0) {
         ObjectTrack& t = tracks[static_cast<std::size_t>(hit)];
         t.best_rmse_m = std::min(t.best_rmse_m, d.rmse_m);
+      }
+    }
+  }
+
+  // The unknown objects (seed 002 §IV-B): the obstacle points' clusters on the model's table as
+  // bounding volumes, after the recognized objects; and the target, when a point names one.
+  void add_clusters(WorkspaceModel& m, int table, int& target_index, FinishReport& fr) const {
+    ClusterObjectStats& st = fr.clusters;
+    if (!unknown_points) {
+      st.status.detail = "unknown objects are off (PipelineParams::unknown_objects)";
+      return;
+    }
+    if (table < 0) {
+      st.status.detail = "the model has no table to find objects on";
+      return;
+    }
+    std::vector<core::Plane> others;
+    for (std::size_t i = 0; i < m.planes.size(); ++i) {
+      if (static_cast<int>(i) != table) others.push_back(m.planes[i].plane);
+    }
+    ClusterObjects found = cluster_objects(unknown_points->points(), m.planes[static_cast<std::size_t>(table)].plane,
+                                           others, m.objects, static_cast<int>(m.objects.size()), params.clusters);
+    st = std::move(found.stats);
+    const std::size_t first = m.objects.size();
+    for (ModelObject& o : found.objects) m.objects.push_back(std::move(o));
+    if (!target.point || target_index >= 0) return;
+    double nearest = params.cluster_target_distance_m;
+    for (std::size_t i = first; i < m.objects.size(); ++i) {
+      const ModelObject& o = m.objects[i];
+      const double d = std::max(0.0, grasp::signed_distance(*o.volume, o.T_world_object.inverse() * *target.point));
+      if (d <= nearest) {
+        nearest = d;
+        target_index = static_cast<int>(i);
       }
     }
   }
@@ -412,7 +458,6 @@ struct ModelBuilder::Impl {
         }
       }
     }
-    if (target_index >= 0) m.objects[static_cast<std::size_t>(target_index)].target = true;
 
     // Planes: the registrar's tracked planes with their bounds. With the input's world (+z up),
     // the horizontal plane nearest below the target (or the largest) is the table.
@@ -469,8 +514,10 @@ struct ModelBuilder::Impl {
       m.planes.push_back(std::move(p));
     }
 
+    add_clusters(m, table, target_index, fr);
+    if (target_index >= 0) m.objects[static_cast<std::size_t>(target_index)].target = true;
+
     // The locality sphere, then the octree.
-    
     if (octree) {
       octree::LocalitySphere sphere;
       if (target_index >= 0) {

@@ -378,7 +378,7 @@ void bound_sim_plane(ModelPlane& p, const std::optional<Eigen::Vector3d>& table)
 
 json provenance_json(const Provenance& p) {
   return {{"source", p.source}, {"first_view", p.first_view}, {"last_view", p.last_view}, {"views", p.views},
-          {"confidence", p.confidence}, {"matches", p.matches}, {"rmse_m", p.rmse_m}};
+          {"confidence", p.confidence}, {"matches", p.matches}, {"rmse_m", p.rmse_m}, {"points", p.points}};
 }
 
 // Provenance is optional in a file (version 1 files written before it have none).
@@ -395,6 +395,11 @@ Provenance provenance_of(const json& owner, const std::string& file, const std::
   if (!(p.confidence >= 0 && p.confidence <= 1)) throw io::FileError(file, w + ".confidence must be in [0, 1]");
   if (const auto m = it->find("matches"); m != it->end()) p.matches = int_of(*m, file, w + ".matches");
   if (const auto r = it->find("rmse_m"); r != it->end()) p.rmse_m = number_of(*r, file, w + ".rmse_m");
+  if (const auto n = it->find("points"); n != it->end()) {
+    const int points = int_of(*n, file, w + ".points");
+    if (points < 0) throw io::FileError(file, w + ".points must be >= 0");
+    p.points = static_cast<std::size_t>(points);
+  }
   return p;
 }
 

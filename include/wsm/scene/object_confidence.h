@@ -10,6 +10,9 @@
 //    that agrees raises it from 0.5 to 0.75).
 //  - a plane: 1 − exp(−inliers / 2000) (a table seen at 1 m has 10⁴-10⁵ inliers: about 1; a box
 //    face of 1000 points 0.39), times exp(−½ (rmse / 5 mm)²), times 1 − ½^(views + 1).
+//  - an unknown cluster: 1 − exp(−voxels / 100) for its points merged on 4 mm voxels (the
+//    40-voxel minimum, a small face, 0.33; a can's visible side, about 400, 0.98), times
+//    1 − ½^views. Its volume's residual says how it is shaped, not whether it is there.
 
 #include <cmath>
 #include <cstddef>
@@ -27,6 +30,11 @@ namespace wsm::scene {
   const double r = rmse_m / 0.005;
   return (1.0 - std::exp(-static_cast<double>(inliers) / 2000.0)) * std::exp(-0.5 * r * r) *
          (1.0 - std::pow(0.5, views + 1));
+}
+
+[[nodiscard]] inline double cluster_confidence(std::size_t voxels, int views) {
+  if (voxels == 0 || views <= 0) return 0.0;
+  return (1.0 - std::exp(-static_cast<double>(voxels) / 100.0)) * (1.0 - std::pow(0.5, views));
 }
 
 }  // namespace wsm::scene

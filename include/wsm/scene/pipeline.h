@@ -29,9 +29,11 @@
 #include "wsm/recognize/cad_recognizer.h"
 #include "wsm/recognize/recognizer.h"
 #include "wsm/registration/model_registrar.h"
+#include "wsm/scene/cluster_objects.h"
 #include "wsm/scene/export.h"
 #include "wsm/scene/object_fusion.h"
 #include "wsm/scene/self_filter.h"
+#include "wsm/scene/voxel_points.h"
 #include "wsm/scene/workspace_model.h"
 #include "wsm/segment/search_space.h"
 #include "wsm/segment/table_scene.h"
@@ -80,6 +82,19 @@ struct PipelineParams {
   /// objects) are found by their CAD edges inside the view's table clusters (seed 003 §IV-B,
   /// recognize::CadRecognizer with its defaults); their detections join the SIFT ones.
   bool cad_matching = true;
+  /// Unknown objects as bounding volumes (seed 002 §IV-B): the obstacle points of every view (the
+  /// octree's) are also merged on clusters.voxel_m voxels in the world frame, and at finish the
+  /// clusters standing on the model's table that no plane or recognized object explains become
+  /// ModelObjects (known = false, "cluster_<k>", after the recognized ones) modelled by their
+  /// upright bounding volumes (scene::cluster_objects), next to the octree: solids the planner
+  /// collides with and grasp targets. On by default: a robot's model should hold the objects it
+  /// sees, not only their octree cells; off, the model is the recognized objects and the octree.
+  bool unknown_objects = true;
+  ClusterObjectParams clusters{};           ///< clusters.voxel_m must be > 0 here (bounded memory)
+  std::size_t unknown_max_voxels = 500000;  ///< the voxels kept over all views (VoxelPointsParams)
+  /// A target point (TargetChoice::point) in a cluster's volume or within this of it makes the
+  /// nearest such cluster the target, when no recognized object is.
+  double cluster_target_distance_m = 0.02;
 };
 
 /// One view as the pipeline takes it. Exactly one of: `depth` given through `cloud` (an
@@ -102,7 +117,8 @@ struct ViewTimings {
   double planes_ms = 0;        ///< plane extraction
   double recognition_ms = 0;   ///< table choice, search space, matching, pose, verification
   double masking_ms = 0;       ///< self filter (render the recognized objects into the view)
-  double octree_ms = 0;        ///< the view's obstacle points into the octree builder
+  double octree_ms = 0;        ///< the view's obstacle points into the octree builder (and the
+                               ///< unknown objects' voxels)
   double registration_ms = 0;  ///< the view into the model
   double total_ms = 0;         ///< of the whole view, including what the rows leave out
 };
@@ -127,6 +143,9 @@ struct ViewReport {
 /// The end of modelling: the octree's build on all views.
 struct FinishReport {
   double octree_build_ms = 0;
+  /// The unknown objects' clustering (PipelineParams::unknown_objects): its counts and times, and
+  /// its status — not_found with the reason when it is off or the model has no table.
+  ClusterObjectStats clusters;
   octree::LocalitySphere locality;
   std::string locality_source;  ///< "given", "target" (the recognized target), "obstacles"
   core::Status status;          ///< ok; not_found when no view registered
@@ -157,9 +176,10 @@ class WSM_SCENE_EXPORT ModelBuilder {
   ViewReport add_view(PipelineView view);
 
   /// Builds the octree on every view added and returns the model: the registrar's planes with
-  /// their bounds, the fused objects with their database meshes and access directions (the
-  /// target flagged), the octree, the locality sphere, the views with their poses, and every
-  /// element's provenance. Call once, after the last view.
+  /// their bounds, the fused objects with their database meshes and access directions, then the
+  /// unknown clusters' bounding volumes (PipelineParams::unknown_objects), the target flagged,
+  /// the octree, the locality sphere, the views with their poses, and every element's
+  /// provenance. Call once, after the last view.
   [[nodiscard]] WorkspaceModel finish(FinishReport* report = nullptr);
 
   [[nodiscard]] const PipelineParams& params() const;

@@ -4,6 +4,7 @@
 // replaced by their solid models, and the unknown obstacles in an octree, plus the target's
 // locality sphere. What the accessibility analysis and the planner read.
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -32,7 +33,9 @@ struct Provenance {
   /// scene::object_confidence); planes: from their inliers and views; 1 for ground truth.
   double confidence = 1;
   int matches = 0;          ///< objects: verified feature matches over all views
-  double rmse_m = 0;        ///< objects: the best detection's ICP residual; planes: RMS distance
+  double rmse_m = 0;        ///< objects: the best detection's ICP residual (an unknown cluster:
+                            ///< its bounding volume's fit residual); planes: RMS distance
+  std::size_t points = 0;   ///< unknown clusters: the measured points (voxels) they were made of
 };
 
 /// One view of the model: its pose in the model's world and how it got it.
