@@ -129,6 +129,7 @@ Evaluation evaluate(const scene::WorkspaceModel& model, const scene::WorkspaceMo
     }
   }
   for (const scene::ModelObject& o : model.objects) {
+    if (!o.known) continue;  // an unknown cluster's bounding volume: no recognition to be false
     bool near = false;
     for (const scene::ModelObject& t : truth.objects) {
       if (t.name == o.name && (t.T_world_object.translation() - o.T_world_object.translation()).norm() < 0.05) near = true;

@@ -571,6 +571,21 @@ TEST(CycleEvaluate, ObjectTenCentimetresAwayIsNotFoundAndFalse) {
   EXPECT_FALSE(e.target_recognized);
 }
 
+TEST(CycleEvaluate, UnknownClusterVolumeIsNoFalseObject) {
+  // The pipeline's bounding volume of an unknown cluster (known = false, a name no true object
+  // has) claims no model: it is not a false recognition. A recognized object of a model the
+  // truth does not hold still is.
+  const scene::WorkspaceModel truth = truth_model();
+  scene::WorkspaceModel m = truth;
+  m.objects.push_back(box_object(9, "cluster_0", {0.05, 0.05, 0.05}, test::pose_at({-0.3, -0.2, 0.765}), false));
+  Evaluation e = evaluate(m, truth, true_poses(truth), nullptr);
+  EXPECT_EQ(e.false_objects, 0);
+  EXPECT_EQ(e.known_found, 2);
+  m.objects.back().known = true;
+  e = evaluate(m, truth, true_poses(truth), nullptr);
+  EXPECT_EQ(e.false_objects, 1);
+}
+
 TEST(CycleEvaluate, TableTiltedAndRaised) {
   const scene::WorkspaceModel truth = truth_model();
   scene::WorkspaceModel m = truth;

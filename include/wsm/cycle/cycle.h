@@ -62,8 +62,9 @@ struct Evaluation {
   // The target: recognized (an object of its model within 5 cm), and its pose error.
   bool target_recognized = false;
   double target_translation_m = 0, target_rotation_deg = 0;
-  // Every known object: found (same model within 5 cm), and the model's objects nowhere near a
-  // true one of their model (false positives).
+  // Every known object: found (same model within 5 cm), and the model's recognized objects
+  // nowhere near a true one of their model (false positives; the unknown clusters' bounding
+  // volumes claim no model and are not counted).
   int known_objects = 0, known_found = 0, false_objects = 0;
   // The octree (seed 000 §3.3): of sample points on the true unknown obstacles' surfaces inside
   // the locality sphere, the share in cells the octree calls empty (a collision the planner
