@@ -26,6 +26,10 @@ void check_params(const ClusterVolumeParams& p) {
     throw std::invalid_argument(
         core::format_message(kWhere, "min_points=", p.min_points, " must be >= 4"));
   core::require_finite_nonnegative(kWhere, "top_band_m", p.top_band_m);
+  if (p.max_fit_points < p.min_points) {
+    throw std::invalid_argument(core::format_message(kWhere, "max_fit_points=", p.max_fit_points,
+                                                     " must be >= min_points=", p.min_points));
+  }
   if (p.circle_iterations < 0 || p.circle_iterations > 1000) {
     throw std::invalid_argument(core::format_message(
         kWhere, "circle_iterations=", p.circle_iterations, " must be in [0, 1000]"));
@@ -46,6 +50,17 @@ Eigen::Matrix3d frame_with_z(const Eigen::Vector3d& z) {
   R.col(1) = z.cross(x);
   R.col(2) = z;
   return R;
+}
+
+// An even stride of at most `limit` of `v` (all of it when shorter): deterministic, and every
+// part of an organized scan's cluster or a sampled surface keeps its share.
+template <typename T>
+std::vector<T> strided(const std::vector<T>& v, std::size_t limit) {
+  if (v.size() <= limit) return v;
+  std::vector<T> out;
+  out.reserve(limit);
+  for (std::size_t k = 0; k < limit; ++k) out.push_back(v[k * v.size() / limit]);
+  return out;
 }
 
 double rms_to_surface(const Primitive& volume, const std::vector<Eigen::Vector3d>& points) {
@@ -151,7 +166,8 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
   // Cylinder and sphere only for a footprint with area: a segment has no circle.
   const double diagonal = rect.size.norm();
   if (hull.size() >= 3 && rect.size.minCoeff() > 1e-9) {
-    const detail::Circle2 circle = detail::fit_circle(side, params.circle_iterations);
+    const detail::Circle2 circle =
+        detail::fit_circle(strided(side, params.max_fit_points), params.circle_iterations);
     // A nearly straight wall fits a huge circle: no cylinder wider than 10× the footprint.
     if (circle.valid && circle.radius < 10 * diagonal) {
       double radius = 0;
@@ -171,7 +187,8 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
     bool have_sphere = false;
     try {
       sphere = fit_sphere(
-          points, {.min_points = params.min_points, .refine_iterations = params.circle_iterations});
+          strided(points, params.max_fit_points),
+          {.min_points = params.min_points, .refine_iterations = params.circle_iterations});
       have_sphere = sphere.size.allFinite() && sphere.size.x() < 10 * diagonal;
     } catch (const std::invalid_argument&) {
       have_sphere = false;

@@ -258,6 +258,8 @@ TEST(ClusterVolume, BadInputsSayWhy) {
                     std::invalid_argument, "box_preference=0");
   EXPECT_THROW_WITH(fit_cluster_volume(pts, table.plane, {.top_band_m = nan}),
                     std::invalid_argument, "top_band_m=nan");
+  EXPECT_THROW_WITH(fit_cluster_volume(pts, table.plane, {.max_fit_points = 3}),
+                    std::invalid_argument, "max_fit_points=3");
   // Tiny: exactly min_points points still give a volume that holds them.
   const std::vector<Eigen::Vector3d> ten(pts.begin(), pts.begin() + 10);
   EXPECT_TRUE(holds_all(fit_cluster_volume(ten, table.plane).best(), ten));

@@ -21,6 +21,9 @@ struct ClusterVolumeParams {
   /// to the others (the visible arc of its side), which the top's interior would pull inward.
   double top_band_m = 0.01;
   int circle_iterations = 10;  ///< Gauss-Newton steps of the circle and sphere fits
+  /// The circle and sphere fits see at most this many points, an even stride through them
+  /// (centre and radius settle long before); containment and scores use every point.
+  std::size_t max_fit_points = 2000;
   /// A cylinder or sphere must score below this fraction of the box's error to be chosen: the
   /// box is the safe volume when the shapes fit alike (as in fit_primitives).
   double box_preference = 0.9;
