@@ -131,43 +131,56 @@ Eigen::Vector2d footprint_along_table(const Primitive& box, const Table& table) 
 const Eigen::Vector3d kCameraAbove(-0.5, -0.4, 0.45);  // in front, looking down on the top at ~35°
 const double kSigma = 0.0005;
 
+// A camera at `azimuth_deg` around the object (table frame), 0.65 m out, at `height` m.
+Eigen::Vector3d camera_at(double azimuth_deg, double height) {
+  const double a = azimuth_deg * M_PI / 180;
+  return Eigen::Vector3d(0.65 * std::cos(a), 0.65 * std::sin(a), height);
+}
+
 TEST(ClusterVolume, ABoxSeenFromAboveIsItsBox) {
   const Table table = tilted_table(0.4);
   const Eigen::Vector3d size(0.16, 0.06, 0.21);
-  const auto pts = visible_points(box_surface(size), table, kCameraAbove, 2000, kSigma, 1);
-  const ClusterVolume v = fit_cluster_volume(pts, table.plane);
-  ASSERT_EQ(v.best().type, PrimitiveType::box);
-  const Primitive& box = v.best();
-  EXPECT_TRUE(holds_all(box, pts));
-  EXPECT_GE(contained_fraction(box, box_surface(size), table, 0.002), 0.99);
-  // Upright: z along the table normal; x and y along the box's edges (either order).
-  EXPECT_GT(box.T_frame_primitive.linear().col(2).dot(table.plane.normal),
-            std::cos(0.1 * M_PI / 180));
-  const Eigen::Vector2d footprint = footprint_along_table(box, table);
-  EXPECT_NEAR(footprint.x(), size.x(), 0.004);
-  EXPECT_NEAR(footprint.y(), size.y(), 0.004);
-  EXPECT_NEAR(box.size.z(), size.z(), 0.003);
-  EXPECT_NEAR(v.height_m, size.z(), 0.003);
-  const Eigen::Matrix3d R = box.T_frame_primitive.linear();
-  EXPECT_GT(std::max(std::abs(R.col(0).dot(table.T_world_table.linear().col(0))),
-                     std::abs(R.col(1).dot(table.T_world_table.linear().col(0)))),
-            std::cos(2 * M_PI / 180));
+  for (const double azimuth : {0.0, 60.0, 135.0, 250.0}) {
+    SCOPED_TRACE("camera azimuth " + std::to_string(azimuth));
+    const auto pts =
+        visible_points(box_surface(size), table, camera_at(azimuth, 0.45), 2000, kSigma, 1);
+    const ClusterVolume v = fit_cluster_volume(pts, table.plane);
+    ASSERT_EQ(v.best().type, PrimitiveType::box);
+    const Primitive& box = v.best();
+    EXPECT_TRUE(holds_all(box, pts));
+    EXPECT_GE(contained_fraction(box, box_surface(size), table, 0.002), 0.99);
+    // Upright: z along the table normal; x and y along the box's edges (either order).
+    EXPECT_GT(box.T_frame_primitive.linear().col(2).dot(table.plane.normal),
+              std::cos(0.1 * M_PI / 180));
+    const Eigen::Vector2d footprint = footprint_along_table(box, table);
+    EXPECT_NEAR(footprint.x(), size.x(), 0.004);
+    EXPECT_NEAR(footprint.y(), size.y(), 0.004);
+    EXPECT_NEAR(box.size.z(), size.z(), 0.003);
+    EXPECT_NEAR(v.height_m, size.z(), 0.003);
+    const Eigen::Matrix3d R = box.T_frame_primitive.linear();
+    EXPECT_GT(std::max(std::abs(R.col(0).dot(table.T_world_table.linear().col(0))),
+                       std::abs(R.col(1).dot(table.T_world_table.linear().col(0)))),
+              std::cos(2 * M_PI / 180));
+  }
 }
 
 TEST(ClusterVolume, ABoxSeenFromTheSideBelowItsTopStillGetsItsFootprint) {
-  // The camera below the top sees two side faces only (yaw 30°): an L-shaped footprint whose
-  // minimum-area rectangle is the whole box's.
+  // A camera below the top, off the faces' normals, sees two side faces only: an L-shaped
+  // footprint whose minimum-area rectangle is the whole box's.
   const Table table = tilted_table(0.5);
   const Eigen::Vector3d size(0.1, 0.08, 0.15);
-  const auto pts =
-      visible_points(box_surface(size), table, Eigen::Vector3d(-0.6, -0.35, 0.08), 2000, kSigma, 2);
-  const ClusterVolume v = fit_cluster_volume(pts, table.plane);
-  ASSERT_EQ(v.best().type, PrimitiveType::box);
-  EXPECT_TRUE(holds_all(v.best(), pts));
-  EXPECT_GE(contained_fraction(v.best(), box_surface(size), table, 0.002), 0.99);
-  const Eigen::Vector2d footprint = footprint_along_table(v.best(), table);
-  EXPECT_NEAR(footprint.x(), size.x(), 0.004);
-  EXPECT_NEAR(footprint.y(), size.y(), 0.004);
+  for (const double azimuth : {25.0, 110.0, 215.0, 300.0}) {
+    SCOPED_TRACE("camera azimuth " + std::to_string(azimuth));
+    const auto pts =
+        visible_points(box_surface(size), table, camera_at(azimuth, 0.08), 2000, kSigma, 2);
+    const ClusterVolume v = fit_cluster_volume(pts, table.plane);
+    ASSERT_EQ(v.best().type, PrimitiveType::box);
+    EXPECT_TRUE(holds_all(v.best(), pts));
+    EXPECT_GE(contained_fraction(v.best(), box_surface(size), table, 0.002), 0.99);
+    const Eigen::Vector2d footprint = footprint_along_table(v.best(), table);
+    EXPECT_NEAR(footprint.x(), size.x(), 0.004);
+    EXPECT_NEAR(footprint.y(), size.y(), 0.004);
+  }
 }
 
 TEST(ClusterVolume, ACanSeenFromOneSideIsItsCylinder) {

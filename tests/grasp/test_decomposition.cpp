@@ -30,40 +30,48 @@ double angle_to_z_deg(const Primitive& p) {
 }
 
 TEST(Decompose, MugIsABodyCylinderAndAHandleOnItsRight) {
-  sim::Random rng(7);
-  const double r = 0.041, h = 0.095;  // the library's mug (make_object_library's 0.041 × 0.095)
-  const sim::ObjectModel mug = sim::make_mug_object("mug", r, h, false, rng);
-  // The body's axis: canonicalize centres the bounds (body's −x side to handle's +x side), so
-  // the body's leftmost vertex (the 64-gon has one at 180°) is at axis − r.
-  const double axis_x = mug.mesh.bounds().min.x() + r;
-  const auto pts = with_noise(surface_samples(mug.mesh, 5000, 3), 0.0005, 4);
-  const Decomposition d = decompose(pts);
-  ASSERT_GE(d.parts.size(), 2u);
-  const Primitive& body = d.parts[0].primitive;
-  ASSERT_EQ(body.type, PrimitiveType::cylinder);
-  // Within 2 mm of the true radius and height: the handle did not inflate the body.
-  EXPECT_NEAR(body.size.x() / 2, r, 0.002);
-  EXPECT_NEAR(body.size.z(), h, 0.002);
-  EXPECT_LT(angle_to_z_deg(body), 2.0);
-  const Eigen::Vector3d c = body.T_frame_primitive.translation();
-  EXPECT_NEAR(c.x(), axis_x, 0.002);
-  EXPECT_NEAR(c.y(), 0.0, 0.002);
-  EXPECT_NEAR(c.z(), h / 2, 0.002);
-  // The handle: its half circle (radius 0.32 h about x = r − 0.064 h from the axis, at
-  // mid-height) sticks out of the body at +x by up to 0.8 × 0.32 h + tube ≈ 3 cm.
-  const Primitive& handle = d.parts[1].primitive;
-  const Eigen::Vector3d hc = handle.T_frame_primitive.translation();
-  EXPECT_GT(hc.x() - axis_x, r) << to_string(handle.type) << " at " << hc.transpose();
-  EXPECT_LT(hc.x() - axis_x, r + 0.8 * 0.32 * h + 0.01);
-  EXPECT_NEAR(hc.y(), 0.0, 0.005);
-  EXPECT_NEAR(hc.z(), h / 2, 0.01);
-  EXPECT_GT(d.parts[1].point_indices.size(), 100u);  // about 8 % of the area is handle
-  EXPECT_GT(d.coverage, 0.97);
-  EXPECT_LT(d.rms_m, 0.003);
-  EXPECT_EQ(d.points, pts.size());
-  std::size_t assigned = 0;
-  for (const auto& part : d.parts) assigned += part.point_indices.size();
-  EXPECT_EQ(assigned, d.explained);
+  // The library's mug (make_object_library's 0.041 × 0.095) and the ends of its ±15 % jitter.
+  struct Mug {
+    double r, h;
+    std::uint64_t seed;
+  };
+  for (const Mug& m : {Mug{0.041, 0.095, 3}, Mug{0.035, 0.081, 4}, Mug{0.047, 0.109, 5}}) {
+    SCOPED_TRACE("mug r " + std::to_string(m.r) + " h " + std::to_string(m.h));
+    sim::Random rng(7);
+    const double r = m.r, h = m.h;
+    const sim::ObjectModel mug = sim::make_mug_object("mug", r, h, false, rng);
+    // The body's axis: canonicalize centres the bounds (body's −x side to handle's +x side), so
+    // the body's leftmost vertex (the 64-gon has one at 180°) is at axis − r.
+    const double axis_x = mug.mesh.bounds().min.x() + r;
+    const auto pts = with_noise(surface_samples(mug.mesh, 4000, m.seed), 0.0005, m.seed + 1);
+    const Decomposition d = decompose(pts);
+    ASSERT_EQ(d.parts.size(), 2u);
+    const Primitive& body = d.parts[0].primitive;
+    ASSERT_EQ(body.type, PrimitiveType::cylinder);
+    // Within 2 mm of the true radius and height: the handle did not inflate the body.
+    EXPECT_NEAR(body.size.x() / 2, r, 0.002);
+    EXPECT_NEAR(body.size.z(), h, 0.002);
+    EXPECT_LT(angle_to_z_deg(body), 2.0);
+    const Eigen::Vector3d c = body.T_frame_primitive.translation();
+    EXPECT_NEAR(c.x(), axis_x, 0.002);
+    EXPECT_NEAR(c.y(), 0.0, 0.002);
+    EXPECT_NEAR(c.z(), h / 2, 0.002);
+    // The handle: its half circle (radius 0.32 h about x = r − 0.064 h from the axis, at
+    // mid-height) sticks out of the body at +x by up to 0.8 × 0.32 h + tube ≈ 3 cm.
+    const Primitive& handle = d.parts[1].primitive;
+    const Eigen::Vector3d hc = handle.T_frame_primitive.translation();
+    EXPECT_GT(hc.x() - axis_x, r) << to_string(handle.type) << " at " << hc.transpose();
+    EXPECT_LT(hc.x() - axis_x, r + 0.8 * 0.32 * h + 0.01);
+    EXPECT_NEAR(hc.y(), 0.0, 0.005);
+    EXPECT_NEAR(hc.z(), h / 2, 0.01);
+    EXPECT_GT(d.parts[1].point_indices.size(), 100u);  // about 8 % of the area is handle
+    EXPECT_GT(d.coverage, 0.97);
+    EXPECT_LT(d.rms_m, 0.003);
+    EXPECT_EQ(d.points, pts.size());
+    std::size_t assigned = 0;
+    for (const auto& part : d.parts) assigned += part.point_indices.size();
+    EXPECT_EQ(assigned, d.explained);
+  }
 }
 
 TEST(Decompose, ABoxIsOneBox) {
