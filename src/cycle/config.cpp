@@ -166,6 +166,36 @@ struct Fields<segment::SearchSpaceParams> {
 };
 
 template <>
+struct Fields<segment::EuclideanClusterParams> {
+  using S = segment::EuclideanClusterParams;
+  static constexpr auto list = std::tuple{field("tolerance_m", &S::tolerance_m), field("min_points", &S::min_points),
+                                          field("max_points", &S::max_points)};
+};
+
+template <>
+struct Fields<grasp::ClusterVolumeParams> {
+  using S = grasp::ClusterVolumeParams;
+  static constexpr auto list =
+      std::tuple{field("min_points", &S::min_points), field("top_band_m", &S::top_band_m),
+                 field("circle_iterations", &S::circle_iterations), field("box_preference", &S::box_preference)};
+};
+
+template <>
+struct Fields<scene::ClusterObjectParams> {
+  using S = scene::ClusterObjectParams;
+  static constexpr auto list = std::tuple{field("voxel_m", &S::voxel_m),
+                                          field("min_height_m", &S::min_height_m),
+                                          field("max_height_m", &S::max_height_m),
+                                          field("table_margin_m", &S::table_margin_m),
+                                          field("plane_band_m", &S::plane_band_m),
+                                          field("plane_margin_m", &S::plane_margin_m),
+                                          field("known_margin_m", &S::known_margin_m),
+                                          field("clustering", &S::clustering),
+                                          field("volume", &S::volume),
+                                          field("mesh_segments", &S::mesh_segments)};
+};
+
+template <>
 struct Fields<recognize::RecognizeParams> {
   using S = recognize::RecognizeParams;
   static constexpr auto list =
@@ -328,7 +358,11 @@ struct Fields<scene::PipelineParams> {
                                           field("registration", &S::registration),
                                           field("use_camera_poses", &S::use_camera_poses),
                                           field("kinematics_gate_m", &S::kinematics_gate_m),
-                                          field("cad_matching", &S::cad_matching)};
+                                          field("cad_matching", &S::cad_matching),
+                                          field("unknown_objects", &S::unknown_objects),
+                                          field("clusters", &S::clusters),
+                                          field("unknown_max_voxels", &S::unknown_max_voxels),
+                                          field("cluster_target_distance_m", &S::cluster_target_distance_m)};
 };
 
 template <>

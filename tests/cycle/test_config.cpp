@@ -59,6 +59,11 @@ TEST(CycleConfig, DefaultsAreTheStageStructsOwn) {
             scene::ObjectFusionParams{}.merge_angle_rad);
   EXPECT_EQ(j["model"]["masking"]["inconsistent_min_px"].get<std::size_t>(),
             scene::SelfFilterParams{}.inconsistent_min_px);
+  EXPECT_EQ(j["model"]["unknown_objects"].get<bool>(), scene::PipelineParams{}.unknown_objects);
+  EXPECT_EQ(j["model"]["clusters"]["clustering"]["tolerance_m"].get<double>(),
+            scene::ClusterObjectParams{}.clustering.tolerance_m);
+  EXPECT_EQ(j["model"]["clusters"]["volume"]["box_preference"].get<double>(),
+            grasp::ClusterVolumeParams{}.box_preference);
   EXPECT_EQ(j["model"]["octree"]["finest_leaf_m"].get<double>(),
             octree::OctreeParams{}.finest_leaf_m);
   EXPECT_TRUE(j["model"]["octree"]["workspace"].is_null());
