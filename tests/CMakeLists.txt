@@ -186,6 +186,12 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm> ${ycb})
   set_tests_properties(cli_grasps_ycb PROPERTIES SKIP_RETURN_CODE 77
     PASS_REGULAR_EXPRESSION "\"candidates\": 12,.*\"force_closure_candidates\": 12,.*\"force_closure\": true,.*\"primitives\": \\[[^{]*{[^}]*\"type\": \"box\".*primitive: +cylinder size 0\\.06[0-9]+ x 0\\.06[0-9]+ x 0\\.09[0-9]+ m.*in force closure.*primitive: +box.*primitive: +sphere.*candidates \\(simulated\\), [1-9][0-9]* in force closure")
+  # The Panda's own gripper from its URDF grasps the soup can (66 mm between its 70 mm collision pads).
+  add_test(NAME cli_grasps_urdf_hand
+    COMMAND sh -c "test -f \"$1/ycb_meshes_untextured/005_tomato_soup_can_textured.obj\" || { echo \"shared data absent: $1\"; exit 77; }; \"$0\" grasps \"$1/ycb_meshes_untextured/005_tomato_soup_can_textured.obj\" --hand-urdf \"$1/robot_franka_panda/drake_models/urdf/panda_arm_hand.urdf\" --json --top 1"
+            $<TARGET_FILE:wsm> ${WSM_TEST_DATA_DIR})
+  set_tests_properties(cli_grasps_urdf_hand PROPERTIES SKIP_RETURN_CODE 77
+    PASS_REGULAR_EXPRESSION "\"force_closure_candidates\": [1-9][0-9]*,.*\"force_closure\": true,.*\"opening_m\": 0\\.06[5-7].*\"type\": \"urdf\"")
   add_test(NAME cli_grasps_missing_file
     COMMAND sh -c "\"$0\" grasps no_such_object.obj; echo \"exit status $?\"" $<TARGET_FILE:wsm>)
   set_tests_properties(cli_grasps_missing_file PROPERTIES PASS_REGULAR_EXPRESSION "no_such_object\\.obj.*exit status 2")
@@ -324,7 +330,7 @@ wsm_add_test(test_access
 # known configurations, limits, TCP), IK round trips and success rates, FCL geometry and
 # self-collision on folded configurations, and bad files and parameters.
 wsm_add_test(test_robot
-  SOURCES robot/test_robot_model.cpp robot/test_kinematics.cpp robot/test_collision.cpp
+  SOURCES robot/test_robot_model.cpp robot/test_kinematics.cpp robot/test_collision.cpp robot/test_grasp_hand.cpp
   LIBS wsm::robot)
 # The planner (issue 9): collision world, arm checks, joint-space planning, the pick plan on sim
 # scenes checked against their ground truth.

@@ -23,6 +23,8 @@
 #include "wsm/grasp/primitives.h"
 #include "wsm/recognize/object_database.h"
 #include "wsm/recognize/planned_grasps.h"
+#include "wsm/robot/grasp_hand.h"
+#include "wsm/robot/robot_model.h"
 
 namespace wsm::cli {
 namespace {
@@ -30,6 +32,7 @@ namespace {
 struct GraspOptions {
   SubjectOptions subject;
   std::string hand = "parallel";
+  std::string hand_urdf;  ///< a robot whose own gripper is the hand
   double max_opening_m = grasp::ParallelJawHand{}.max_opening_m;
   double friction = grasp::ParallelJawHand{}.friction;
   std::size_t top = 10;
@@ -93,13 +96,14 @@ nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
   jaw.max_opening_m = o.max_opening_m;
   jaw.friction = o.friction;
   const bool stored_planned = !s.stored.empty() && s.stored.front().preshape != "default";
-  if (stored_planned && !o.replan && o.hand == "parallel") {
+  const bool analytic_jaws = o.hand == "parallel" && o.hand_urdf.empty();
+  if (stored_planned && !o.replan && analytic_jaws) {
     source = "database";
     frame = "fingertips";
     for (const recognize::Grasp& g : s.stored) {
       grasps.push_back({g.T_object_gripper, g.epsilon, g.volume, g.width_m, g.force_closure, g.preshape});
     }
-  } else if (o.hand == "parallel" && !s.mesh) {
+  } else if (analytic_jaws && !s.mesh) {
     // The fast path for measured points: the jaws closed on the best primitive itself.
     source = "primitive";
     const grasp::Primitive& best = primitives.front();
@@ -111,7 +115,9 @@ nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
   } else {
     grasp::ThreeFingerHandParams three;
     three.friction = o.friction;
-    const grasp::Hand hand = o.hand == "parallel" ? grasp::parallel_jaw_hand(jaw) : grasp::three_finger_hand(three);
+    const grasp::Hand hand = !o.hand_urdf.empty()   ? robot::grasp_hand(robot::RobotModel::load_urdf(o.hand_urdf), o.friction)
+                             : o.hand == "parallel" ? grasp::parallel_jaw_hand(jaw)
+                                                    : grasp::three_finger_hand(three);
     if (s.mesh) {
       grasps = simulated_grasps(*s.mesh, primitives, hand);
     } else {
@@ -190,6 +196,10 @@ void add_grasps_command(CLI::App& app, const GlobalOptions& global) {
                   "pinch, tripod)")
       ->capture_default_str()
       ->check(CLI::IsMember({"parallel", "three-finger"}));
+  cmd->add_option("--hand-urdf", opt->hand_urdf,
+                  "A robot URDF whose own parallel gripper is the hand (its palm and fingers bounded by boxes, fully "
+                  "open); instead of --hand")
+      ->check(CLI::ExistingFile);
   cmd->add_option("--max-opening", opt->max_opening_m, "Widest gap between the parallel jaws, metres")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -208,13 +218,15 @@ void add_grasps_command(CLI::App& app, const GlobalOptions& global) {
       "  wsm grasps $D/ycb_meshes_untextured/003_cracker_box_textured.obj --json\n"
       "  wsm grasps $D/pcl_table_scenes/table_scene_mug_stereo_textured.pcd --cluster all\n"
       "  wsm grasps $D/ycb_meshes_untextured/005_tomato_soup_can_textured.obj --hand three-finger\n"
+      "  wsm grasps can.obj --hand-urdf $D/robot_franka_panda/drake_models/urdf/panda_arm_hand.urdf\n"
       "  wsm grasps --db db --model cereal_box_0");
   cmd->callback([opt, &global] {
     core::StageTimer timer;
     const std::vector<GraspSubject> subjects = load_grasp_subjects(opt->subject, timer);
     nlohmann::json j;
     j["input"] = opt->subject.input.empty() ? opt->subject.db : opt->subject.input;
-    j["hand"] = {{"type", opt->hand}, {"max_opening_m", opt->max_opening_m}, {"friction", opt->friction}};
+    j["hand"] = {{"type", opt->hand_urdf.empty() ? opt->hand : "urdf"}, {"max_opening_m", opt->max_opening_m}, {"friction", opt->friction}};
+    if (!opt->hand_urdf.empty()) j["hand"]["urdf"] = opt->hand_urdf;
     std::vector<nlohmann::json> planned;
     for (const GraspSubject& s : subjects) {
       auto stage = timer.scope("plan");
