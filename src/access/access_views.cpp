@@ -176,11 +176,13 @@ void AccessViews::render(const Eigen::Matrix3d& R_wc, DirectionResult& dr) {
   const int N = dv_.size;
   // The line pass draws an edge that runs along the view (a box's vertical edge seen from above)
   // as a sub-pixel line whose depth is extrapolated past its ends: one or two silhouette corners
-  // per view come out with a negative near depth (-0.05 to -0.11 m on the sim's cereal box),
-  // in front of the near plane, where nothing can be. Their far depth is a real surface's.
+  // per view come out with a near depth in front of the target's bounding sphere (on the sim's
+  // cereal box -0.05 to -0.11 m, in front of the near plane), where none of its surface can
+  // be. Their far depth is a real surface's.
+  const auto nearest = static_cast<float>(R - radius_ - 1e-4);
   std::vector<float>& near_data = depth_[1].data;
   for (std::size_t i = 0; i < near_data.size(); ++i) {
-    if (std::isfinite(near_data[i]) && near_data[i] < 0) near_data[i] = depth_[2].data[i];
+    if (std::isfinite(near_data[i]) && near_data[i] < nearest) near_data[i] = depth_[2].data[i];
   }
   const core::ImageF32 &env_near = depth_[0], &tgt_near = depth_[1];
   dr.target_px = dr.visible_px = 0;
