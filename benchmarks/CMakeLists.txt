@@ -135,6 +135,11 @@ wsm_set_warnings(eval_cad_lmo)
 add_executable(bench_self_filter scene/bench_self_filter.cpp)
 target_link_libraries(bench_self_filter PRIVATE wsm::scene wsm::sim benchmark::benchmark)
 wsm_set_warnings(bench_self_filter)
+# Unknown clusters as bounding volumes (issue 13): cluster_objects on a simulated table's points
+# (per cluster and before the volumes) and the pipeline's finish with them off and on.
+add_executable(bench_cluster_objects scene/bench_cluster_objects.cpp)
+target_link_libraries(bench_cluster_objects PRIVATE wsm::scene wsm::sim benchmark::benchmark)
+wsm_set_warnings(bench_cluster_objects)
 
 # Obstacle octree (issue 6) against the simulator's ground truth (not a Google Benchmark: prints
 # the tables).
