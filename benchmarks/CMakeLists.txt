@@ -28,7 +28,7 @@ target_link_libraries(eval_calibration PRIVATE wsm::sensing wsm::sim wsm::io)
 wsm_set_warnings(eval_calibration)
 
 add_executable(bench_grasp grasp/bench_grasp.cpp)
-target_link_libraries(bench_grasp PRIVATE wsm::grasp wsm::sim wsm::io benchmark::benchmark)
+target_link_libraries(bench_grasp PRIVATE wsm::grasp wsm::recognize wsm::sim wsm::io benchmark::benchmark)
 target_compile_definitions(bench_grasp PRIVATE WSM_BENCH_DATA_DIR="${WSM_BENCH_DATA_DIR}")
 wsm_set_warnings(bench_grasp)
 # Decomposition of the YCB meshes and bounding volumes of the PCL table scenes' clusters (issue

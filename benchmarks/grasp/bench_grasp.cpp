@@ -8,6 +8,8 @@
 // absent) with both hands.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include <Eigen/Geometry>
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +17,7 @@
 
 #include "wsm/core/mesh_primitives.h"
 #include "wsm/grasp/cluster_volume.h"
+#include "wsm/recognize/planned_grasps.h"
 #include "wsm/grasp/decomposition.h"
 #include "wsm/grasp/mesh_grasp.h"
 #include "wsm/grasp/parallel_jaw.h"
@@ -221,6 +224,26 @@ void BM_ClusterVolume(benchmark::State& state) {
   state.SetLabel(std::string("best: ") + std::string(grasp::to_string(best)));
 }
 BENCHMARK(BM_ClusterVolume)->Arg(500)->Arg(2000)->Arg(8000)->Unit(benchmark::kMillisecond);
+
+// The whole fast path for an unknown cluster at run time (seed 002 §IV-B): its upright bounding
+// volume, then the parallel-jaw grasps on it with the fast preset (recognize::fast_grasp_params).
+void BM_ClusterFastPath(benchmark::State& state) {
+  core::Plane table;
+  const auto pts = one_sided_can(static_cast<int>(state.range(0)), table);
+  const recognize::GraspPlanParams params = recognize::fast_grasp_params();
+  std::size_t grasps = 0;
+  double width = 0;
+  for (auto _ : state) {
+    const auto v = grasp::fit_cluster_volume(pts, table);
+    const auto g = recognize::grasps_on_primitive(v.best(), params);
+    grasps = g.size();
+    width = v.best().size.x();
+    benchmark::DoNotOptimize(g);
+  }
+  // The volume holds every point, so the noise widens it (the can is 68 mm across).
+  state.SetLabel(std::to_string(grasps) + " grasps, volume " + std::to_string(static_cast<int>(std::lround(width * 1000))) + " mm across");
+}
+BENCHMARK(BM_ClusterFastPath)->Arg(500)->Arg(2000)->Arg(8000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
