@@ -66,9 +66,6 @@ void AccessParams::validate(const char* where) const {
     throw std::invalid_argument(core::format_message(where, "planned_direction_tolerance_rad=", planned_direction_tolerance_rad,
                                                      " must be in [0, 0.2]"));
   }
-  if (volume_cone_edges < 3 || volume_cone_edges > 64) {
-    throw std::invalid_argument(core::format_message(where, "volume_cone_edges=", volume_cone_edges, " must be in [3, 64]"));
-  }
   if (volume_max_grasps < 1 || volume_max_grasps > 1000) {
     throw std::invalid_argument(core::format_message(where, "volume_max_grasps=", volume_max_grasps, " must be in [1, 1000]"));
   }
@@ -140,16 +137,16 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
                                                          "': its bounding volume needs a rigid pose and a finite size > 0"));
       }
       const auto tv = Clock::now();
-      recognize::GraspPlanParams gp;
+      recognize::GraspPlanParams gp = recognize::fast_grasp_params();
       gp.hand = planning_hand(params.gripper);
       gp.generation.clearance_m = params.clearance_m;
-      gp.generation.cone_edges = params.volume_cone_edges;
       gp.max_grasps = params.volume_max_grasps;
       result.volume_grasps = recognize::grasps_on_primitive(vol, gp);
       result.timing.volume_grasps_ms = ms_since(tv);
       for (std::size_t i = 0; i < result.volume_grasps.size(); ++i) indices.push_back(static_cast<int>(i));
       planned = &result.volume_grasps;
-      result.grasp_source = GraspSource::volume;
+      // A volume wider than the jaws everywhere has none: then sampled as without one.
+      if (!indices.empty()) result.grasp_source = GraspSource::volume;
     }
   }
 

@@ -374,6 +374,18 @@ TEST_F(PlannedAccess, UnknownClusterGetsGraspsOnItsVolumeAcrossItsNarrowSide) {
   for (const GraspCandidate& c : r.grasps) {
     EXPECT_LT(c.T_world_grasp.linear().col(2).z(), 0.5);
   }
+
+  // A volume wider than the jaws across every side (10 × 10 × 10 cm) has no grasps: sampled as
+  // without one, and the samples find no side either.
+  box.size = Vector3d(0.10, 0.10, 0.10);
+  box.T_frame_primitive.translation() = Vector3d(0, 0, 0.05);
+  m.objects[0].volume = box;
+  m.objects[0].mesh = grasp::primitive_mesh(box);
+  const AccessResult wide = analyze_access(renderer, m, 0, p);
+  EXPECT_TRUE(wide.volume_grasps.empty());
+  EXPECT_EQ(wide.grasp_source, GraspSource::sampled);
+  EXPECT_EQ(wide.status.code, core::StatusCode::not_found);
+  EXPECT_TRUE(wide.grasps.empty());
 }
 
 TEST_F(PlannedAccess, BadPlannedGraspsAndParamsThrowNamingThem) {
@@ -409,9 +421,6 @@ TEST_F(PlannedAccess, BadPlannedGraspsAndParamsThrowNamingThem) {
   p = {};
   p.volume_max_grasps = 0;
   expect_message(m, p, "volume_max_grasps=0");
-  p = {};
-  p.volume_cone_edges = 2;
-  expect_message(m, p, "volume_cone_edges=2");
 
   // A bounding volume of zero size.
   scene::WorkspaceModel vol;

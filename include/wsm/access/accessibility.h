@@ -78,7 +78,8 @@ struct AccessParams {
   /// preshape other than "default", the unscored grasps of old databases) they are tested
   /// instead of sampling; when it has none but a bounding volume (ModelObject::volume, an
   /// unknown cluster), grasps are planned on the volume first (recognize::grasps_on_primitive
-  /// with planning_hand(gripper) and clearance_m: the fast path). Off: always sampled.
+  /// with the fast path's recognize::fast_grasp_params, the hand planning_hand(gripper), the
+  /// jaws' clearance clearance_m). Off: always sampled.
   bool planned_grasps = true;
   /// When planned grasps exist but none survives the tests, sample grasps along the target's
   /// accessible directions as without them (AccessResult::grasp_source says so). Off: the
@@ -90,11 +91,6 @@ struct AccessParams {
   /// their direction exactly.
   double planned_direction_tolerance_rad = 0.005;
   std::size_t volume_max_grasps = 20;  ///< on-the-fly grasps kept per bounding volume, best first
-  /// Edges of the linearised friction cones of the on-the-fly grasps' wrench spaces
-  /// (grasp::GraspGenParams::cone_edges; the database plans with 8). With 4 the 6D hulls are
-  /// smaller: planning a 5 × 10 × 15 cm box's grasps takes 4 ms instead of 36, a can's 17
-  /// instead of 68 (2-core VM), their best epsilon 3-4 % lower, as many grasps kept.
-  int volume_cone_edges = 4;
 
   /// Throws std::invalid_argument naming `where` for non-finite or out-of-range values.
   void validate(const char* where) const;
