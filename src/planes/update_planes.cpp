@@ -9,55 +9,9 @@
 #include "wsm/planes/plane_frame.h"
 #include "wsm/core/format.h"
 #include "wsm/planes/plane_bounds.h"
+#include "wsm/planes/polygon.h"
 
 namespace wsm::planes {
-
-namespace {
-
-double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-
-// Inside or on a counter-clockwise convex polygon (of at least 3 vertices).
-bool inside(const std::vector<Eigen::Vector2d>& poly, const Eigen::Vector2d& q) {
-  if (poly.size() < 3) return false;
-  for (std::size_t k = 0; k < poly.size(); ++k) {
-    if (cross(poly[k], poly[(k + 1) % poly.size()], q) < 0) return false;
-  }
-  return true;
-}
-
-double point_segment(const Eigen::Vector2d& q, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double t = len2 > 0 ? std::clamp((q - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - q).norm();
-}
-
-bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
-                    const Eigen::Vector2d& d) {
-  return cross(a, b, c) * cross(a, b, d) < 0 && cross(c, d, a) * cross(c, d, b) < 0;
-}
-
-// True when two convex polygons (or point sets of 1-2 vertices) come within `gap` of each other.
-bool within(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, double gap) {
-  if (a.empty() || b.empty()) return false;
-  if (inside(a, b.front()) || inside(b, a.front())) return true;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    const Eigen::Vector2d &a0 = a[i], &a1 = a[(i + 1) % a.size()];
-    for (std::size_t j = 0; j < b.size(); ++j) {
-      const Eigen::Vector2d &b0 = b[j], &b1 = b[(j + 1) % b.size()];
-      if (segments_cross(a0, a1, b0, b1)) return true;
-      if (std::min({point_segment(a0, b0, b1), point_segment(a1, b0, b1), point_segment(b0, a0, a1),
-                    point_segment(b1, a0, a1)}) <= gap) {
-        return true;
-      }
-    }
-  }
-  return false;
-}
-
-}  // namespace
 
 TrackedPlane track_plane(const core::Cloud& cloud, const ExtractedPlane& plane, int view) {
   TrackedPlane t;
@@ -121,7 +75,7 @@ PlaneUpdate update_planes(std::span<const TrackedPlane> planes, const core::Clou
       const core::PlaneBounds pb = plane_bounds(tp.plane, view, piece);
       std::vector<Eigen::Vector2d> piece_hull;
       for (const Eigen::Vector3d& v : pb.hull) piece_hull.push_back(frame.to_2d(v));
-      if (!within(old_hull, piece_hull, p.attach_distance_m)) continue;
+      if (!polygons_within(old_hull, piece_hull, p.attach_distance_m)) continue;
       tp.statistics.merge(PlaneStatistics::of(view, piece));
       hull_points.insert(hull_points.end(), pb.hull.begin(), pb.hull.end());
       taken.insert(taken.end(), piece.begin(), piece.end());
