@@ -191,6 +191,7 @@ struct Fields<scene::ClusterObjectParams> {
                                           field("plane_margin_m", &S::plane_margin_m),
                                           field("known_margin_m", &S::known_margin_m),
                                           field("clustering", &S::clustering),
+                                          field("footprint_gap_m", &S::footprint_gap_m),
                                           field("volume", &S::volume),
                                           field("mesh_segments", &S::mesh_segments)};
 };

@@ -15,7 +15,9 @@
 #include "wsm/core/cloud.h"
 #include "wsm/core/format.h"
 #include "wsm/grasp/primitive_mesh.h"
+#include "wsm/planes/plane_bounds.h"
 #include "wsm/planes/plane_frame.h"
+#include "wsm/planes/polygon.h"
 #include "wsm/scene/object_confidence.h"
 #include "wsm/segment/table_region.h"
 
@@ -41,6 +43,7 @@ void check_params(const ClusterObjectParams& p) {
   core::require_finite_nonnegative(kWhere, "plane_margin_m", p.plane_margin_m);
   core::require_finite_nonnegative(kWhere, "known_margin_m", p.known_margin_m);
   core::require_finite_positive(kWhere, "clustering.tolerance_m", p.clustering.tolerance_m);
+  core::require_finite_nonnegative(kWhere, "footprint_gap_m", p.footprint_gap_m);
   if (p.clustering.min_points < p.volume.min_points) {
     throw std::invalid_argument(core::format_message(kWhere, "clustering.min_points=", p.clustering.min_points,
                                                      " must be >= volume.min_points=", p.volume.min_points));
@@ -78,6 +81,49 @@ struct KnownBox {
     return (q.array() >= lo.array()).all() && (q.array() <= hi.array()).all();
   }
 };
+
+// Seed 002 §IV-B models an obstacle by an upright volume standing on the table: two pieces whose
+// footprints come within `gap` are one volume. Single linkage in 3D splits an object where the
+// sensor left a hole wider than the tolerance (dark or grazing surface, far away); its pieces'
+// footprints still interleave, while distinct objects stand apart. Union-find over the pairs,
+// then largest first (ties: lowest first index), indices ascending.
+std::vector<std::vector<std::uint32_t>> join_by_footprint(const core::Cloud& cloud,
+                                                          std::vector<std::vector<std::uint32_t>> pieces,
+                                                          const core::Plane& table, double gap) {
+  if (pieces.size() < 2) return pieces;
+  const planes::PlaneFrame frame(table, table.project(Eigen::Vector3d(cloud.positions[pieces.front().front()].cast<double>())));
+  std::vector<std::vector<Eigen::Vector2d>> hulls;
+  for (const auto& piece : pieces) {
+    std::vector<Eigen::Vector3d> xyz;
+    xyz.reserve(piece.size());
+    for (const std::uint32_t i : piece) xyz.push_back(cloud.positions[i].cast<double>());
+    std::vector<Eigen::Vector2d> hull;
+    for (const Eigen::Vector3d& v : planes::plane_bounds(table, xyz).hull) hull.push_back(frame.to_2d(v));
+    hulls.push_back(std::move(hull));
+  }
+  std::vector<std::size_t> root(pieces.size());
+  for (std::size_t i = 0; i < root.size(); ++i) root[i] = i;
+  const auto find = [&](std::size_t i) {
+    while (root[i] != i) i = root[i] = root[root[i]];
+    return i;
+  };
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    for (std::size_t j = i + 1; j < pieces.size(); ++j) {
+      if (find(i) != find(j) && planes::polygons_within(hulls[i], hulls[j], gap)) root[find(j)] = find(i);
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> joined(pieces.size());
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    auto& into = joined[find(i)];
+    into.insert(into.end(), pieces[i].begin(), pieces[i].end());
+  }
+  std::erase_if(joined, [](const auto& c) { return c.empty(); });
+  for (auto& c : joined) std::sort(c.begin(), c.end());
+  std::stable_sort(joined.begin(), joined.end(), [](const auto& a, const auto& b) {
+    return a.size() != b.size() ? a.size() > b.size() : a.front() < b.front();
+  });
+  return joined;
+}
 
 }  // namespace
 
@@ -171,7 +217,13 @@ ClusterObjects cluster_objects(const ViewPoints& input, const core::Plane& table
   }
   std::vector<std::uint32_t> all(cloud.positions.size());
   for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
-  const std::vector<std::vector<std::uint32_t>> clusters = segment::euclidean_clusters(cloud, all, params.clustering);
+  // Pieces of at least volume.min_points, joined where their footprints meet, then the clusters
+  // of clustering.min_points.
+  segment::EuclideanClusterParams pieces_params = params.clustering;
+  pieces_params.min_points = params.volume.min_points;
+  std::vector<std::vector<std::uint32_t>> clusters =
+      join_by_footprint(cloud, segment::euclidean_clusters(cloud, all, pieces_params), table, params.footprint_gap_m);
+  std::erase_if(clusters, [&](const auto& c) { return c.size() < params.clustering.min_points; });
   st.clustering_ms = ms_since(t_start);
 
   // One bounding volume per cluster, in its own frame.

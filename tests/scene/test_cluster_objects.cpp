@@ -190,6 +190,19 @@ TEST(ClusterObjects, NeighboursTwoCentimetresApartStaySeparate) {
   }
 }
 
+TEST(ClusterObjects, PiecesOverOneFootprintAreOneVolume) {
+  // A 6 × 6 × 10 cm box whose sides were not measured between 5 and 9.5 cm up (a dark band):
+  // its top and the lower sides are 4.5 cm apart, two pieces for the 1.5 cm linkage, but the
+  // top's footprint covers the sides': one box of the whole size.
+  std::vector<Eigen::Vector3f> points = box_surface({0, 0, 0}, {0.06, 0.06, 0.10}, 0.002);
+  std::erase_if(points, [](const Eigen::Vector3f& p) { return p.z() > 0.05f && p.z() < 0.095f; });
+  const ClusterObjects r = cluster_objects(one_view(points), unit_table(), {}, {}, 0);
+  ASSERT_EQ(r.objects.size(), 1u);
+  EXPECT_LT((r.objects[0].T_world_object.translation() - Eigen::Vector3d(0, 0, 0.05)).norm(), 0.003);
+  EXPECT_NEAR(r.objects[0].volume->size.z(), 0.10, 0.004);
+  EXPECT_NEAR(r.objects[0].volume->size.x() * r.objects[0].volume->size.y(), 0.0036, 0.0005);
+}
+
 TEST(ClusterObjects, ViewsOfTheVoxelsAreTheProvenance) {
   VoxelPoints grid;
   const std::vector<Eigen::Vector3f> box = box_surface({0, 0, 0}, {0.05, 0.05, 0.05}, 0.002);

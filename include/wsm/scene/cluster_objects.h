@@ -45,6 +45,13 @@ struct ClusterObjectParams {
   /// ClusterObjectsSim). min_points (voxels): 40 of 4 mm are 6 cm² seen, a small box's face;
   /// less is edge noise.
   segment::EuclideanClusterParams clustering{.tolerance_m = 0.015, .min_points = 40};
+  /// Pieces (of volume.min_points or more) whose footprints on the table — convex hulls of
+  /// their points projected on it — come within this are one object: the sensor's holes split
+  /// an object's surface, but its pieces' footprints interleave, while distinct objects stand
+  /// apart. 1 cm, below the sim's 1.5 cm between objects: it joined the two pieces of a blob
+  /// seen once from 1.2 m in `wsm demo --seed 4` (4 volumes for 3 clutter objects at 0; 3 at
+  /// 1 and 1.5 cm, and no two objects of the five test tables joined at either).
+  double footprint_gap_m = 0.01;
   grasp::ClusterVolumeParams volume{};
   int mesh_segments = 32;  ///< of a cylinder's or sphere's surface (grasp::primitive_mesh)
 };
