@@ -25,7 +25,8 @@ void check_planned_grasps(const std::vector<recognize::Grasp>& grasps, const std
 /// on the pixel corner nearest to it: at most half a pixel off along each image axis). A
 /// grasp that passes becomes a GraspCandidate in result.grasps (unsorted) at exactly its
 /// planned pose; every grasp gets a record in result.planned. With params.database_grasps
-/// nothing but the stroke is tested (seed 000 Table 2's baseline).
+/// only the stroke and the fingertips' place on the target are tested (seed 000 Table 2's
+/// baseline).
 void test_planned_grasps(AccessViews& views, const std::vector<recognize::Grasp>& grasps,
                          const std::vector<int>& indices, const AccessParams& params, AccessResult& result);
 

@@ -69,7 +69,8 @@ struct AccessParams {
   /// grasps as the database gives them, whether the direction is accessible or not, with the
   /// fingertips' depth found against the target alone (the environment is not looked at) and
   /// the grasps left in direction, then sample order (no ranking). The planner then finds out
-  /// by itself which of them the arm can reach.
+  /// by itself which of them the arm can reach. With planned grasps: all of them in their own
+  /// order, only their width and place on the target checked.
   bool database_grasps = false;
   /// The locality sphere when the model has none: octree::estimate_locality_sphere over the
   /// obstacles (occupied cells and points on the other objects' surfaces).
@@ -82,8 +83,12 @@ struct AccessParams {
   /// jaws' clearance clearance_m). Off: always sampled.
   bool planned_grasps = true;
   /// When planned grasps exist but none survives the tests, sample grasps along the target's
-  /// accessible directions as without them (AccessResult::grasp_source says so). Off: the
-  /// analysis ends with not_found, and its planned-grasp records say why each failed.
+  /// accessible directions as without them (AccessResult::grasp_source and status.detail say
+  /// so). On by default: the samples pass the same visibility tests, so they are as free of
+  /// the environment, only unscored by the wrench space; and a primitive's few grasps can all
+  /// be blocked where a sample still fits (a 8 × 2 × 8 cm cluster on the sim table: its 4
+  /// volume grasps all blocked, 7 sampled). Off: the analysis ends with not_found, and its
+  /// planned-grasp records say why each failed.
   bool sampled_fallback = true;
   /// Planned grasps whose approach directions agree within this angle share one view (one
   /// render); each is tested with the view's direction, so this bounds the error: 0.005 rad
