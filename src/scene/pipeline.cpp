@@ -162,6 +162,24 @@ struct ModelBuilder::Impl {
     }
   }
 
+  // The unknown objects' points: once a view has named a table, only those in the band where
+  // objects on it can be (5 cm of slack each way for the model's own table, refined over the
+  // views): the floor and the room around would otherwise fill most of the voxels.
+  void add_unknown_points(const std::vector<Eigen::Vector3f>& points, int view) {
+    if (!first_table) {
+      unknown_points->add(points, view);
+      return;
+    }
+    constexpr double kSlack_m = 0.05;
+    std::vector<Eigen::Vector3f> band;
+    band.reserve(points.size());
+    for (const Eigen::Vector3f& p : points) {
+      const double h = first_table->signed_distance(p.cast<double>());
+      if (h >= -kSlack_m && h <= params.clusters.max_height_m + kSlack_m) band.push_back(p);
+    }
+    unknown_points->add(band, view);
+  }
+
   ViewReport add(PipelineView v) {
     if (finished) throw std::logic_error("wsm::scene::ModelBuilder::add_view: called after finish");
     const auto t_view = Clock::now();
@@ -327,7 +345,7 @@ struct ModelBuilder::Impl {
       if (free_depth) ov.free_depth = std::move(*free_depth);
       r.obstacle_points = ov.points.size();
       add_obstacle_points(ov.points);
-      if (unknown_points) unknown_points->add(ov.points, r.index);
+      if (unknown_points) add_unknown_points(ov.points, r.index);
       if (!octree) octree = std::make_unique<octree::OctreeBuilder>(params.octree, octree::LocalitySphere{});
       octree->add_view(ov);
       if (octree_first < 0) octree_first = r.index;
@@ -378,6 +396,8 @@ struct ModelBuilder::Impl {
       st.status.detail = "unknown objects are off (PipelineParams::unknown_objects)";
       return;
     }
+    fr.unknown_voxels = unknown_points->voxels();
+    fr.unknown_dropped = unknown_points->dropped();
     if (table < 0) {
       st.status.detail = "the model has no table to find objects on";
       return;

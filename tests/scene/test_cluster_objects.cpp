@@ -490,6 +490,8 @@ TEST(PipelineSim, UnknownClutterBecomesBoundingVolumes) {
   const PipelineCase& c = pipeline_case();
   const WorkspaceModel& m = c.model;
   EXPECT_TRUE(c.report.clusters.status.ok()) << c.report.clusters.status.detail;
+  EXPECT_GT(c.report.unknown_voxels, 0u);
+  EXPECT_EQ(c.report.unknown_dropped, 0u) << "three views fit the voxel bound";
   // Which scene objects the model recognized: a known object of its name within 3 cm.
   std::vector<bool> recognized(c.scene.objects.size(), false);
   std::vector<const ModelObject*> clusters;
@@ -528,9 +530,10 @@ TEST(PipelineSim, UnknownClutterBecomesBoundingVolumes) {
   for (std::size_t k = 0; k < recognized.size(); ++k) known_recognized += recognized[k] ? 1 : 0;
   std::printf("pipeline, seed 2: %zu volumes, %d of %d clutter seen well with one volume, %d of 3 known objects "
               "recognized (none modelled twice: %d duplicates); centre error mean %.1f mm; held %.1f %%; "
-              "clustering %.1f ms of which volumes %.2f ms each\n",
+              "clustering %.1f ms of which volumes %.2f ms each; %zu voxels kept\n",
               clusters.size(), s.one_volume, s.enough, known_recognized, s.duplicates, 1000 * mean(s.centre_m),
-              100 * mean(s.contained), c.report.clusters.total_ms, mean(c.report.clusters.volume_ms));
+              100 * mean(s.contained), c.report.clusters.total_ms, mean(c.report.clusters.volume_ms),
+              c.report.unknown_voxels);
 }
 
 TEST(PipelineSim, TargetPointOnAClusterMakesItTheTarget) {

@@ -83,12 +83,16 @@ struct PipelineParams {
   /// recognize::CadRecognizer with its defaults); their detections join the SIFT ones.
   bool cad_matching = true;
   /// Unknown objects as bounding volumes (seed 002 §IV-B): the obstacle points of every view (the
-  /// octree's) are also merged on clusters.voxel_m voxels in the world frame, and at finish the
-  /// clusters standing on the model's table that no plane or recognized object explains become
-  /// ModelObjects (known = false, "cluster_<k>", after the recognized ones) modelled by their
-  /// upright bounding volumes (scene::cluster_objects), next to the octree: solids the planner
-  /// collides with and grasp targets. On by default: a robot's model should hold the objects it
-  /// sees, not only their octree cells; off, the model is the recognized objects and the octree.
+  /// octree's; once a view has named a table, those from 5 cm below it to 5 cm above
+  /// clusters.max_height_m) are also merged on clusters.voxel_m voxels in the world frame, and
+  /// at finish the clusters standing on the model's table that no plane or recognized object
+  /// explains become ModelObjects (known = false, "cluster_<k>", after the recognized ones)
+  /// modelled by their upright bounding volumes (scene::cluster_objects), next to the octree:
+  /// solids the planner collides with and grasp targets. On by default: a robot's model should
+  /// hold the objects it sees, not only their octree cells (measured: the simulated pipeline,
+  /// cycle and access tests pass either way; `wsm demo` seeds 2-6 find a pick plan either way,
+  /// seed 2 among 5 grasps instead of 7, the volumes blocking two); off, the model is the
+  /// recognized objects and the octree.
   bool unknown_objects = true;
   ClusterObjectParams clusters{};           ///< clusters.voxel_m must be > 0 here (bounded memory)
   std::size_t unknown_max_voxels = 500000;  ///< the voxels kept over all views (VoxelPointsParams)
@@ -146,6 +150,8 @@ struct FinishReport {
   /// The unknown objects' clustering (PipelineParams::unknown_objects): its counts and times, and
   /// its status — not_found with the reason when it is off or the model has no table.
   ClusterObjectStats clusters;
+  std::size_t unknown_voxels = 0;   ///< the views' obstacle points kept on voxels for them
+  std::size_t unknown_dropped = 0;  ///< points beyond unknown_max_voxels (none: the bound held)
   octree::LocalitySphere locality;
   std::string locality_source;  ///< "given", "target" (the recognized target), "obstacles"
   core::Status status;          ///< ok; not_found when no view registered
