@@ -466,6 +466,13 @@ if(WSM_BUILD_CLI)
             $<TARGET_FILE:wsm>)
   set_tests_properties(cli_access_sim PROPERTIES
     PASS_REGULAR_EXPRESSION "\"directions\": \\[.*\"accessible\": true,.*\"grasps\": \\[.*\"T_access\": \\[.*\"T_grasp\": \\[.*\"T_removal\": \\[.*\"score\": 0\\.[0-9]+.*\"locality_radius_m\": 0\\.[0-9]+.*\"status\": \"ok\".*\"timing_ms\": {")
+  # With the catalog database the target's planned grasps (seed 002 §IV-C) are tested along their
+  # own lines: the can's come from the database, some are accepted, each keeps its epsilon.
+  add_test(NAME cli_access_planned
+    COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" access \"$d\" --db \"$1\" --json; rc=$?; rm -rf \"$d\"; exit $rc"
+            $<TARGET_FILE:wsm> ${WSM_TEST_CATALOG_DB})
+  set_tests_properties(cli_access_planned PROPERTIES FIXTURES_REQUIRED catalog_db
+    PASS_REGULAR_EXPRESSION "\"grasp_source\": \"planned\",.*\"grasps\": \\[.*\"epsilon\": 0\\.[0-9]+,.*\"force_closure\": true,.*\"planned_index\": [0-9]+,.*\"preshape\": \"pinch-[a-z-]+\".*\"planned_grasps\": {.*\"accepted\": [1-9]")
   add_test(NAME cli_access_bad_target
     COMMAND sh -c "d=$(mktemp -d) && \"$0\" sim --out \"$d\" --views 1 --seed 4 -q && \"$0\" access \"$d\" --target 99; rc=$?; rm -rf \"$d\"; exit $rc"
             $<TARGET_FILE:wsm>)

@@ -27,6 +27,7 @@ struct AccessOptions {
   double radius_m = 0;
   bool allow_unknown = false;
   bool no_line_pass = false;
+  bool sampled = false;
   int top = 5;
   access::AccessParams params{};
 };
@@ -52,9 +53,29 @@ nlohmann::json result_json(const access::AccessResult& r, const scene::ModelObje
                            {"gripper_visible_px", g.gripper_visible_px}, {"shortfall_m", g.shortfall_m},
                            {"T_grasp", pose_row_major(g.T_world_grasp)}, {"T_access", pose_row_major(g.T_world_access)},
                            {"T_removal", pose_row_major(g.T_world_removal)}});
+    if (g.planned) {
+      auto& gj = j["grasps"].back();
+      gj["planned_index"] = g.planned_index;
+      gj["epsilon"] = g.epsilon;
+      gj["force_closure"] = g.force_closure;
+      gj["preshape"] = g.preshape;
+    }
+  }
+  // Where the grasps come from (seed 000 §4.3 samples, or seed 002 §IV-C planned grasps tested
+  // along their own lines), and what became of each planned grasp.
+  j["grasp_source"] = std::string(access::to_string(r.grasp_source));
+  if (!r.planned.empty()) {
+    nlohmann::json counts;
+    for (const auto st : {access::PlannedGraspStatus::accepted, access::PlannedGraspStatus::too_wide,
+                          access::PlannedGraspStatus::off_target, access::PlannedGraspStatus::not_accessible,
+                          access::PlannedGraspStatus::collides, access::PlannedGraspStatus::palm_meets_target}) {
+      counts[std::string(access::to_string(st))] = r.planned_count(st);
+    }
+    j["planned_grasps"] = {{"tested", r.planned.size()}, {"outcomes", counts}};
   }
   j["timing_ms"] = {{"load", load_ms}, {"prepare", r.timing.prepare_ms}, {"directions", r.timing.directions_ms},
                     {"access_total", r.timing.total_ms}};
+  if (r.grasp_source == access::GraspSource::volume) j["timing_ms"]["volume_grasps"] = r.timing.volume_grasps_ms;
   return j;
 }
 
@@ -69,6 +90,14 @@ void print_text(const nlohmann::json& j, int top) {
                 d["visible_px"].get<std::size_t>(), d["grasps"].get<int>(), d["time_ms"].get<double>());
   }
   const auto& grasps = j["grasps"];
+  if (j.contains("planned_grasps")) {
+    std::string outcomes;
+    for (const auto& [name, n] : j["planned_grasps"]["outcomes"].items()) {
+      if (n.get<int>() > 0) outcomes += (outcomes.empty() ? "" : ", ") + std::to_string(n.get<int>()) + " " + name;
+    }
+    std::printf("planned:  %zu grasps tested: %s\n", j["planned_grasps"]["tested"].get<std::size_t>(), outcomes.c_str());
+  }
+  std::printf("source:   %s\n", j["grasp_source"].get<std::string>().c_str());
   std::printf("grasps:   %zu%s\n", grasps.size(), grasps.empty() ? (" (" + j.value("status_detail", std::string()) + ")").c_str() : "");
   for (std::size_t i = 0; i < grasps.size() && static_cast<int>(i) < top; ++i) {
     const auto& g = grasps[i];
@@ -85,7 +114,7 @@ void run(AccessOptions o, const GlobalOptions& global) {
   const auto t0 = std::chrono::steady_clock::now();
   scene::WorkspaceModel model = scene::load_workspace(o.scene);
   const std::size_t ti = target_index(model, o.target, o.scene);
-  if (!o.db.empty()) use_database_directions(model, ti, o.db);
+  if (!o.db.empty()) use_database_entry(model, ti, o.db);
   if (o.radius_m < 0) throw std::invalid_argument("--radius must be > 0 (or 0 to estimate it)");
   if (o.radius_m > 0) {
     const core::Bounds3 b = model.objects[ti].mesh.bounds();
@@ -95,6 +124,7 @@ void run(AccessOptions o, const GlobalOptions& global) {
   if (!o.gripper_mesh.empty()) o.params.gripper_mesh = io::load_mesh(o.gripper_mesh);
   o.params.unknown_is_obstacle = !o.allow_unknown;
   o.params.line_pass = !o.no_line_pass;
+  o.params.planned_grasps = !o.sampled;
   const double load_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
   render::Renderer renderer;
@@ -117,11 +147,14 @@ void add_access_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("scene", opt->scene, "A workspace model folder (workspace.json) or a wsm sim scene (its ground truth)")
       ->required();
   cmd->add_option("--target", opt->target, "Object id of the target (default: the one the scene marks as target)");
-  cmd->add_option("--db", opt->db, "Object database (wsm db build): take the target's accessible directions from it");
+  cmd->add_option("--db", opt->db, "Object database (wsm db build): take the target's accessible directions and planned grasps from it");
   auto& p = opt->params;
   cmd->add_option("--radius", opt->radius_m, "Locality sphere radius, metres; 0: the model's, or estimated from the "
                                              "obstacles around the target")->capture_default_str();
   cmd->add_flag("--allow-unknown", opt->allow_unknown, "Unknown octree cells do not block (default: they do)");
+  cmd->add_flag("--sampled", opt->sampled,
+                "Sample grasps along the accessible directions even when the target has planned grasps (its "
+                "database's, or its bounding volume's)");
   cmd->add_flag("--no-line-pass", opt->no_line_pass, "Skip the boundary-offset line pass (thin obstacles may be missed)");
   cmd->add_option("--pixel", p.pixel_m, "Pixel edge of the visibility images, metres")->capture_default_str();
   cmd->add_option("--samples", p.samples_per_axis, "Grasp samples across the face per closing axis")->capture_default_str();

@@ -85,11 +85,16 @@ nlohmann::json result_json(const plan::PickTaskResult& r, const robot::RobotMode
   j["planner_calls"] = p.planner_calls;
   j["ik_calls"] = p.ik_calls;
   j["grasps_available"] = r.access.grasps.size();
+  j["grasp_source"] = std::string(access::to_string(r.access.grasp_source));
   j["grasps_tried"] = p.grasps_tried;
   if (p.grasp >= 0) {
     const access::GraspCandidate& g = p.candidate;
     j["grasp"] = {{"index", p.grasp}, {"score", g.score}, {"direction", g.direction}, {"opening_m", g.opening_m},
-                  {"T_grasp", pose_row_major(g.T_world_grasp)}};
+                  {"T_grasp", pose_row_major(g.T_world_grasp)}, {"planned", g.planned}};
+    if (g.planned) {
+      j["grasp"]["epsilon"] = g.epsilon;
+      j["grasp"]["preshape"] = g.preshape;
+    }
   }
   j["world"] = {{"planes", r.world.planes}, {"objects", r.world.objects}, {"octree_cells", r.world.cells},
                 {"cell_boxes", r.world.cell_boxes}};
@@ -122,7 +127,7 @@ void print_text(const nlohmann::json& j) {
 void run(PlanOptions o, const GlobalOptions& global) {
   scene::WorkspaceModel model = scene::load_workspace(o.scene);
   const std::size_t ti = target_index(model, o.target, o.scene);
-  if (!o.db.empty()) use_database_directions(model, ti, o.db);
+  if (!o.db.empty()) use_database_entry(model, ti, o.db);
   robot::RobotLoadParams lp;
   lp.tip_link = o.tip;
   const robot::RobotModel robot = o.robot.empty() ? robot::RobotModel::builtin(lp) : robot::RobotModel::load_urdf(o.robot, lp);
@@ -163,7 +168,7 @@ void add_plan_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("scene", opt->scene, "A workspace model folder (workspace.json) or a wsm sim scene (its ground truth)")
       ->required();
   cmd->add_option("--target", opt->target, "Object id of the target (default: the one the scene marks as target)");
-  cmd->add_option("--db", opt->db, "Object database (wsm db build): take the target's accessible directions from it");
+  cmd->add_option("--db", opt->db, "Object database (wsm db build): take the target's accessible directions and planned grasps from it");
   cmd->add_option("--robot", opt->robot, "Robot URDF (default: the built-in 7-DOF arm wsm_arm)");
   cmd->add_option("--tip", opt->tip, "URDF link the gripper hangs from (default: found from the finger joints)");
   cmd->add_option("--base", opt->base, "Robot base x,y,z,yaw in the world (default: beside the table, facing the target)")

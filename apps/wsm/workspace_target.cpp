@@ -25,14 +25,15 @@ std::size_t target_index(const scene::WorkspaceModel& m, int id, const std::stri
   throw std::invalid_argument(scene + " names no target object: choose one with --target ID");
 }
 
-void use_database_directions(scene::WorkspaceModel& model, std::size_t target, const std::string& db_path) {
+void use_database_entry(scene::WorkspaceModel& model, std::size_t target, const std::string& db_path) {
   const recognize::ObjectDatabase db = recognize::load_database(db_path);
   const int e = db.find(model.objects[target].name);
   if (e < 0) {
     throw std::invalid_argument("--db " + db_path + " has no entry '" + model.objects[target].name +
-                                "' (the target's model): its accessible directions are unknown there");
+                                "' (the target's model): its accessible directions and grasps are unknown there");
   }
   model.objects[target].access = db.objects[static_cast<std::size_t>(e)].access;
+  model.objects[target].grasps = db.objects[static_cast<std::size_t>(e)].grasps;
 }
 
 }  // namespace wsm::cli

@@ -13,8 +13,9 @@ namespace wsm::cli {
 /// Throws std::invalid_argument with a message for the user (naming the ids there are).
 [[nodiscard]] std::size_t target_index(const scene::WorkspaceModel& model, int id, const std::string& scene);
 
-/// Replaces the target's accessible directions by its entry's in the database at `db_path`.
+/// Replaces the target's accessible directions and planned grasps by its entry's in the
+/// database at `db_path`.
 /// Throws when the database has no entry of the target's name.
-void use_database_directions(scene::WorkspaceModel& model, std::size_t target, const std::string& db_path);
+void use_database_entry(scene::WorkspaceModel& model, std::size_t target, const std::string& db_path);
 
 }  // namespace wsm::cli

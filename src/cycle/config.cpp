@@ -399,6 +399,10 @@ struct Fields<access::AccessParams> {
       field("target_unknown_margin_m", &S::target_unknown_margin_m),
       field("k_o", &S::k_o),
       field("k_d", &S::k_d),
+      field("planned_grasps", &S::planned_grasps),
+      field("sampled_fallback", &S::sampled_fallback),
+      field("planned_direction_tolerance_rad", &S::planned_direction_tolerance_rad),
+      field("volume_max_grasps", &S::volume_max_grasps),
       Omitted{"robot_base", "the pick task takes it from the robot's base pose"},
       Omitted{"database_grasps", "the pick task sets it from pick.pick.use_access"},
       field("locality", &S::locality)};

@@ -291,12 +291,17 @@ json plan_value(const CycleRecord& r, bool with_path) {
   j["target"] = {{"id", target.id}, {"name", target.name}};
   j["base"] = rows_json(p.T_world_base);
   j["grasps_available"] = p.result.access.grasps.size();
+  j["grasp_source"] = std::string(access::to_string(p.result.access.grasp_source));
   j["grasps_tried"] = plan.grasps_tried;
   j["planning_ms"] = plan.planning_ms;
   j["access_ms"] = p.result.access_ms;
   if (plan.grasp >= 0) {
     j["grasp"] = {{"index", plan.grasp}, {"score", plan.candidate.score}, {"opening_m", plan.candidate.opening_m},
-                  {"T_world_grasp", rows_json(plan.candidate.T_world_grasp)}};
+                  {"T_world_grasp", rows_json(plan.candidate.T_world_grasp)}, {"planned", plan.candidate.planned}};
+    if (plan.candidate.planned) {
+      j["grasp"]["epsilon"] = plan.candidate.epsilon;
+      j["grasp"]["preshape"] = plan.candidate.preshape;
+    }
   }
   if (!with_path) return j;
   j["segments"] = json::array();
