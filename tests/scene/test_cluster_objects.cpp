@@ -282,11 +282,14 @@ constexpr double kContainTolerance_m = 0.003;
 
 /// How the clusters of one model compare with the truth.
 struct Score {
+  int clutter = 0;      ///< clutter objects on the table
+  int with_volume = 0;  ///< ... that own at least one volume
   int enough = 0;       ///< clutter objects seen in kEnoughVoxels or more
   int one_volume = 0;   ///< ... of which modelled by exactly one volume
   int false_volumes = 0;  ///< volumes holding no scene object's visible surface
   int duplicates = 0;   ///< volumes of a recognized object (or one given as known)
   std::vector<double> centre_m, contained;  ///< per clutter object with one volume
+  std::vector<double> contained_strictly;   ///< ... with no tolerance: inside or on the volume
   std::vector<std::string> failures;
 };
 
@@ -316,7 +319,10 @@ Score score(const sim::Scene& scene, const std::vector<Visible>& visible, const 
     }
   }
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
-    if (scene.objects[k].known || visible[k].voxels < kEnoughVoxels || !visible[k].in_frame) continue;
+    if (scene.objects[k].known) continue;
+    ++s.clutter;
+    s.with_volume += owned[k].empty() ? 0 : 1;
+    if (visible[k].voxels < kEnoughVoxels || !visible[k].in_frame) continue;
     ++s.enough;
     if (owned[k].size() != 1) {
       s.failures.push_back(scene.objects[k].model + " (" + std::to_string(visible[k].voxels) + " voxels seen) has " +
@@ -328,6 +334,8 @@ Score score(const sim::Scene& scene, const std::vector<Visible>& visible, const 
     s.centre_m.push_back((o.T_world_object.translation() - visible[k].centre).norm());
     s.contained.push_back(1.0 - static_cast<double>(outside(o, visible[k].points, kContainTolerance_m)) /
                                     static_cast<double>(visible[k].points.size()));
+    s.contained_strictly.push_back(1.0 - static_cast<double>(outside(o, visible[k].points, 0.0)) /
+                                             static_cast<double>(visible[k].points.size()));
     if (s.centre_m.back() > 0.02 || s.contained.back() < 0.95) {
       std::ostringstream why;
       const core::Bounds3 b = scene.models[k].mesh.bounds();
@@ -402,17 +410,19 @@ const std::vector<SimTable>& sim_tables() {
 
 /// The scores of cluster_objects with `params` over the five tables.
 struct Totals {
-  int enough = 0, one = 0, false_volumes = 0, duplicates = 0;
-  std::vector<double> centre, contained, volume_ms, total_ms, clustering_ms;
+  int clutter = 0, with_volume = 0, enough = 0, one = 0, false_volumes = 0, duplicates = 0;
+  std::vector<double> centre, contained, contained_strictly, volume_ms, total_ms, clustering_ms;
   std::vector<std::string> failures;
   void print(const char* what) const {
-    std::printf("%s: clutter seen well: %d, with one volume: %d; false volumes %d, duplicates %d; centre error mean "
-                "%.1f mm, worst %.1f mm; visible surface held: mean %.1f %%, least %.1f %%; %zu volumes, %.2f ms "
+    std::printf("%s: %d clutter objects, %d with a volume; seen well (in a frame, %zu voxels): %d, with one volume: "
+                "%d; false volumes %d, duplicates %d; centre error mean "
+                "%.1f mm, worst %.1f mm; measured surface held (3 mm): mean %.1f %%, least %.1f %% (0 mm: mean %.1f %%); "
+                "%zu volumes, %.2f ms "
                 "each (mean), %.1f ms per call (mean, %.1f ms of it before the volumes)\n",
-                what, enough, one, false_volumes, duplicates, 1000 * mean(centre),
+                what, clutter, with_volume, kEnoughVoxels, enough, one, false_volumes, duplicates, 1000 * mean(centre),
                 1000 * (centre.empty() ? 0.0 : *std::max_element(centre.begin(), centre.end())), 100 * mean(contained),
                 100 * (contained.empty() ? 0.0 : *std::min_element(contained.begin(), contained.end())),
-                volume_ms.size(), mean(volume_ms), mean(total_ms), mean(clustering_ms));
+                100 * mean(contained_strictly), volume_ms.size(), mean(volume_ms), mean(total_ms), mean(clustering_ms));
   }
 };
 
@@ -429,12 +439,15 @@ Totals run_tables(const ClusterObjectParams& params) {
       t.failures.push_back("seed " + std::to_string(table.seed) + ": the views see " + std::to_string(s.enough) +
                            " clutter objects well, too few for the test to mean much");
     }
+    t.clutter += s.clutter;
+    t.with_volume += s.with_volume;
     t.enough += s.enough;
     t.one += s.one_volume;
     t.false_volumes += s.false_volumes;
     t.duplicates += s.duplicates;
     t.centre.insert(t.centre.end(), s.centre_m.begin(), s.centre_m.end());
     t.contained.insert(t.contained.end(), s.contained.begin(), s.contained.end());
+    t.contained_strictly.insert(t.contained_strictly.end(), s.contained_strictly.begin(), s.contained_strictly.end());
     t.volume_ms.insert(t.volume_ms.end(), r.stats.volume_ms.begin(), r.stats.volume_ms.end());
     t.total_ms.push_back(r.stats.total_ms);
     t.clustering_ms.push_back(r.stats.clustering_ms);
@@ -528,10 +541,12 @@ TEST(PipelineSim, UnknownClutterBecomesBoundingVolumes) {
   EXPECT_EQ(s.duplicates, 0);
   int known_recognized = 0;
   for (std::size_t k = 0; k < recognized.size(); ++k) known_recognized += recognized[k] ? 1 : 0;
-  std::printf("pipeline, seed 2: %zu volumes, %d of %d clutter seen well with one volume, %d of 3 known objects "
+  std::printf("pipeline, seed 2: %zu volumes, %d of %d clutter objects with one, %d of %d seen well with one, %d of 3 "
+              "known objects "
               "recognized (none modelled twice: %d duplicates); centre error mean %.1f mm; held %.1f %%; "
               "clustering %.1f ms of which volumes %.2f ms each; %zu voxels kept\n",
-              clusters.size(), s.one_volume, s.enough, known_recognized, s.duplicates, 1000 * mean(s.centre_m),
+              clusters.size(), s.with_volume, s.clutter, s.one_volume, s.enough, known_recognized, s.duplicates,
+              1000 * mean(s.centre_m),
               100 * mean(s.contained), c.report.clusters.total_ms, mean(c.report.clusters.volume_ms),
               c.report.unknown_voxels);
 }
