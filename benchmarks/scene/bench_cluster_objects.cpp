@@ -41,7 +41,8 @@ struct Table {
     for (std::size_t v = 0; v < frames.size(); ++v) {
       const core::Cloud c = core::cloud_from_depth(frames[v].depth, frames[v].camera);
       for (std::size_t i = 0; i < c.size(); ++i) {
-        const Eigen::Vector3f p = (frames[v].T_world_camera * c.positions[i].cast<double>()).cast<float>();
+        const Eigen::Vector3f p =
+            (frames[v].T_world_camera * c.positions[i].cast<double>()).cast<float>();
         all.positions.push_back(p);
         all.views.push_back(std::uint64_t{1} << v);
         const std::uint32_t label = frames[v].labels.data[i];
@@ -54,7 +55,8 @@ struct Table {
       }
     }
     // The true planes and known objects, as a sim folder's ground truth gives them.
-    const std::filesystem::path dir = std::filesystem::temp_directory_path() / "wsm-bench-cluster-objects";
+    const std::filesystem::path dir =
+        std::filesystem::temp_directory_path() / "wsm-bench-cluster-objects";
     sim::write_sim_output(dir, scene, {}, {});
     const scene::WorkspaceModel truth = scene::load_sim_ground_truth(dir);
     std::filesystem::remove_all(dir);
@@ -130,7 +132,12 @@ void BM_pipeline_finish(benchmark::State& state) {
   state.counters["clusters_ms"] = clusters_ms / n;
   state.counters["octree_build_ms"] = octree_ms / n;
 }
-BENCHMARK(BM_pipeline_finish)->Arg(0)->Arg(1)->ArgName("unknown_objects")->Iterations(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_pipeline_finish)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("unknown_objects")
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

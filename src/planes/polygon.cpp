@@ -34,7 +34,8 @@ bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
 
 }  // namespace
 
-bool polygons_within(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b, double gap) {
+bool polygons_within(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b,
+                     double gap) {
   if (a.empty() || b.empty()) return false;
   if (inside(a, b.front()) || inside(b, a.front())) return true;
   for (std::size_t i = 0; i < a.size(); ++i) {

@@ -28,15 +28,17 @@ namespace {
 constexpr const char* kWhere = "wsm::scene::cluster_objects";
 using Clock = std::chrono::steady_clock;
 
-double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
 
 void check_params(const ClusterObjectParams& p) {
   core::require_finite_nonnegative(kWhere, "voxel_m", p.voxel_m);
   core::require_finite_nonnegative(kWhere, "min_height_m", p.min_height_m);
   core::require_finite_positive(kWhere, "max_height_m", p.max_height_m);
   if (!(p.min_height_m < p.max_height_m)) {
-    throw std::invalid_argument(core::format_message(kWhere, "min_height_m=", p.min_height_m, " must be below max_height_m=",
-                                                     p.max_height_m));
+    throw std::invalid_argument(core::format_message(
+        kWhere, "min_height_m=", p.min_height_m, " must be below max_height_m=", p.max_height_m));
   }
   core::require_finite_nonnegative(kWhere, "table_margin_m", p.table_margin_m);
   core::require_finite_nonnegative(kWhere, "plane_band_m", p.plane_band_m);
@@ -45,11 +47,13 @@ void check_params(const ClusterObjectParams& p) {
   core::require_finite_positive(kWhere, "clustering.tolerance_m", p.clustering.tolerance_m);
   core::require_finite_nonnegative(kWhere, "footprint_gap_m", p.footprint_gap_m);
   if (p.clustering.min_points < p.volume.min_points) {
-    throw std::invalid_argument(core::format_message(kWhere, "clustering.min_points=", p.clustering.min_points,
-                                                     " must be >= volume.min_points=", p.volume.min_points));
+    throw std::invalid_argument(
+        core::format_message(kWhere, "clustering.min_points=", p.clustering.min_points,
+                             " must be >= volume.min_points=", p.volume.min_points));
   }
   if (p.mesh_segments < 3) {
-    throw std::invalid_argument(core::format_message(kWhere, "mesh_segments=", p.mesh_segments, " must be >= 3"));
+    throw std::invalid_argument(
+        core::format_message(kWhere, "mesh_segments=", p.mesh_segments, " must be >= 3"));
   }
 }
 
@@ -87,18 +91,21 @@ struct KnownBox {
 // sensor left a hole wider than the tolerance (dark or grazing surface, far away); its pieces'
 // footprints still interleave, while distinct objects stand apart. Union-find over the pairs,
 // then largest first (ties: lowest first index), indices ascending.
-std::vector<std::vector<std::uint32_t>> join_by_footprint(const core::Cloud& cloud,
-                                                          std::vector<std::vector<std::uint32_t>> pieces,
-                                                          const core::Plane& table, double gap) {
+std::vector<std::vector<std::uint32_t>> join_by_footprint(
+    const core::Cloud& cloud, std::vector<std::vector<std::uint32_t>> pieces,
+    const core::Plane& table, double gap) {
   if (pieces.size() < 2) return pieces;
-  const planes::PlaneFrame frame(table, table.project(Eigen::Vector3d(cloud.positions[pieces.front().front()].cast<double>())));
+  const planes::PlaneFrame frame(
+      table,
+      table.project(Eigen::Vector3d(cloud.positions[pieces.front().front()].cast<double>())));
   std::vector<std::vector<Eigen::Vector2d>> hulls;
   for (const auto& piece : pieces) {
     std::vector<Eigen::Vector3d> xyz;
     xyz.reserve(piece.size());
     for (const std::uint32_t i : piece) xyz.push_back(cloud.positions[i].cast<double>());
     std::vector<Eigen::Vector2d> hull;
-    for (const Eigen::Vector3d& v : planes::plane_bounds(table, xyz).hull) hull.push_back(frame.to_2d(v));
+    for (const Eigen::Vector3d& v : planes::plane_bounds(table, xyz).hull)
+      hull.push_back(frame.to_2d(v));
     hulls.push_back(std::move(hull));
   }
   std::vector<std::size_t> root(pieces.size());
@@ -109,7 +116,8 @@ std::vector<std::vector<std::uint32_t>> join_by_footprint(const core::Cloud& clo
   };
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     for (std::size_t j = i + 1; j < pieces.size(); ++j) {
-      if (find(i) != find(j) && planes::polygons_within(hulls[i], hulls[j], gap)) root[find(j)] = find(i);
+      if (find(i) != find(j) && planes::polygons_within(hulls[i], hulls[j], gap))
+        root[find(j)] = find(i);
     }
   }
   std::vector<std::vector<std::uint32_t>> joined(pieces.size());
@@ -127,13 +135,17 @@ std::vector<std::vector<std::uint32_t>> join_by_footprint(const core::Cloud& clo
 
 }  // namespace
 
-ClusterObjects cluster_objects(const ViewPoints& input, const core::Plane& table_in, std::span<const core::Plane> planes,
-                               std::span<const ModelObject> known, int first_id, const ClusterObjectParams& params) {
+ClusterObjects cluster_objects(const ViewPoints& input, const core::Plane& table_in,
+                               std::span<const core::Plane> planes,
+                               std::span<const ModelObject> known, int first_id,
+                               const ClusterObjectParams& params) {
   const auto t_start = Clock::now();
   check_params(params);
-  if (!table_in.normal.allFinite() || !(table_in.normal.norm() > 1e-9) || !std::isfinite(table_in.offset)) {
-    throw std::invalid_argument(core::format_message(kWhere, "the table plane (normal ", table_in.normal.transpose(),
-                                                     ", offset ", table_in.offset, ") must be finite with a non-zero normal"));
+  if (!table_in.normal.allFinite() || !(table_in.normal.norm() > 1e-9) ||
+      !std::isfinite(table_in.offset)) {
+    throw std::invalid_argument(core::format_message(
+        kWhere, "the table plane (normal ", table_in.normal.transpose(), ", offset ",
+        table_in.offset, ") must be finite with a non-zero normal"));
   }
   if (!input.views.empty() && input.views.size() != input.positions.size()) {
     throw std::invalid_argument(core::format_message(kWhere, input.views.size(), " view masks for ",
@@ -147,7 +159,8 @@ ClusterObjects cluster_objects(const ViewPoints& input, const core::Plane& table
 
   // What stands on the table and nothing in the model explains.
   std::optional<segment::TableRegion> region;
-  if (bounded(table)) region.emplace(table, params.min_height_m, params.max_height_m, params.table_margin_m);
+  if (bounded(table))
+    region.emplace(table, params.min_height_m, params.max_height_m, params.table_margin_m);
   std::vector<segment::TableRegion> others;
   std::vector<core::Plane> unbounded;
   for (const core::Plane& p : planes) {
@@ -178,15 +191,17 @@ ClusterObjects cluster_objects(const ViewPoints& input, const core::Plane& table
     ++st.points;
     const Eigen::Vector3d p = pf.cast<double>();
     const double h = table.signed_distance(p);
-    const bool over = region ? region->contains(p) : (h >= params.min_height_m && h <= params.max_height_m);
+    const bool over =
+        region ? region->contains(p) : (h >= params.min_height_m && h <= params.max_height_m);
     if (!over) {
       ++st.off_table;
       continue;
     }
-    const bool on_plane = std::any_of(others.begin(), others.end(), [&](const auto& r) { return r.contains(p); }) ||
-                          std::any_of(unbounded.begin(), unbounded.end(), [&](const core::Plane& q) {
-                            return std::abs(q.signed_distance(p)) <= params.plane_band_m;
-                          });
+    const bool on_plane =
+        std::any_of(others.begin(), others.end(), [&](const auto& r) { return r.contains(p); }) ||
+        std::any_of(unbounded.begin(), unbounded.end(), [&](const core::Plane& q) {
+          return std::abs(q.signed_distance(p)) <= params.plane_band_m;
+        });
     if (on_plane) {
       ++st.on_planes;
       continue;
@@ -221,8 +236,8 @@ ClusterObjects cluster_objects(const ViewPoints& input, const core::Plane& table
   // of clustering.min_points.
   segment::EuclideanClusterParams pieces_params = params.clustering;
   pieces_params.min_points = params.volume.min_points;
-  std::vector<std::vector<std::uint32_t>> clusters =
-      join_by_footprint(cloud, segment::euclidean_clusters(cloud, all, pieces_params), table, params.footprint_gap_m);
+  std::vector<std::vector<std::uint32_t>> clusters = join_by_footprint(
+      cloud, segment::euclidean_clusters(cloud, all, pieces_params), table, params.footprint_gap_m);
   std::erase_if(clusters, [&](const auto& c) { return c.size() < params.clustering.min_points; });
   st.clustering_ms = ms_since(t_start);
 

@@ -45,7 +45,8 @@ struct VoxelPoints::Impl {
     key = 0;
     for (int a = 2; a >= 0; --a) {
       const double c = std::floor(static_cast<double>(p[a]) * inverse);
-      if (!(c >= -static_cast<double>(kHalfRange) && c < static_cast<double>(kHalfRange))) return false;
+      if (!(c >= -static_cast<double>(kHalfRange) && c < static_cast<double>(kHalfRange)))
+        return false;
       key = (key << 21) | static_cast<std::uint64_t>(static_cast<std::int64_t>(c) + kHalfRange);
     }
     return true;
@@ -66,7 +67,8 @@ struct VoxelPoints::Impl {
     std::sort(keyed.begin(), keyed.end());
     std::vector<Voxel> fresh;
     for (const auto& [key, i] : keyed) {
-      if (fresh.empty() || fresh.back().key != key) fresh.push_back({key, Eigen::Vector3d::Zero(), 0, 0});
+      if (fresh.empty() || fresh.back().key != key)
+        fresh.push_back({key, Eigen::Vector3d::Zero(), 0, 0});
       Voxel& v = fresh.back();
       v.sum += points[i].template cast<double>();
       ++v.count;
@@ -74,7 +76,8 @@ struct VoxelPoints::Impl {
     }
     // Merge; a voxel new to the grid once it holds max_voxels is dropped.
     std::vector<Voxel> merged;
-    merged.reserve(std::min(voxels.size() + fresh.size(), std::max(params.max_voxels, voxels.size())));
+    merged.reserve(
+        std::min(voxels.size() + fresh.size(), std::max(params.max_voxels, voxels.size())));
     std::size_t a = 0, b = 0;
     while (a < voxels.size() || b < fresh.size()) {
       if (b == fresh.size() || (a < voxels.size() && voxels[a].key < fresh[b].key)) {
@@ -99,7 +102,8 @@ struct VoxelPoints::Impl {
 
 VoxelPoints::VoxelPoints(const VoxelPointsParams& params) : impl_(std::make_unique<Impl>()) {
   core::require_finite_positive(kWhere, "voxel_m", params.voxel_m);
-  if (params.max_voxels == 0) throw std::invalid_argument(core::format_message(kWhere, "max_voxels must be > 0"));
+  if (params.max_voxels == 0)
+    throw std::invalid_argument(core::format_message(kWhere, "max_voxels must be > 0"));
   impl_->params = params;
   impl_->inverse = 1.0 / params.voxel_m;
 }
@@ -109,15 +113,17 @@ VoxelPoints::VoxelPoints(VoxelPoints&&) noexcept = default;
 VoxelPoints& VoxelPoints::operator=(VoxelPoints&&) noexcept = default;
 
 void VoxelPoints::add(std::span<const Eigen::Vector3f> points, int view) {
-  if (view < 0) throw std::invalid_argument(core::format_message(kWhere, "add: view=", view, " must be >= 0"));
+  if (view < 0)
+    throw std::invalid_argument(core::format_message(kWhere, "add: view=", view, " must be >= 0"));
   const std::uint64_t bit = view_bit(view);
   impl_->add(points, [bit](std::size_t) { return bit; });
 }
 
 void VoxelPoints::add(const ViewPoints& points) {
   if (!points.views.empty() && points.views.size() != points.positions.size()) {
-    throw std::invalid_argument(core::format_message(kWhere, "add: ", points.views.size(), " view masks for ",
-                                                     points.positions.size(), " points"));
+    throw std::invalid_argument(core::format_message(kWhere, "add: ", points.views.size(),
+                                                     " view masks for ", points.positions.size(),
+                                                     " points"));
   }
   if (points.views.empty()) {
     impl_->add(points.positions, [](std::size_t) { return view_bit(0); });

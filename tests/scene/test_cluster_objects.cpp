@@ -45,7 +45,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// The surface an overhead sensor sees of an axis-aligned box standing on z = 0 (its four sides
 /// and its top, not its bottom), on a grid of `step`, world frame.
-std::vector<Eigen::Vector3f> box_surface(const Eigen::Vector3d& centre_xy, const Eigen::Vector3d& size, double step) {
+std::vector<Eigen::Vector3f> box_surface(const Eigen::Vector3d& centre_xy,
+                                         const Eigen::Vector3d& size, double step) {
   std::vector<Eigen::Vector3f> out;
   const Eigen::Vector3d lo(centre_xy.x() - size.x() / 2, centre_xy.y() - size.y() / 2, 0);
   const Eigen::Vector3d hi = lo + size;
@@ -59,12 +60,16 @@ std::vector<Eigen::Vector3f> box_surface(const Eigen::Vector3d& centre_xy, const
   for (int k = 0; k <= n(size.z()); ++k) {
     const double z = lo.z() + k * step;
     for (int i = 0; i <= n(size.x()); ++i) {
-      out.emplace_back(static_cast<float>(lo.x() + i * step), static_cast<float>(lo.y()), static_cast<float>(z));
-      out.emplace_back(static_cast<float>(lo.x() + i * step), static_cast<float>(hi.y()), static_cast<float>(z));
+      out.emplace_back(static_cast<float>(lo.x() + i * step), static_cast<float>(lo.y()),
+                       static_cast<float>(z));
+      out.emplace_back(static_cast<float>(lo.x() + i * step), static_cast<float>(hi.y()),
+                       static_cast<float>(z));
     }
     for (int j = 0; j <= n(size.y()); ++j) {
-      out.emplace_back(static_cast<float>(lo.x()), static_cast<float>(lo.y() + j * step), static_cast<float>(z));
-      out.emplace_back(static_cast<float>(hi.x()), static_cast<float>(lo.y() + j * step), static_cast<float>(z));
+      out.emplace_back(static_cast<float>(lo.x()), static_cast<float>(lo.y() + j * step),
+                       static_cast<float>(z));
+      out.emplace_back(static_cast<float>(hi.x()), static_cast<float>(lo.y() + j * step),
+                       static_cast<float>(z));
     }
   }
   return out;
@@ -82,10 +87,12 @@ core::Plane unit_table() {
 ViewPoints one_view(std::vector<Eigen::Vector3f> p) { return {std::move(p), {}}; }
 
 /// The points of `points` that lie outside `o`'s volume by more than `tolerance_m`.
-std::size_t outside(const ModelObject& o, const std::vector<Eigen::Vector3d>& points, double tolerance_m) {
+std::size_t outside(const ModelObject& o, const std::vector<Eigen::Vector3d>& points,
+                    double tolerance_m) {
   std::size_t n = 0;
   const core::Pose T_object_world = o.T_world_object.inverse();
-  for (const Eigen::Vector3d& p : points) n += grasp::signed_distance(*o.volume, T_object_world * p) > tolerance_m ? 1 : 0;
+  for (const Eigen::Vector3d& p : points)
+    n += grasp::signed_distance(*o.volume, T_object_world * p) > tolerance_m ? 1 : 0;
   return n;
 }
 
@@ -99,8 +106,9 @@ TEST(ClusterObjects, TwoBoxesOnATableGiveTwoBoxesOfTheirSize) {
   const ClusterObjects r = cluster_objects(one_view(points), unit_table(), {}, {}, 7);
   ASSERT_TRUE(r.stats.status.ok()) << r.stats.status.detail;
   ASSERT_EQ(r.objects.size(), 2u);
-  const struct { Eigen::Vector3d centre, size; } truth[] = {{{0.1, 0, 0.05}, {0.06, 0.04, 0.10}},
-                                                            {{-0.2, 0.1, 0.025}, {0.08, 0.08, 0.05}}};
+  const struct {
+    Eigen::Vector3d centre, size;
+  } truth[] = {{{0.1, 0, 0.05}, {0.06, 0.04, 0.10}}, {{-0.2, 0.1, 0.025}, {0.08, 0.08, 0.05}}};
   for (std::size_t k = 0; k < 2; ++k) {
     const ModelObject& o = r.objects[k];
     EXPECT_EQ(o.id, 7 + static_cast<int>(k));
@@ -108,7 +116,8 @@ TEST(ClusterObjects, TwoBoxesOnATableGiveTwoBoxesOfTheirSize) {
     EXPECT_FALSE(o.known);
     EXPECT_FALSE(o.target);
     ASSERT_TRUE(o.volume.has_value());
-    EXPECT_TRUE(o.volume->T_frame_primitive.isApprox(core::Pose::Identity())) << "the volume is in the object frame";
+    EXPECT_TRUE(o.volume->T_frame_primitive.isApprox(core::Pose::Identity()))
+        << "the volume is in the object frame";
     EXPECT_FALSE(o.mesh.empty());
     EXPECT_EQ(o.provenance.source, "measured");
     EXPECT_EQ(o.provenance.views, 1);
@@ -118,14 +127,17 @@ TEST(ClusterObjects, TwoBoxesOnATableGiveTwoBoxesOfTheirSize) {
     EXPECT_GT(o.provenance.confidence, 0.0);
     EXPECT_LE(o.provenance.confidence, 1.0);
     // Largest first: the tall box has more surface. Which truth a volume is: the nearer.
-    const auto& t = (o.T_world_object.translation() - truth[0].centre).norm() < 0.05 ? truth[0] : truth[1];
-    EXPECT_LT((o.T_world_object.translation() - t.centre).norm(), 0.003) << o.name << " at " << o.T_world_object.translation().transpose();
+    const auto& t =
+        (o.T_world_object.translation() - truth[0].centre).norm() < 0.05 ? truth[0] : truth[1];
+    EXPECT_LT((o.T_world_object.translation() - t.centre).norm(), 0.003)
+        << o.name << " at " << o.T_world_object.translation().transpose();
     EXPECT_EQ(o.volume->type, grasp::PrimitiveType::box) << o.name;
     // The box's edges (sorted, as its x and y may come either way) within a voxel of the truth.
     Eigen::Vector3d got = o.volume->size, want = t.size;
     std::sort(got.data(), got.data() + 2);
     std::sort(want.data(), want.data() + 2);
-    EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 0.005) << o.name << ": " << got.transpose() << " vs " << want.transpose();
+    EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 0.005)
+        << o.name << ": " << got.transpose() << " vs " << want.transpose();
     // z of the object frame along the table normal.
     EXPECT_GT(o.T_world_object.linear().col(2).z(), 0.999);
   }
@@ -139,13 +151,15 @@ TEST(ClusterObjects, TableWallAndKnownObjectGiveNoCluster) {
   const core::Plane table = unit_table();
   std::vector<Eigen::Vector3f> points;
   for (double x = -0.4; x <= 0.4; x += 0.004) {
-    for (double y = -0.4; y <= 0.4; y += 0.004) points.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.003f);
+    for (double y = -0.4; y <= 0.4; y += 0.004)
+      points.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.003f);
   }
   core::Plane wall = core::Plane::from_point_normal({0, 0.45, 0}, {0, -1, 0});
   wall.has_bounds = true;
   wall.bounds.hull = {{-0.5, 0.45, 0}, {0.5, 0.45, 0}, {0.5, 0.45, 0.6}, {-0.5, 0.45, 0.6}};
   for (double x = -0.4; x <= 0.4; x += 0.004) {
-    for (double z = 0.0; z <= 0.4; z += 0.004) points.emplace_back(static_cast<float>(x), 0.452f, static_cast<float>(z));
+    for (double z = 0.0; z <= 0.4; z += 0.004)
+      points.emplace_back(static_cast<float>(x), 0.452f, static_cast<float>(z));
   }
   const std::vector<Eigen::Vector3f> mug = box_surface({-0.2, -0.1, 0}, {0.06, 0.06, 0.12}, 0.002);
   points.insert(points.end(), mug.begin(), mug.end());
@@ -162,10 +176,12 @@ TEST(ClusterObjects, TableWallAndKnownObjectGiveNoCluster) {
   core::Plane flipped = wall;
   std::reverse(flipped.bounds.hull.begin(), flipped.bounds.hull.end());
   for (const core::Plane& w : {wall, flipped}) {
-    const ClusterObjects r = cluster_objects(one_view(points), table, std::span<const core::Plane>(&w, 1),
-                                             std::span<const ModelObject>(&known, 1), 0);
+    const ClusterObjects r =
+        cluster_objects(one_view(points), table, std::span<const core::Plane>(&w, 1),
+                        std::span<const ModelObject>(&known, 1), 0);
     ASSERT_EQ(r.objects.size(), 1u) << r.stats.status.detail;
-    EXPECT_LT((r.objects[0].T_world_object.translation() - Eigen::Vector3d(0.2, -0.1, 0.04)).norm(), 0.003);
+    EXPECT_LT((r.objects[0].T_world_object.translation() - Eigen::Vector3d(0.2, -0.1, 0.04)).norm(),
+              0.003);
     EXPECT_GT(r.stats.on_planes, 1000u) << "the wall's points";
     EXPECT_GT(r.stats.on_known, 1000u) << "the recognized object's points";
     EXPECT_GT(r.stats.off_table, 1000u) << "the table's own points";
@@ -198,7 +214,8 @@ TEST(ClusterObjects, PiecesOverOneFootprintAreOneVolume) {
   std::erase_if(points, [](const Eigen::Vector3f& p) { return p.z() > 0.05f && p.z() < 0.095f; });
   const ClusterObjects r = cluster_objects(one_view(points), unit_table(), {}, {}, 0);
   ASSERT_EQ(r.objects.size(), 1u);
-  EXPECT_LT((r.objects[0].T_world_object.translation() - Eigen::Vector3d(0, 0, 0.05)).norm(), 0.003);
+  EXPECT_LT((r.objects[0].T_world_object.translation() - Eigen::Vector3d(0, 0, 0.05)).norm(),
+            0.003);
   EXPECT_NEAR(r.objects[0].volume->size.z(), 0.10, 0.004);
   EXPECT_NEAR(r.objects[0].volume->size.x() * r.objects[0].volume->size.y(), 0.0036, 0.0005);
 }
@@ -215,7 +232,8 @@ TEST(ClusterObjects, ViewsOfTheVoxelsAreTheProvenance) {
   EXPECT_EQ(r.objects[0].provenance.views, 2);
 }
 
-// ---- simulated tables ----------------------------------------------------------------------------
+// ---- simulated tables
+// ----------------------------------------------------------------------------
 
 /// What the views measured of each scene object: the pixels its label covers where the sensor
 /// gave a depth, lifted with the renderer's exact depth into the world (the object's true
@@ -230,7 +248,8 @@ struct Visible {
   bool in_frame = false;
 };
 
-std::vector<Visible> visible_surfaces(const sim::Scene& scene, const std::vector<sim::SensorFrame>& frames) {
+std::vector<Visible> visible_surfaces(const sim::Scene& scene,
+                                      const std::vector<sim::SensorFrame>& frames) {
   std::vector<Visible> out(scene.objects.size());
   for (const sim::SensorFrame& f : frames) {
     const core::Cloud exact = core::cloud_from_depth(f.true_depth, f.camera);
@@ -282,12 +301,12 @@ constexpr double kContainTolerance_m = 0.003;
 
 /// How the clusters of one model compare with the truth.
 struct Score {
-  int clutter = 0;      ///< clutter objects on the table
-  int with_volume = 0;  ///< ... that own at least one volume
-  int enough = 0;       ///< clutter objects seen in kEnoughVoxels or more
-  int one_volume = 0;   ///< ... of which modelled by exactly one volume
+  int clutter = 0;        ///< clutter objects on the table
+  int with_volume = 0;    ///< ... that own at least one volume
+  int enough = 0;         ///< clutter objects seen in kEnoughVoxels or more
+  int one_volume = 0;     ///< ... of which modelled by exactly one volume
   int false_volumes = 0;  ///< volumes holding no scene object's visible surface
-  int duplicates = 0;   ///< volumes of a recognized object (or one given as known)
+  int duplicates = 0;     ///< volumes of a recognized object (or one given as known)
   std::vector<double> centre_m, contained;  ///< per clutter object with one volume
   std::vector<double> contained_strictly;   ///< ... with no tolerance: inside or on the volume
   std::vector<std::string> failures;
@@ -295,21 +314,23 @@ struct Score {
 
 /// `objects`: the model's clusters (volume set); `recognized[k]`: scene object k is in the model
 /// as a known object, so no volume may be its.
-Score score(const sim::Scene& scene, const std::vector<Visible>& visible, const std::vector<const ModelObject*>& clusters,
-            const std::vector<bool>& recognized) {
+Score score(const sim::Scene& scene, const std::vector<Visible>& visible,
+            const std::vector<const ModelObject*>& clusters, const std::vector<bool>& recognized) {
   Score s;
   // Each volume belongs to the scene object whose visible surface it holds most of.
   std::vector<std::vector<const ModelObject*>> owned(scene.objects.size());
   for (const ModelObject* o : clusters) {
     std::size_t best = 0, owner = scene.objects.size();
     for (std::size_t k = 0; k < scene.objects.size(); ++k) {
-      const std::size_t in = visible[k].points.size() - outside(*o, visible[k].points, kContainTolerance_m);
+      const std::size_t in =
+          visible[k].points.size() - outside(*o, visible[k].points, kContainTolerance_m);
       if (in > best) best = in, owner = k;
     }
     if (owner == scene.objects.size()) {
       ++s.false_volumes;
-      s.failures.push_back(o->name + " at " + std::to_string(o->T_world_object.translation().x()) + ", " +
-                           std::to_string(o->T_world_object.translation().y()) + " holds no object");
+      s.failures.push_back(o->name + " at " + std::to_string(o->T_world_object.translation().x()) +
+                           ", " + std::to_string(o->T_world_object.translation().y()) +
+                           " holds no object");
       continue;
     }
     owned[owner].push_back(o);
@@ -325,24 +346,27 @@ Score score(const sim::Scene& scene, const std::vector<Visible>& visible, const 
     if (visible[k].voxels < kEnoughVoxels || !visible[k].in_frame) continue;
     ++s.enough;
     if (owned[k].size() != 1) {
-      s.failures.push_back(scene.objects[k].model + " (" + std::to_string(visible[k].voxels) + " voxels seen) has " +
-                           std::to_string(owned[k].size()) + " volumes");
+      s.failures.push_back(scene.objects[k].model + " (" + std::to_string(visible[k].voxels) +
+                           " voxels seen) has " + std::to_string(owned[k].size()) + " volumes");
       continue;
     }
     ++s.one_volume;
     const ModelObject& o = *owned[k].front();
     s.centre_m.push_back((o.T_world_object.translation() - visible[k].centre).norm());
-    s.contained.push_back(1.0 - static_cast<double>(outside(o, visible[k].points, kContainTolerance_m)) /
-                                    static_cast<double>(visible[k].points.size()));
+    s.contained.push_back(1.0 -
+                          static_cast<double>(outside(o, visible[k].points, kContainTolerance_m)) /
+                              static_cast<double>(visible[k].points.size()));
     s.contained_strictly.push_back(1.0 - static_cast<double>(outside(o, visible[k].points, 0.0)) /
                                              static_cast<double>(visible[k].points.size()));
     if (s.centre_m.back() > 0.02 || s.contained.back() < 0.95) {
       std::ostringstream why;
       const core::Bounds3 b = scene.models[k].mesh.bounds();
-      why << scene.objects[k].model << " (size " << (b.max - b.min).transpose() << "): " << o.name << " ("
-          << grasp::to_string(o.volume->type) << ", size " << o.volume->size.transpose() << ") centre off by "
-          << (o.T_world_object.translation() - visible[k].centre).transpose() * 1000 << " mm, holds "
-          << s.contained.back() * 100 << " % of its visible surface (" << visible[k].voxels << " voxels)";
+      why << scene.objects[k].model << " (size " << (b.max - b.min).transpose() << "): " << o.name
+          << " (" << grasp::to_string(o.volume->type) << ", size " << o.volume->size.transpose()
+          << ") centre off by "
+          << (o.T_world_object.translation() - visible[k].centre).transpose() * 1000
+          << " mm, holds " << s.contained.back() * 100 << " % of its visible surface ("
+          << visible[k].voxels << " voxels)";
       s.failures.push_back(why.str());
     }
   }
@@ -414,29 +438,39 @@ struct Totals {
   std::vector<double> centre, contained, contained_strictly, volume_ms, total_ms, clustering_ms;
   std::vector<std::string> failures;
   void print(const char* what) const {
-    std::printf("%s: %d clutter objects, %d with a volume; seen well (in a frame, %zu voxels): %d, with one volume: "
-                "%d; false volumes %d, duplicates %d; centre error mean "
-                "%.1f mm, worst %.1f mm; measured surface held (3 mm): mean %.1f %%, least %.1f %% (0 mm: mean %.1f %%); "
-                "%zu volumes, %.2f ms "
-                "each (mean), %.1f ms per call (mean, %.1f ms of it before the volumes)\n",
-                what, clutter, with_volume, kEnoughVoxels, enough, one, false_volumes, duplicates, 1000 * mean(centre),
-                1000 * (centre.empty() ? 0.0 : *std::max_element(centre.begin(), centre.end())), 100 * mean(contained),
-                100 * (contained.empty() ? 0.0 : *std::min_element(contained.begin(), contained.end())),
-                100 * mean(contained_strictly), volume_ms.size(), mean(volume_ms), mean(total_ms), mean(clustering_ms));
+    std::printf(
+        "%s: %d clutter objects, %d with a volume; seen well (in a frame, %zu voxels): %d, with "
+        "one volume: "
+        "%d; false volumes %d, duplicates %d; centre error mean "
+        "%.1f mm, worst %.1f mm; measured surface held (3 mm): mean %.1f %%, least %.1f %% (0 mm: "
+        "mean %.1f %%); "
+        "%zu volumes, %.2f ms "
+        "each (mean), %.1f ms per call (mean, %.1f ms of it before the volumes)\n",
+        what, clutter, with_volume, kEnoughVoxels, enough, one, false_volumes, duplicates,
+        1000 * mean(centre),
+        1000 * (centre.empty() ? 0.0 : *std::max_element(centre.begin(), centre.end())),
+        100 * mean(contained),
+        100 * (contained.empty() ? 0.0 : *std::min_element(contained.begin(), contained.end())),
+        100 * mean(contained_strictly), volume_ms.size(), mean(volume_ms), mean(total_ms),
+        mean(clustering_ms));
   }
 };
 
 Totals run_tables(const ClusterObjectParams& params) {
   Totals t;
   for (const SimTable& table : sim_tables()) {
-    const ClusterObjects r = cluster_objects(table.points, table.table, table.others, table.known, table.first_id, params);
-    if (!r.stats.status.ok()) t.failures.push_back("seed " + std::to_string(table.seed) + ": " + r.stats.status.detail);
+    const ClusterObjects r = cluster_objects(table.points, table.table, table.others, table.known,
+                                             table.first_id, params);
+    if (!r.stats.status.ok())
+      t.failures.push_back("seed " + std::to_string(table.seed) + ": " + r.stats.status.detail);
     std::vector<const ModelObject*> clusters;
     for (const ModelObject& o : r.objects) clusters.push_back(&o);
     const Score s = score(table.scene, table.visible, clusters, table.is_known);
-    for (const std::string& f : s.failures) t.failures.push_back("seed " + std::to_string(table.seed) + ": " + f);
+    for (const std::string& f : s.failures)
+      t.failures.push_back("seed " + std::to_string(table.seed) + ": " + f);
     if (s.enough < 2) {
-      t.failures.push_back("seed " + std::to_string(table.seed) + ": the views see " + std::to_string(s.enough) +
+      t.failures.push_back("seed " + std::to_string(table.seed) + ": the views see " +
+                           std::to_string(s.enough) +
                            " clutter objects well, too few for the test to mean much");
     }
     t.clutter += s.clutter;
@@ -447,7 +481,8 @@ Totals run_tables(const ClusterObjectParams& params) {
     t.duplicates += s.duplicates;
     t.centre.insert(t.centre.end(), s.centre_m.begin(), s.centre_m.end());
     t.contained.insert(t.contained.end(), s.contained.begin(), s.contained.end());
-    t.contained_strictly.insert(t.contained_strictly.end(), s.contained_strictly.begin(), s.contained_strictly.end());
+    t.contained_strictly.insert(t.contained_strictly.end(), s.contained_strictly.begin(),
+                                s.contained_strictly.end());
     t.volume_ms.insert(t.volume_ms.end(), r.stats.volume_ms.begin(), r.stats.volume_ms.end());
     t.total_ms.push_back(r.stats.total_ms);
     t.clustering_ms.push_back(r.stats.clustering_ms);
@@ -482,7 +517,8 @@ const PipelineCase& pipeline_case() {
       sim::SceneRenderer sr(renderer, s.scene);
       s.frames = sim::target_views(sr, s.scene, 3, sim::SensorParams{}, 0.75, 2);
     }
-    ModelBuilder builder(test::catalog_database(), TargetChoice{s.scene.target().model, std::nullopt});
+    ModelBuilder builder(test::catalog_database(),
+                         TargetChoice{s.scene.target().model, std::nullopt});
     for (std::size_t i = 0; i < s.frames.size(); ++i) {
       const sim::SensorFrame& f = s.frames[i];
       PipelineView v;
@@ -517,7 +553,8 @@ TEST(PipelineSim, UnknownClutterBecomesBoundingVolumes) {
       EXPECT_FALSE(o.volume.has_value());
       for (std::size_t k = 0; k < c.scene.objects.size(); ++k) {
         const sim::SceneObject& t = c.scene.objects[k];
-        if (t.model == o.name && (t.T_world_object.translation() - o.T_world_object.translation()).norm() < 0.03) {
+        if (t.model == o.name &&
+            (t.T_world_object.translation() - o.T_world_object.translation()).norm() < 0.03) {
           recognized[k] = true;
         }
       }
@@ -541,14 +578,15 @@ TEST(PipelineSim, UnknownClutterBecomesBoundingVolumes) {
   EXPECT_EQ(s.duplicates, 0);
   int known_recognized = 0;
   for (std::size_t k = 0; k < recognized.size(); ++k) known_recognized += recognized[k] ? 1 : 0;
-  std::printf("pipeline, seed 2: %zu volumes, %d of %d clutter objects with one, %d of %d seen well with one, %d of 3 "
-              "known objects "
-              "recognized (none modelled twice: %d duplicates); centre error mean %.1f mm; held %.1f %%; "
-              "clustering %.1f ms of which volumes %.2f ms each; %zu voxels kept\n",
-              clusters.size(), s.with_volume, s.clutter, s.one_volume, s.enough, known_recognized, s.duplicates,
-              1000 * mean(s.centre_m),
-              100 * mean(s.contained), c.report.clusters.total_ms, mean(c.report.clusters.volume_ms),
-              c.report.unknown_voxels);
+  std::printf(
+      "pipeline, seed 2: %zu volumes, %d of %d clutter objects with one, %d of %d seen well with "
+      "one, %d of 3 "
+      "known objects "
+      "recognized (none modelled twice: %d duplicates); centre error mean %.1f mm; held %.1f %%; "
+      "clustering %.1f ms of which volumes %.2f ms each; %zu voxels kept\n",
+      clusters.size(), s.with_volume, s.clutter, s.one_volume, s.enough, known_recognized,
+      s.duplicates, 1000 * mean(s.centre_m), 100 * mean(s.contained), c.report.clusters.total_ms,
+      mean(c.report.clusters.volume_ms), c.report.unknown_voxels);
 }
 
 TEST(PipelineSim, TargetPointOnAClusterMakesItTheTarget) {
@@ -595,7 +633,8 @@ TEST(ClusterObjectsInputs, EmptyNanAndBelowTheTableGiveNoVolumeWithAStatus) {
   EXPECT_EQ(empty.stats.status.code, core::StatusCode::too_few_points);
   EXPECT_FALSE(empty.stats.status.detail.empty());
 
-  std::vector<Eigen::Vector3f> nan(500, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  std::vector<Eigen::Vector3f> nan(
+      500, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   nan.emplace_back(std::numeric_limits<float>::infinity(), 0.f, 0.1f);
   const ClusterObjects r = cluster_objects(one_view(nan), unit_table(), {}, {}, 0);
   EXPECT_TRUE(r.objects.empty());
@@ -616,15 +655,18 @@ TEST(ClusterObjectsInputs, EmptyNanAndBelowTheTableGiveNoVolumeWithAStatus) {
 
   // A few scattered points: no cluster of 40 voxels.
   std::vector<Eigen::Vector3f> sparse;
-  for (int i = 0; i < 30; ++i) sparse.emplace_back(-0.4f + 0.025f * static_cast<float>(i), 0.f, 0.05f);
+  for (int i = 0; i < 30; ++i)
+    sparse.emplace_back(-0.4f + 0.025f * static_cast<float>(i), 0.f, 0.05f);
   const ClusterObjects few = cluster_objects(one_view(sparse), unit_table(), {}, {}, 0);
   EXPECT_TRUE(few.objects.empty());
   EXPECT_EQ(few.stats.status.code, core::StatusCode::not_found);
-  EXPECT_NE(few.stats.status.detail.find("no cluster"), std::string::npos) << few.stats.status.detail;
+  EXPECT_NE(few.stats.status.detail.find("no cluster"), std::string::npos)
+      << few.stats.status.detail;
 
   // Non-finite points among a box's are skipped; the box is still found.
   std::vector<Eigen::Vector3f> mixed = box_surface({0, 0, 0}, {0.05, 0.05, 0.05}, 0.002);
-  mixed.insert(mixed.begin() + 10, 20, Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
+  mixed.insert(mixed.begin() + 10, 20,
+               Eigen::Vector3f::Constant(std::numeric_limits<float>::quiet_NaN()));
   const ClusterObjects m = cluster_objects(one_view(mixed), unit_table(), {}, {}, 0);
   EXPECT_EQ(m.objects.size(), 1u);
   EXPECT_EQ(m.stats.non_finite, 20u);
@@ -634,7 +676,8 @@ TEST(ClusterObjectsInputs, BadTableViewsAndParametersThrow) {
   const ViewPoints box = one_view(box_surface({0, 0, 0}, {0.05, 0.05, 0.05}, 0.002));
   core::Plane nan_table = unit_table();
   nan_table.normal = Eigen::Vector3d(0, kNaN, 1);
-  EXPECT_THROW_WITH(cluster_objects(box, nan_table, {}, {}, 0), std::invalid_argument, "table plane");
+  EXPECT_THROW_WITH(cluster_objects(box, nan_table, {}, {}, 0), std::invalid_argument,
+                    "table plane");
   core::Plane zero = unit_table();
   zero.normal = Eigen::Vector3d::Zero();
   EXPECT_THROW_WITH(cluster_objects(box, zero, {}, {}, 0), std::invalid_argument, "table plane");
@@ -643,22 +686,28 @@ TEST(ClusterObjectsInputs, BadTableViewsAndParametersThrow) {
   EXPECT_THROW(cluster_objects(box, far, {}, {}, 0), std::invalid_argument);
   ViewPoints odd = box;
   odd.views.assign(3, 1);
-  EXPECT_THROW_WITH(cluster_objects(odd, unit_table(), {}, {}, 0), std::invalid_argument, "view masks");
+  EXPECT_THROW_WITH(cluster_objects(odd, unit_table(), {}, {}, 0), std::invalid_argument,
+                    "view masks");
   ClusterObjectParams p;
   p.clustering.tolerance_m = 0;
-  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument, "tolerance_m");
+  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument,
+                    "tolerance_m");
   p = {};
   p.min_height_m = 0.6;
-  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument, "min_height_m");
+  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument,
+                    "min_height_m");
   p = {};
   p.voxel_m = kNaN;
-  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument, "voxel_m");
+  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument,
+                    "voxel_m");
   p = {};
   p.clustering.min_points = 5;
-  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument, "min_points");
+  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument,
+                    "min_points");
   p = {};
   p.mesh_segments = 2;
-  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument, "mesh_segments");
+  EXPECT_THROW_WITH(cluster_objects(box, unit_table(), {}, {}, 0, p), std::invalid_argument,
+                    "mesh_segments");
 }
 
 const core::PinholeCamera kSmallCam{60, 60, 31.5, 23.5, 64, 48, 0.1, 10.0};
@@ -668,7 +717,8 @@ const core::PinholeCamera kSmallCam{60, 60, 31.5, 23.5, 64, 48, 0.1, 10.0};
 PipelineView wall_view() {
   PipelineView v;
   v.name = "wall";
-  v.cloud = core::cloud_from_depth(core::ImageF32(kSmallCam.width, kSmallCam.height, 1, 1.0f), kSmallCam);
+  v.cloud =
+      core::cloud_from_depth(core::ImageF32(kSmallCam.width, kSmallCam.height, 1, 1.0f), kSmallCam);
   v.camera = kSmallCam;
   core::Pose T = core::Pose::Identity();
   T.linear() << 1, 0, 0, 0, 0, 1, 0, -1, 0;
@@ -683,7 +733,8 @@ TEST(PipelineInputs, NoTableGivesNoClustersAndSaysWhy) {
   const WorkspaceModel m = b.finish(&fr);
   EXPECT_TRUE(m.objects.empty());
   EXPECT_EQ(fr.clusters.status.code, core::StatusCode::not_found);
-  EXPECT_NE(fr.clusters.status.detail.find("no table"), std::string::npos) << fr.clusters.status.detail;
+  EXPECT_NE(fr.clusters.status.detail.find("no table"), std::string::npos)
+      << fr.clusters.status.detail;
   // No view at all: the same.
   ModelBuilder none({}, {});
   FinishReport fr2;
@@ -747,7 +798,8 @@ TEST(VoxelPoints, MeansPerVoxelWithTheirViewsInGridOrder) {
 TEST(VoxelPoints, BadParametersThrow) {
   EXPECT_THROW_WITH(VoxelPoints({.voxel_m = 0}), std::invalid_argument, "voxel_m");
   EXPECT_THROW_WITH(VoxelPoints({.voxel_m = kNaN}), std::invalid_argument, "voxel_m");
-  EXPECT_THROW_WITH(VoxelPoints({.voxel_m = 0.01, .max_voxels = 0}), std::invalid_argument, "max_voxels");
+  EXPECT_THROW_WITH(VoxelPoints({.voxel_m = 0.01, .max_voxels = 0}), std::invalid_argument,
+                    "max_voxels");
   VoxelPoints grid;
   const std::vector<Eigen::Vector3f> one = {{0.f, 0.f, 0.f}};
   EXPECT_THROW_WITH(grid.add(one, -1), std::invalid_argument, "view=-1");

@@ -15,6 +15,7 @@ namespace wsm::planes {
 /// come within `gap` of each other (the least distance between their edges). Empty: false.
 /// O(|a|·|b|).
 [[nodiscard]] WSM_PLANES_EXPORT bool polygons_within(const std::vector<Eigen::Vector2d>& a,
-                                                     const std::vector<Eigen::Vector2d>& b, double gap);
+                                                     const std::vector<Eigen::Vector2d>& b,
+                                                     double gap);
 
 }  // namespace wsm::planes

@@ -58,14 +58,14 @@ struct ClusterObjectParams {
 
 /// What the clustering did, for the status line and the benchmarks.
 struct ClusterObjectStats {
-  std::size_t points = 0;       ///< finite points given
-  std::size_t non_finite = 0;   ///< skipped
-  std::size_t off_table = 0;    ///< below min_height, above max_height or beside the table
-  std::size_t on_planes = 0;    ///< on another plane
-  std::size_t on_known = 0;     ///< in a recognized object's box
-  std::size_t clustered = 0;    ///< points (voxels) in the clusters kept
-  std::size_t clusters = 0;     ///< clusters of at least clustering.min_points, one volume each
-  double clustering_ms = 0;     ///< filters, voxel merge and Euclidean clustering
+  std::size_t points = 0;         ///< finite points given
+  std::size_t non_finite = 0;     ///< skipped
+  std::size_t off_table = 0;      ///< below min_height, above max_height or beside the table
+  std::size_t on_planes = 0;      ///< on another plane
+  std::size_t on_known = 0;       ///< in a recognized object's box
+  std::size_t clustered = 0;      ///< points (voxels) in the clusters kept
+  std::size_t clusters = 0;       ///< clusters of at least clustering.min_points, one volume each
+  double clustering_ms = 0;       ///< filters, voxel merge and Euclidean clustering
   std::vector<double> volume_ms;  ///< per cluster: its bounding volume and surface mesh
   double total_ms = 0;
   /// ok with at least one cluster; too_few_points when no point is left above the table;
@@ -91,9 +91,8 @@ struct ClusterObjects {
 /// skipped and counted. Throws std::invalid_argument naming the value for a table normal that is
 /// not finite and non-zero or a non-finite offset, `points.views` of another length than its
 /// positions, and bad parameters. Deterministic; thread-safe (no shared state).
-[[nodiscard]] WSM_SCENE_EXPORT ClusterObjects cluster_objects(const ViewPoints& points, const core::Plane& table,
-                                                              std::span<const core::Plane> planes,
-                                                              std::span<const ModelObject> known, int first_id,
-                                                              const ClusterObjectParams& params = {});
+[[nodiscard]] WSM_SCENE_EXPORT ClusterObjects cluster_objects(
+    const ViewPoints& points, const core::Plane& table, std::span<const core::Plane> planes,
+    std::span<const ModelObject> known, int first_id, const ClusterObjectParams& params = {});
 
 }  // namespace wsm::scene

@@ -27,8 +27,8 @@ struct ViewPoints {
 struct VoxelPointsParams {
   double voxel_m = 0.004;  ///< edge of a voxel; its points become their mean
   /// At most this many voxels are kept (48 bytes each, twice that while a batch is merged):
-  /// points falling in a new voxel beyond it are dropped and counted. 5·10⁵ voxels of 4 mm cover 8 m² of surface, far more
-  /// than the obstacles on a table.
+  /// points falling in a new voxel beyond it are dropped and counted. 5·10⁵ voxels of 4 mm cover 8
+  /// m² of surface, far more than the obstacles on a table.
   std::size_t max_voxels = 500000;
 };
 
@@ -67,6 +67,7 @@ class WSM_SCENE_EXPORT VoxelPoints {
 };
 
 /// The points merged per voxel in one step (VoxelPoints::add and points on one set).
-[[nodiscard]] WSM_SCENE_EXPORT ViewPoints voxel_downsample(const ViewPoints& points, const VoxelPointsParams& params = {});
+[[nodiscard]] WSM_SCENE_EXPORT ViewPoints voxel_downsample(const ViewPoints& points,
+                                                           const VoxelPointsParams& params = {});
 
 }  // namespace wsm::scene
