@@ -21,6 +21,7 @@ endfunction()
 wsm_add_test(test_core
   SOURCES core/test_cloud.cpp core/test_camera_pose_plane.cpp core/test_mesh.cpp
           core/test_stage_timer.cpp core/test_depth_to_cloud.cpp core/test_parallel.cpp core/test_pose_fit.cpp
+          core/test_convex_hull_2d.cpp
   LIBS wsm::core)
 
 wsm_add_test(test_io

@@ -13,6 +13,7 @@
 
 #include "footprint.h"
 #include "wsm/core/checks.h"
+#include "wsm/core/convex_hull_2d.h"
 #include "wsm/core/format.h"
 
 namespace wsm::grasp {
@@ -141,7 +142,7 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
   // The side points (below the top face): the walls seen, which the box's sides and the
   // cylinder's circle should follow. Seen from straight above there is no side: the top's rim
   // (the footprint's hull) stands in for it.
-  const std::vector<Eigen::Vector2d> hull = detail::convex_hull(footprint);
+  const std::vector<Eigen::Vector2d> hull = core::convex_hull_2d(footprint);
   std::vector<Eigen::Vector2d> side;
   side.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {

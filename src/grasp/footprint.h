@@ -1,17 +1,13 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #pragma once
 // 2D geometry of a cluster's footprint on the table, private to grasp's bounding volumes
-// (seed 002 §IV-B): its convex hull, the hull's minimum-area rectangle, and a circle through
-// an arc of points.
+// (seed 002 §IV-B): the minimum-area rectangle of its convex hull (core::convex_hull_2d), and
+// a circle through an arc of points.
 
 #include <Eigen/Core>
 #include <vector>
 
 namespace wsm::grasp::detail {
-
-/// Andrew's monotone chain: the convex hull counter-clockwise, without collinear vertices.
-/// Fewer than 3 vertices when the points are collinear or coincide.
-[[nodiscard]] std::vector<Eigen::Vector2d> convex_hull(std::vector<Eigen::Vector2d> points);
 
 struct Rectangle2 {
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();

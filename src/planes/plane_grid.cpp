@@ -8,34 +8,13 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "wsm/core/convex_hull_2d.h"
 #include "wsm/core/format.h"
 #include "wsm/core/scratch.h"
 
 namespace wsm::planes::detail {
 
 namespace {
-
-double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-
-// Andrew's monotone chain over points sorted by (x, y); counter-clockwise, no collinear vertices.
-std::vector<Eigen::Vector2d> hull_of_sorted(std::vector<Eigen::Vector2d>& pts) {
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  std::vector<Eigen::Vector2d> hull(2 * pts.size());
-  std::size_t k = 0;
-  for (const auto& p : pts) {  // lower chain
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {  // upper chain
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-    hull[k++] = pts[i];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
 
 thread_local PlaneGridStorage shared_storage;
 
@@ -237,7 +216,7 @@ core::PlaneBounds PlaneGrid::bounds(const Labels* labels, std::int32_t label, co
   std::vector<Eigen::Vector2d> sorted;
   sorted.reserve(candidates.size());
   for (const auto& c : candidates) sorted.push_back(c.second);
-  const std::vector<Eigen::Vector2d> hull = hull_of_sorted(sorted);
+  const std::vector<Eigen::Vector2d> hull = core::convex_hull_of_sorted(sorted);
   // Box axes from the covariance of a stride sample of at most ~16k points (seed 001 §III).
   Eigen::Vector2d major = axis;
   if (major.squaredNorm() == 0) {
