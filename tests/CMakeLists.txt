@@ -198,7 +198,7 @@ if(WSM_BUILD_CLI)
   set_tests_properties(cli_grasps_missing_file PROPERTIES PASS_REGULAR_EXPRESSION "no_such_object\\.obj.*exit status 2")
   add_test(NAME cli_grasps_clusters COMMAND sh ${cli_dir}/grasps_clusters.sh $<TARGET_FILE:wsm> ${WSM_TEST_DATA_DIR})
   set_tests_properties(cli_grasps_clusters PROPERTIES SKIP_RETURN_CODE 77
-    PASS_REGULAR_EXPRESSION "\"clusters\": \\[.*\"subject\": \"cluster 0\".*\"subject\": \"cluster 1\".*the table has 2 clusters.*exit status 2")
+    PASS_REGULAR_EXPRESSION "\"clusters\": \\[.*\"subject\": \"cluster 0\".*\"surface\": {.*\"subject\": \"cluster 1\".*the table has 2 clusters.*exit status 2")
   add_test(NAME cli_calibrate_depth_color COMMAND sh ${cli_dir}/calibrate_depth_color.sh $<TARGET_FILE:wsm>)
   set_tests_properties(cli_calibrate_depth_color PROPERTIES
     PASS_REGULAR_EXPRESSION "residual: +rms 0\\.[0-9]+ px in the colour image.*frames: +color_camera -> depth_camera.*registered: 640x480, 9[0-9]\\.[0-9] % of the colour pixels have depth.*X\\.yaml.*exit status 2")

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "commands.h"
 #include "grasp_subjects.h"
@@ -55,14 +56,25 @@ struct ListedGrasp {
 // The subject's primitives: an upright bounding volume for a cluster on its table (the fast
 // path, seed 002 §IV-B); a decomposition into parts for a mesh (§IV-C: a mug's body and
 // handle); the best-fitting primitives of one object's points.
-std::vector<grasp::Primitive> subject_primitives(const GraspSubject& s) {
-  if (s.table) return grasp::fit_cluster_volume(s.points, *s.table).volumes;
+// A cluster's grasps go on the best volume's fitted surface: the volume holds every point, so
+// the noise widens it (grasp::ClusterVolume::surfaces).
+struct SubjectShapes {
+  std::vector<grasp::Primitive> primitives;
+  std::optional<grasp::Primitive> surface;
+  [[nodiscard]] const grasp::Primitive& grasped() const { return surface ? *surface : primitives.front(); }
+};
+
+SubjectShapes subject_primitives(const GraspSubject& s) {
+  if (s.table) {
+    const grasp::ClusterVolume v = grasp::fit_cluster_volume(s.points, *s.table);
+    return {v.volumes, v.best_surface()};
+  }
   if (s.mesh) {
     std::vector<grasp::Primitive> parts;
     for (const grasp::DecompositionPart& part : grasp::decompose(s.points).parts) parts.push_back(part.primitive);
-    return parts;
+    return {parts, std::nullopt};
   }
-  return grasp::fit_primitives(s.points);
+  return {grasp::fit_primitives(s.points), std::nullopt};
 }
 
 // Grasps simulated against the object model (its mesh, or the best primitive's surface), from
@@ -87,7 +99,8 @@ nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
   j["subject"] = s.label;
   j["points"] = s.points.size();
   auto t0 = std::chrono::steady_clock::now();
-  const std::vector<grasp::Primitive> primitives = subject_primitives(s);
+  const SubjectShapes shapes = subject_primitives(s);
+  const std::vector<grasp::Primitive>& primitives = shapes.primitives;
   const double primitives_ms = ms_since(t0);
   t0 = std::chrono::steady_clock::now();
   std::vector<ListedGrasp> grasps;
@@ -106,7 +119,7 @@ nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
   } else if (analytic_jaws && !s.mesh) {
     // The fast path for measured points: the jaws closed on the best primitive itself.
     source = "primitive";
-    const grasp::Primitive& best = primitives.front();
+    const grasp::Primitive& best = shapes.grasped();
     const grasp::GraspGenParams generation = s.table ? recognize::fast_grasp_params().generation : grasp::GraspGenParams{};
     for (const grasp::GraspCandidate& c : grasp::parallel_jaw_grasps(best, jaw, generation)) {
       grasps.push_back({best.T_frame_primitive * c.T_primitive_grasp, c.quality.epsilon, c.quality.volume, c.opening_m,
@@ -122,7 +135,7 @@ nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
       grasps = simulated_grasps(*s.mesh, primitives, hand);
     } else {
       source = "simulated on the primitive";
-      grasps = simulated_grasps(grasp::primitive_mesh(primitives.front()), {primitives.front()}, hand);
+      grasps = simulated_grasps(grasp::primitive_mesh(shapes.grasped()), {shapes.grasped()}, hand);
     }
   }
   const double grasps_ms = ms_since(t0);
@@ -134,6 +147,12 @@ nlohmann::json plan_subject(const GraspSubject& s, const GraspOptions& o) {
                                {"T", pose_row_major(p.T_frame_primitive)},
                                {"size", vec3(p.size)},
                                {"rms_m", p.rms_m}});
+  }
+  if (shapes.surface) {
+    j["surface"] = {{"type", std::string(grasp::to_string(shapes.surface->type))},
+                    {"T", pose_row_major(shapes.surface->T_frame_primitive)},
+                    {"size", vec3(shapes.surface->size)},
+                    {"rms_m", shapes.surface->rms_m}};
   }
   j["grasps"] = nlohmann::json::array();
   std::size_t closures = 0;
@@ -160,6 +179,12 @@ void print_subject(const nlohmann::json& j, double max_opening_m, std::size_t to
     const auto size = p["size"].get<std::vector<double>>();
     std::printf("  primitive:  %-8s size %.4f x %.4f x %.4f m, rms %.2f mm\n", p["type"].get<std::string>().c_str(), size[0],
                 size[1], size[2], p["rms_m"].get<double>() * 1000);
+  }
+  if (j.contains("surface")) {
+    const auto size = j["surface"]["size"].get<std::vector<double>>();
+    std::printf("  surface:    %-8s size %.4f x %.4f x %.4f m, rms %.2f mm (the best volume on the points seen; grasps go here)\n",
+                j["surface"]["type"].get<std::string>().c_str(), size[0], size[1], size[2],
+                j["surface"]["rms_m"].get<double>() * 1000);
   }
   std::printf("  grasps:     %zu candidates (%s), %zu in force closure (jaws open to %.3f m)\n",
               j["candidates"].get<std::size_t>(), j["grasp_source"].get<std::string>().c_str(),
@@ -189,7 +214,7 @@ void add_grasps_command(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--model", opt->subject.model, "The database object (with --db); its stored grasps are listed");
   cmd->add_option("--cluster", opt->subject.cluster,
                   "K or all: the cluster(s) on INPUT's table (as `wsm segment` numbers them, largest first), each "
-                  "modelled by its upright bounding volume");
+                  "modelled by its upright bounding volume (grasps on its fitted surface)");
   cmd->add_flag("--world", opt->subject.world, "With --cluster: a dataset input in its world frame");
   cmd->add_option("--hand", opt->hand,
                   "The hand: parallel (a two-finger parallel gripper, Franka-like) or three-finger (preshapes basic, "

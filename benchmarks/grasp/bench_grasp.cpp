@@ -232,16 +232,21 @@ void BM_ClusterFastPath(benchmark::State& state) {
   const auto pts = one_sided_can(static_cast<int>(state.range(0)), table);
   const recognize::GraspPlanParams params = recognize::fast_grasp_params();
   std::size_t grasps = 0;
-  double width = 0;
+  double width = 0, surface = 0;
   for (auto _ : state) {
     const auto v = grasp::fit_cluster_volume(pts, table);
-    const auto g = recognize::grasps_on_primitive(v.best(), params);
+    // On the fitted surface, as the access analysis plans them: the volume holds every point,
+    // so the noise widens it (the can is 68 mm across) past the 80 mm jaws' reach.
+    const auto g = recognize::grasps_on_primitive(v.best_surface(), params);
     grasps = g.size();
     width = v.best().size.x();
+    surface = v.best_surface().size.x();
     benchmark::DoNotOptimize(g);
   }
-  // The volume holds every point, so the noise widens it (the can is 68 mm across).
-  state.SetLabel(std::to_string(grasps) + " grasps, volume " + std::to_string(static_cast<int>(std::lround(width * 1000))) + " mm across");
+  const auto mm = [](double m) {
+    return std::to_string(static_cast<int>(std::lround(m * 10000)) / 10) + "." + std::to_string(static_cast<int>(std::lround(m * 10000)) % 10);
+  };
+  state.SetLabel(std::to_string(grasps) + " grasps on the " + mm(surface) + " mm surface, volume " + mm(width) + " mm across");
 }
 BENCHMARK(BM_ClusterFastPath)->Arg(500)->Arg(2000)->Arg(8000)->Unit(benchmark::kMillisecond);
 

@@ -131,10 +131,13 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
       planned = &obj.grasps;
       result.grasp_source = GraspSource::planned;
     } else if (obj.volume) {
-      const grasp::Primitive& vol = *obj.volume;
+      // On the fitted surface when there is one: the volume is grown by the noise (see
+      // scene::ModelObject::surface), and the fingers are not tested against the target.
+      const grasp::Primitive& vol = obj.surface ? *obj.surface : *obj.volume;
       if (!core::is_rigid(vol.T_frame_primitive, 1e-6) || !vol.size.allFinite() || !(vol.size.minCoeff() > 0)) {
-        throw std::invalid_argument(core::format_message(kWhere, "target '", obj.name,
-                                                         "': its bounding volume needs a rigid pose and a finite size > 0"));
+        throw std::invalid_argument(core::format_message(kWhere, "target '", obj.name, "': its bounding ",
+                                                         obj.surface ? "volume's surface" : "volume",
+                                                         " needs a rigid pose and a finite size > 0"));
       }
       const auto tv = Clock::now();
       recognize::GraspPlanParams gp = recognize::fast_grasp_params();
@@ -154,7 +157,9 @@ AccessResult analyze_access(render::Renderer& renderer, const scene::WorkspaceMo
   result.timing.prepare_ms = ms_since(t_start);
   const auto t_dirs = Clock::now();
   if (planned && !indices.empty()) {
-    detail::test_planned_grasps(views, *planned, indices, params, result);
+    // Grasps planned on a cluster's fitted surface open to clear its containing volume.
+    const bool on_surface = result.grasp_source == GraspSource::volume && obj.surface && obj.volume;
+    detail::test_planned_grasps(views, *planned, indices, params, result, on_surface ? &*obj.volume : nullptr);
     std::stable_sort(result.planned.begin(), result.planned.end(),
                      [](const PlannedGraspResult& a, const PlannedGraspResult& b) { return a.index < b.index; });
   }

@@ -40,7 +40,8 @@ void check_planned_grasps(const std::vector<recognize::Grasp>& grasps, const std
 }
 
 void test_planned_grasps(AccessViews& views, const std::vector<recognize::Grasp>& grasps,
-                         const std::vector<int>& indices, const AccessParams& params, AccessResult& result) {
+                         const std::vector<int>& indices, const AccessParams& params, AccessResult& result,
+                         const grasp::Primitive* open_around) {
   const GripperParams& g = params.gripper;
   const Eigen::Matrix3d R_wo = views.T_world_object().linear();
   std::vector<core::Pose> T_wg(indices.size());
@@ -102,7 +103,10 @@ void test_planned_grasps(AccessViews& views, const std::vector<recognize::Grasp>
         result.planned.push_back(rec);
         continue;
       }
-      const double opening = std::min(pg.width_m + 2 * params.clearance_m, g.max_opening_m);
+      const double clear_width =
+          open_around ? std::max(pg.width_m, grasp::extent_along(*open_around, pg.T_object_gripper.linear().col(1)))
+                      : pg.width_m;
+      const double opening = std::min(clear_width + 2 * params.clearance_m, g.max_opening_m);
       // The grasp's roll about the view, and its origin on the nearest pixel corner.
       const Eigen::Matrix3d R_cg = gr.R_wc.transpose() * T_wg[k].linear();
       const double roll = std::atan2(R_cg(1, 0), R_cg(0, 0));

@@ -8,6 +8,7 @@
 
 #include "access/access_views.h"
 #include "wsm/access/accessibility.h"
+#include "wsm/grasp/primitives.h"
 #include "wsm/recognize/object_database.h"
 
 namespace wsm::access::detail {
@@ -26,8 +27,12 @@ void check_planned_grasps(const std::vector<recognize::Grasp>& grasps, const std
 /// grasp that passes becomes a GraspCandidate in result.grasps (unsorted) at exactly its
 /// planned pose; every grasp gets a record in result.planned. With params.database_grasps
 /// only the stroke and the fingertips' place on the target are tested (seed 000 Table 2's
-/// baseline).
+/// baseline). `open_around` (object frame), when set, is an unknown cluster's containing
+/// volume whose fitted surface the grasps were planned on: the true object lies between the
+/// two, so the jaws open to clear the volume where their stroke allows (at least its extent
+/// across the grasp plus the clearances, never less than for the grasp's own width).
 void test_planned_grasps(AccessViews& views, const std::vector<recognize::Grasp>& grasps,
-                         const std::vector<int>& indices, const AccessParams& params, AccessResult& result);
+                         const std::vector<int>& indices, const AccessParams& params, AccessResult& result,
+                         const grasp::Primitive* open_around = nullptr);
 
 }  // namespace wsm::access::detail

@@ -8,6 +8,7 @@
 #include "wsm/grasp/cluster_volume.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -62,6 +63,31 @@ std::vector<T> strided(const std::vector<T>& v, std::size_t limit) {
   out.reserve(limit);
   for (std::size_t k = 0; k < limit; ++k) out.push_back(v[k * v.size() / limit]);
   return out;
+}
+
+double median_of(std::vector<double> v) {
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+// The surface counterpart of an upright volume `v` (table frame axes, z up): moved in by
+// `inset` on top (its bottom stays at `floor`, the table) and, for a cylinder or sphere,
+// radially to `radius`; a box's footprint is set by the caller.
+Primitive upright_surface(const Primitive& v, double inset, double floor, double radius) {
+  Primitive s = v;
+  const Eigen::Vector3d z = v.T_frame_primitive.linear().col(2);
+  if (v.type == PrimitiveType::sphere) {
+    s.size = Eigen::Vector3d::Constant(2 * radius);
+    return s;
+  }
+  // Heights in the volume's frame: its bottom at -size.z/2, the table at `floor`.
+  const double bottom = std::max(-0.5 * v.size.z(), floor);
+  const double top = std::max(bottom + 1e-6, 0.5 * v.size.z() - inset);
+  s.size.z() = top - bottom;
+  s.T_frame_primitive.translation() += z * (0.5 * (top + bottom));
+  if (v.type == PrimitiveType::cylinder) s.size.head<2>().setConstant(2 * radius);
+  return s;
 }
 
 double rms_to_surface(const Primitive& volume, const std::vector<Eigen::Vector3d>& points) {
@@ -149,6 +175,20 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
     if (heights[i] < top - params.top_band_m) side.push_back(footprint[i]);
   }
   if (side.size() < 8) side = hull;
+  // The height of a surface's top: the median of the top band's points that lie inside the
+  // footprint by more than half the band, which are on a top face that was seen (a view from
+  // the side puts only the walls' upper ends in the band, all on the footprint's rim, spread
+  // over the band's depth); without 8 such points, the highest point moved in by σ.
+  const auto seen_top = [&](const auto& inside_by, double sigma) {
+    std::vector<double> face;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (heights[i] >= top - params.top_band_m &&
+          inside_by(footprint[i], 0.5 * params.top_band_m)) {
+        face.push_back(heights[i]);
+      }
+    }
+    return face.size() >= 8 ? std::min(top, median_of(face)) : top - sigma;
+  };
 
   // Box: the footprint's minimum-area rectangle (or one within 10 % of its area that the walls
   // follow more closely) × [bottom, top].
@@ -163,6 +203,56 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
   box.points = points.size();
   box.rms_m = rms_to_surface(box, points);
   out.volumes.push_back(box);
+  // Where the box's sides were seen: the median of the wall points within top_band_m of a
+  // side and away from its ends (the perpendicular wall's points near a corner would pull it
+  // in); the noise σ from their spread (1.4826 × MAD). A side no wall shows is bounded by the
+  // few points at a seen wall's end, which reach past the true edge by about σ (1.1-1.4 mm at
+  // σ = 1 mm in the tests' one-sided views, against 3-5 mm for a seen side): it moves in by σ.
+  const Eigen::Vector2d axis_y(-rect.axis_x.y(), rect.axis_x.x());
+  std::array<double, 4> inset{};  // +x, -x, +y, -y
+  std::array<bool, 4> seen{};
+  std::vector<double> seen_sigmas;
+  for (int k = 0; k < 4; ++k) {
+    const Eigen::Vector2d u = (k < 2 ? rect.axis_x : axis_y) * (k % 2 == 0 ? 1.0 : -1.0);
+    const Eigen::Vector2d along = k < 2 ? axis_y : rect.axis_x;
+    const double half = 0.5 * rect.size[k < 2 ? 0 : 1];
+    const double half_along = 0.5 * rect.size[k < 2 ? 1 : 0];
+    const double band = std::min(params.top_band_m, half);
+    std::vector<double> depth;
+    for (const auto& f : side) {
+      const Eigen::Vector2d q = f - rect.centre;
+      const double d = half - u.dot(q);
+      if (d <= band && std::abs(along.dot(q)) <= 0.8 * half_along) depth.push_back(d);
+    }
+    if (depth.size() >= 8) {
+      const auto i = static_cast<std::size_t>(k);
+      seen[i] = true;
+      inset[i] = std::max(0.0, median_of(depth));
+      for (double& d : depth) d = std::abs(d - inset[i]);
+      seen_sigmas.push_back(1.4826 * median_of(depth));
+    }
+  }
+  const double box_sigma = seen_sigmas.empty() ? 0.0 : median_of(seen_sigmas);
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (!seen[k]) inset[k] = box_sigma;
+  }
+  // A side moves in by at most 45 % of the box's extent across it: a footprint stays.
+  const double ix0 = std::min(inset[0], 0.45 * rect.size.x()),
+               ix1 = std::min(inset[1], 0.45 * rect.size.x());
+  const double iy0 = std::min(inset[2], 0.45 * rect.size.y()),
+               iy1 = std::min(inset[3], 0.45 * rect.size.y());
+  const Eigen::Vector2d surface_size(rect.size.x() - ix0 - ix1, rect.size.y() - iy0 - iy1);
+  const Eigen::Vector2d shift = rect.axis_x * (0.5 * (ix1 - ix0)) + axis_y * (0.5 * (iy1 - iy0));
+  const auto box_interior = [&](const Eigen::Vector2d& f, double margin) {
+    const Eigen::Vector2d q = f - rect.centre - shift;
+    return std::abs(rect.axis_x.dot(q)) <= 0.5 * surface_size.x() - margin &&
+           std::abs(axis_y.dot(q)) <= 0.5 * surface_size.y() - margin;
+  };
+  Primitive box_surface = upright_surface(box, top - seen_top(box_interior, box_sigma), -mid, 0);
+  box_surface.size.head<2>() = surface_size;
+  box_surface.T_frame_primitive.translation() += R * Eigen::Vector3d(shift.x(), shift.y(), 0);
+  box_surface.rms_m = rms_to_surface(box_surface, points);
+  out.surfaces.push_back(box_surface);
 
   // Cylinder and sphere only for a footprint with area: a segment has no circle.
   const double diagonal = rect.size.norm();
@@ -181,6 +271,14 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
       cyl.points = points.size();
       cyl.rms_m = rms_to_surface(cyl, points);
       out.volumes.push_back(cyl);
+      const double fitted = std::min(circle.radius, radius);
+      const auto disc_interior = [&](const Eigen::Vector2d& f, double margin) {
+        return (f - circle.centre).norm() <= fitted - margin;
+      };
+      Primitive cyl_surface =
+          upright_surface(cyl, top - seen_top(disc_interior, circle.rms), -mid, fitted);
+      cyl_surface.rms_m = rms_to_surface(cyl_surface, points);
+      out.surfaces.push_back(cyl_surface);
     }
     // The sphere's centre from grasp's sphere fit (algebraic, then geometric), its radius grown
     // to the farthest point. Its fit rejects points without volume; then there is no sphere.
@@ -195,6 +293,7 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
       have_sphere = false;
     }
     if (have_sphere) {
+      const double fitted = 0.5 * sphere.size.x();
       double radius = 0;
       const Eigen::Vector3d c = sphere.T_frame_primitive.translation();
       for (const auto& p : points) radius = std::max(radius, (p - c).norm());
@@ -202,14 +301,25 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
       sphere.points = points.size();
       sphere.rms_m = rms_to_surface(sphere, points);
       out.volumes.push_back(sphere);
+      Primitive sphere_surface = upright_surface(sphere, 0, -mid, std::min(fitted, radius));
+      sphere_surface.rms_m = rms_to_surface(sphere_surface, points);
+      out.surfaces.push_back(sphere_surface);
     }
   }
   const auto score = [&](const Primitive& p) {
     return p.type == PrimitiveType::box ? p.rms_m : p.rms_m / params.box_preference;
   };
-  std::stable_sort(out.volumes.begin(), out.volumes.end(),
-                   [&](const Primitive& a, const Primitive& b) { return score(a) < score(b); });
-  return out;
+  std::vector<std::size_t> order(out.volumes.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return score(out.volumes[a]) < score(out.volumes[b]);
+  });
+  ClusterVolume ranked = out;
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    ranked.volumes[k] = out.volumes[order[k]];
+    ranked.surfaces[k] = out.surfaces[order[k]];
+  }
+  return ranked;
 }
 
 }  // namespace wsm::grasp

@@ -230,6 +230,21 @@ double signed_distance(const Primitive& primitive, const Eigen::Vector3d& p) {
   return 0;
 }
 
+double extent_along(const Primitive& primitive, const Eigen::Vector3d& d) {
+  const double n = d.norm();
+  if (!d.allFinite() || !(n > 0)) return 0;
+  const Eigen::Vector3d u = primitive.T_frame_primitive.linear().transpose() * (d / n);
+  switch (primitive.type) {
+    case PrimitiveType::box: return u.cwiseAbs().dot(primitive.size);
+    case PrimitiveType::cylinder: {
+      const double along = std::min(1.0, std::abs(u.z()));
+      return along * primitive.size.z() + std::sqrt(1 - along * along) * primitive.size.x();
+    }
+    case PrimitiveType::sphere: return primitive.size.x();
+  }
+  return 0;
+}
+
 double surface_distance(const Primitive& primitive, const Eigen::Vector3d& p) {
   return std::abs(signed_distance(primitive, p));
 }

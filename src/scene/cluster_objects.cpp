@@ -267,6 +267,10 @@ ClusterObjects cluster_objects(const ViewPoints& input, const core::Plane& table
     local.size = local.size.cwiseMax(min_size);
     o.mesh = grasp::primitive_mesh(local, params.mesh_segments);
     o.volume = local;
+    grasp::Primitive surface = fitted.best_surface();
+    surface.T_frame_primitive = best.T_frame_primitive.inverse() * surface.T_frame_primitive;
+    surface.size = surface.size.cwiseMax(min_size);
+    o.surface = surface;
     Provenance& pv = o.provenance;
     pv.source = "measured";
     pv.first_view = std::countr_zero(views);

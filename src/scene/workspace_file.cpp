@@ -85,9 +85,10 @@ json grasps_json(const std::vector<recognize::Grasp>& grasps) {
   return out;
 }
 
-json volume_json(const grasp::Primitive& v) {
+// An unknown cluster's volume or surface; `pose_key` names its pose in the object frame.
+json primitive_json(const grasp::Primitive& v, const char* pose_key) {
   return {{"type", std::string(grasp::to_string(v.type))},
-          {"T_object_volume", rows_json(v.T_frame_primitive)},
+          {pose_key, rows_json(v.T_frame_primitive)},
           {"size_m", vector_json(v.size)},
           {"rms_m", v.rms_m},
           {"points", v.points}};
@@ -146,9 +147,10 @@ void validate(const WorkspaceModel& m) {
         fail("grasps[", k, "] needs width_m, epsilon, volume >= 0 and quality in [0, 1]");
       }
     }
-    if (o.volume) {
-      if (!core::is_rigid(o.volume->T_frame_primitive, kRigidTolerance)) fail("volume's pose is not a finite rigid transform");
-      if (!o.volume->size.allFinite() || !(o.volume->size.minCoeff() > 0)) fail("volume's size must be finite and > 0");
+    for (const auto& [v, what] : {std::pair{&o.volume, "volume"}, std::pair{&o.surface, "surface"}}) {
+      if (!v->has_value()) continue;
+      if (!core::is_rigid((*v)->T_frame_primitive, kRigidTolerance)) fail(what, "'s pose is not a finite rigid transform");
+      if (!(*v)->size.allFinite() || !((*v)->size.minCoeff() > 0)) fail(what, "'s size must be finite and > 0");
     }
   }
   for (std::size_t i = 0; i < m.planes.size(); ++i) {
@@ -287,6 +289,26 @@ core::Mesh mesh_of(const fs::path& path, const std::string& file, const std::str
     throw io::FileError(path.string(), e.what());
   }
   return mesh;
+}
+
+grasp::Primitive primitive_of(const json& j, const std::string& file, const std::string& what,
+                              const char* pose_key) {
+  grasp::Primitive v;
+  const std::string type = string_of(member(j, "type", file, what), file, what + ".type");
+  if (type == "box") v.type = grasp::PrimitiveType::box;
+  else if (type == "cylinder") v.type = grasp::PrimitiveType::cylinder;
+  else if (type == "sphere") v.type = grasp::PrimitiveType::sphere;
+  else throw io::FileError(file, what + ".type must be box, cylinder or sphere, not '" + type + "'");
+  v.T_frame_primitive = pose_of(member(j, pose_key, file, what), file, what + "." + pose_key);
+  v.size = vector_of<3>(member(j, "size_m", file, what), file, what + ".size_m");
+  if (!(v.size.minCoeff() > 0)) throw io::FileError(file, what + ".size_m must be > 0");
+  if (const auto r = j.find("rms_m"); r != j.end()) v.rms_m = number_of(*r, file, what + ".rms_m");
+  if (const auto n = j.find("points"); n != j.end()) {
+    const int points = int_of(*n, file, what + ".points");
+    if (points < 0) throw io::FileError(file, what + ".points must be >= 0");
+    v.points = static_cast<std::size_t>(points);
+  }
+  return v;
 }
 
 core::Plane plane_of(const json& j, const std::string& file, const std::string& what) {
@@ -488,23 +510,10 @@ WorkspaceModel read_workspace_json(const fs::path& dir) {
       }
     }
     if (const auto it = oj.find("volume"); it != oj.end()) {
-      const std::string wv = what + ".volume";
-      grasp::Primitive v;
-      const std::string type = string_of(member(*it, "type", file, wv), file, wv + ".type");
-      if (type == "box") v.type = grasp::PrimitiveType::box;
-      else if (type == "cylinder") v.type = grasp::PrimitiveType::cylinder;
-      else if (type == "sphere") v.type = grasp::PrimitiveType::sphere;
-      else throw io::FileError(file, wv + ".type must be box, cylinder or sphere, not '" + type + "'");
-      v.T_frame_primitive = pose_of(member(*it, "T_object_volume", file, wv), file, wv + ".T_object_volume");
-      v.size = vector_of<3>(member(*it, "size_m", file, wv), file, wv + ".size_m");
-      if (!(v.size.minCoeff() > 0)) throw io::FileError(file, wv + ".size_m must be > 0");
-      if (const auto r = it->find("rms_m"); r != it->end()) v.rms_m = number_of(*r, file, wv + ".rms_m");
-      if (const auto n = it->find("points"); n != it->end()) {
-        const int points = int_of(*n, file, wv + ".points");
-        if (points < 0) throw io::FileError(file, wv + ".points must be >= 0");
-        v.points = static_cast<std::size_t>(points);
-      }
-      o.volume = v;
+      o.volume = primitive_of(*it, file, what + ".volume", "T_object_volume");
+    }
+    if (const auto it = oj.find("surface"); it != oj.end()) {
+      o.surface = primitive_of(*it, file, what + ".surface", "T_object_surface");
     }
     o.provenance = provenance_of(oj, file, what);
     m.objects.push_back(std::move(o));
@@ -619,7 +628,8 @@ void save_workspace(const fs::path& dir, const WorkspaceModel& model) {
                             {"accessible_directions", std::move(access)},
                             {"provenance", provenance_json(o.provenance)}});
     if (!o.grasps.empty()) j["objects"].back()["grasps"] = grasps_json(o.grasps);
-    if (o.volume) j["objects"].back()["volume"] = volume_json(*o.volume);
+    if (o.volume) j["objects"].back()["volume"] = primitive_json(*o.volume, "T_object_volume");
+    if (o.surface) j["objects"].back()["surface"] = primitive_json(*o.surface, "T_object_surface");
   }
   if (!model.views.empty()) {
     j["views"] = json::array();

@@ -154,6 +154,27 @@ void expect_planned_candidate(const AccessResult& r, const scene::ModelObject& t
   EXPECT_TRUE(same_pose(c->T_world_removal, c->T_world_access));
 }
 
+// An unknown cluster (id 7, "cluster_7") modelled by a bounding box of `size` standing on the
+// table at the target pose, the target; nothing else on the table.
+scene::WorkspaceModel cluster_on_table(const Vector3d& size) {
+  scene::WorkspaceModel m;
+  m.planes.push_back({"table", table_plane()});
+  scene::ModelObject u;
+  u.id = 7;
+  u.name = "cluster_7";
+  grasp::Primitive box;
+  box.type = grasp::PrimitiveType::box;
+  box.T_frame_primitive.translation() = Vector3d(0, 0, 0.5 * size.z());
+  box.size = size;
+  u.volume = box;
+  u.mesh = grasp::primitive_mesh(box);
+  u.T_world_object = target_pose();
+  u.target = true;
+  m.objects.push_back(u);
+  m.locality = octree::LocalitySphere{target_pose() * Vector3d(0, 0, 0.5 * size.z()), 0.35};
+  return m;
+}
+
 class PlannedAccess : public ::testing::Test {
  protected:
   render::Renderer renderer;
@@ -334,21 +355,8 @@ TEST_F(PlannedAccess, UnknownClusterGetsGraspsOnItsVolumeAcrossItsNarrowSide) {
   // planned grasps: the fast path plans them on the box. Only the 5 cm side fits the 85 mm jaws
   // (10 cm + clearance does not), so every grasp closes across x, with a 5 cm width, and
   // approaches across y or from the top.
-  scene::WorkspaceModel m;
-  m.planes.push_back({"table", table_plane()});
-  scene::ModelObject u;
-  u.id = 7;
-  u.name = "cluster_7";
-  grasp::Primitive box;
-  box.type = grasp::PrimitiveType::box;
-  box.T_frame_primitive.translation() = Vector3d(0, 0, 0.075);
-  box.size = Vector3d(0.05, 0.10, 0.15);
-  u.volume = box;
-  u.mesh = grasp::primitive_mesh(box);
-  u.T_world_object = target_pose();
-  u.target = true;
-  m.objects.push_back(u);
-  m.locality = octree::LocalitySphere{target_pose() * Vector3d(0, 0, 0.075), 0.35};
+  scene::WorkspaceModel m = cluster_on_table(Vector3d(0.05, 0.10, 0.15));
+  const scene::ModelObject u = m.objects[0];
   AccessParams p;
   const AccessResult r = analyze_access(renderer, m, 0, p);
   ASSERT_TRUE(r.status.ok()) << r.status.detail;
@@ -377,15 +385,52 @@ TEST_F(PlannedAccess, UnknownClusterGetsGraspsOnItsVolumeAcrossItsNarrowSide) {
 
   // A volume wider than the jaws across every side (10 × 10 × 10 cm) has no grasps: sampled as
   // without one, and the samples find no side either.
-  box.size = Vector3d(0.10, 0.10, 0.10);
-  box.T_frame_primitive.translation() = Vector3d(0, 0, 0.05);
-  m.objects[0].volume = box;
-  m.objects[0].mesh = grasp::primitive_mesh(box);
+  m = cluster_on_table(Vector3d(0.10, 0.10, 0.10));
   const AccessResult wide = analyze_access(renderer, m, 0, p);
   EXPECT_TRUE(wide.volume_grasps.empty());
   EXPECT_EQ(wide.grasp_source, GraspSource::sampled);
   EXPECT_EQ(wide.status.code, core::StatusCode::not_found);
   EXPECT_TRUE(wide.grasps.empty());
+}
+
+TEST_F(PlannedAccess, GraspsArePlannedOnTheFittedSurfaceWhenTheVolumeIsGrownPastTheJaws) {
+  // A 6 × 9.5 × 14.5 cm object whose containing volume the noise grew to 9 × 10 × 15 cm: wider
+  // than the 85 mm jaws both ways, so the volume alone gets no grasp and the analysis samples;
+  // with its fitted surface (scene::ModelObject::surface) the grasps close across its 6 cm
+  // (9.5 cm and the clearances do not fit).
+  scene::WorkspaceModel m = cluster_on_table(Vector3d(0.09, 0.10, 0.15));
+  const scene::ModelObject u = m.objects[0];
+  const grasp::Primitive box = *u.volume;
+  const AccessResult grown = analyze_access(renderer, m, 0);
+  EXPECT_TRUE(grown.volume_grasps.empty());
+  EXPECT_NE(grown.grasp_source, GraspSource::volume);
+
+  grasp::Primitive surface = box;
+  surface.T_frame_primitive.translation() = Vector3d(0, 0, 0.0725);
+  surface.size = Vector3d(0.06, 0.095, 0.145);
+  m.objects[0].surface = surface;
+  const AccessResult r = analyze_access(renderer, m, 0);
+  ASSERT_TRUE(r.status.ok()) << r.status.detail;
+  EXPECT_EQ(r.grasp_source, GraspSource::volume);
+  ASSERT_FALSE(r.grasps.empty());
+  for (const GraspCandidate& c : r.grasps) {
+    ASSERT_TRUE(c.planned);
+    const recognize::Grasp& g = r.volume_grasps[static_cast<std::size_t>(c.planned_index)];
+    EXPECT_NEAR(g.width_m, 0.06, 1e-6);
+    const Eigen::Matrix3d R_og = u.T_world_object.linear().transpose() * c.T_world_grasp.linear();
+    EXPECT_NEAR(std::abs(R_og.col(1).x()), 1.0, 1e-9);  // closing across the 6 cm side
+    // Opened to clear the 9 cm volume, which the true object lies within, as far as they go.
+    const AccessParams p;
+    EXPECT_NEAR(c.opening_m, std::min(0.09 + 2 * p.clearance_m, p.gripper.max_opening_m), 1e-9);
+  }
+
+  m.objects[0].surface->size.y() = 0;
+  try {
+    (void)analyze_access(renderer, m, 0);
+    ADD_FAILURE() << "no exception for a surface of zero size";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'cluster_7': its bounding volume's surface"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(PlannedAccess, BadPlannedGraspsAndParamsThrowNamingThem) {

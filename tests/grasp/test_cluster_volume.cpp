@@ -236,6 +236,84 @@ TEST(ClusterVolume, EveryCandidateHoldsThePoints) {
   }
 }
 
+// The surfaces, under 1 mm of noise (a structured-light sensor at a metre): where the volumes
+// grow by the noise's extremes (3-9 mm across), each surface must lie on the true object — its
+// size within 2 mm of the truth along every axis, seen or not (1.4 mm the worst over four sets
+// of seeds), its centre within 2 mm of the true centre — sit inside its volume, and keep the
+// volume's type and order.
+TEST(ClusterVolume, SurfacesLieOnTheTrueObjectWhereTheVolumesGrowByTheNoise) {
+  const double sigma = 0.001;
+  struct Case {
+    const char* what;
+    SurfaceSampler surface;
+    PrimitiveType type;
+    Eigen::Vector3d size;
+    Eigen::Vector3d camera;
+    double yaw;
+  };
+  const std::vector<Case> cases{
+      {"box from above",
+       box_surface({0.16, 0.06, 0.21}),
+       PrimitiveType::box,
+       {0.16, 0.06, 0.21},
+       camera_at(60, 0.45),
+       0.4},
+      {"box from the side",
+       box_surface({0.1, 0.08, 0.15}),
+       PrimitiveType::box,
+       {0.1, 0.08, 0.15},
+       camera_at(25, 0.08),
+       0.5},
+      {"can from above",
+       cylinder_surface(0.034, 0.1),
+       PrimitiveType::cylinder,
+       {0.068, 0.068, 0.1},
+       kCameraAbove,
+       0.0},
+      {"can from the side",
+       cylinder_surface(0.034, 0.1),
+       PrimitiveType::cylinder,
+       {0.068, 0.068, 0.1},
+       Eigen::Vector3d(-0.6, 0.1, 0.05),
+       0.0},
+      {"ball", sphere_surface(0.035), PrimitiveType::sphere, {0.07, 0.07, 0.07}, kCameraAbove, 0.0},
+  };
+  std::uint64_t seed = 20;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    const Table table = tilted_table(c.yaw);
+    const auto pts = visible_points(c.surface, table, c.camera, 3000, sigma, ++seed);
+    const ClusterVolume v = fit_cluster_volume(pts, table.plane);
+    ASSERT_EQ(v.surfaces.size(), v.volumes.size());
+    ASSERT_EQ(v.best().type, c.type);
+    for (std::size_t k = 0; k < v.volumes.size(); ++k) {
+      EXPECT_EQ(v.surfaces[k].type, v.volumes[k].type);
+      EXPECT_TRUE((v.surfaces[k].size.array() <= v.volumes[k].size.array() + 1e-9).all());
+    }
+    const Primitive& s = v.best_surface();
+    Eigen::Vector3d got = s.size;
+    if (c.type == PrimitiveType::box) {
+      got.head<2>() = footprint_along_table(s, table);
+      const Eigen::Vector3d grown(footprint_along_table(v.best(), table).x(),
+                                  footprint_along_table(v.best(), table).y(), v.best().size.z());
+      EXPECT_GT((grown - c.size).maxCoeff(), 0.003) << "the volume " << grown.transpose();
+    } else {
+      EXPECT_GT(v.best().size.x() - c.size.x(), 0.003)
+          << "the volume " << v.best().size.transpose();
+    }
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(got[a], c.size[a], 0.002) << "axis " << a << ": " << got.transpose();
+    // Sitting on the true object: its centre on the true centre.
+    Eigen::Vector3d centre = table.T_world_table.inverse() * s.T_frame_primitive.translation();
+    EXPECT_LT((centre - Eigen::Vector3d(0, 0, c.size.z() / 2)).norm(), 0.002)
+        << "centre " << centre.transpose();
+    EXPECT_LT(s.rms_m, 3 * sigma);
+    std::printf("%s: surface %s, volume %s (mm)\n", c.what,
+                testing::PrintToString((got * 1000).transpose().eval()).c_str(),
+                testing::PrintToString((v.best().size * 1000).transpose().eval()).c_str());
+  }
+}
+
 TEST(ClusterVolume, BadInputsSayWhy) {
   const Table table = tilted_table(0.0);
   auto pts = visible_points(box_surface({0.1, 0.1, 0.1}), table, kCameraAbove, 200, kSigma, 6);

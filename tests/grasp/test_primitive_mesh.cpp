@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace wsm::grasp {
@@ -44,6 +45,31 @@ TEST(PrimitiveMesh, BoxCylinderAndSphereLieOnTheirSurfaces) {
   // A sphere's polygon has its vertices on the sphere; its bounds miss the poles by nothing
   // and the equator by at most the chord sag of 32 longitudes (0.5 %).
   expect_on_surface(posed(PrimitiveType::sphere, {0.1, 0.1, 0.1}), 1e-6);
+}
+
+// extent_along against the spread of the surface mesh's vertices along random directions
+// (the mesh's polygons sit within 1 % of the round surfaces).
+TEST(ExtentAlong, MatchesTheSurfaceMeshAlongAnyDirection) {
+  std::srand(3);
+  for (const Primitive& p : {posed(PrimitiveType::box, {0.06, 0.1, 0.15}), posed(PrimitiveType::cylinder, {0.068, 0.068, 0.1}),
+                             posed(PrimitiveType::sphere, {0.07, 0.07, 0.07})}) {
+    const core::Mesh m = primitive_mesh(p);
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::Vector3d d = Eigen::Vector3d::Random() * 3;  // not unit: normalised inside
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const Eigen::Vector3f& v : m.vertices) {
+        lo = std::min(lo, d.normalized().dot(v.cast<double>()));
+        hi = std::max(hi, d.normalized().dot(v.cast<double>()));
+      }
+      EXPECT_NEAR(extent_along(p, d), hi - lo, 0.01 * (hi - lo)) << to_string(p.type) << " along " << d.transpose();
+      EXPECT_GE(extent_along(p, d), hi - lo - 1e-6);  // the mesh is inscribed (float vertices)
+    }
+  }
+  // Along the box's own axes, its sizes.
+  const Primitive box = posed(PrimitiveType::box, {0.06, 0.1, 0.15});
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(extent_along(box, box.T_frame_primitive.linear().col(a)), box.size[a], 1e-12);
+  EXPECT_EQ(extent_along(box, Eigen::Vector3d::Zero()), 0.0);
+  EXPECT_EQ(extent_along(box, Eigen::Vector3d(std::nan(""), 0, 1)), 0.0);
 }
 
 TEST(PrimitiveMesh, BadInputsAreRejected) {

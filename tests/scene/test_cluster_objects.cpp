@@ -138,6 +138,15 @@ TEST(ClusterObjects, TwoBoxesOnATableGiveTwoBoxesOfTheirSize) {
     std::sort(want.data(), want.data() + 2);
     EXPECT_LT((got - want).cwiseAbs().maxCoeff(), 0.005)
         << o.name << ": " << got.transpose() << " vs " << want.transpose();
+    // Its fitted surface, where grasps are planned: the same box inside it, on the truth too.
+    ASSERT_TRUE(o.surface.has_value());
+    EXPECT_EQ(o.surface->type, o.volume->type);
+    Eigen::Vector3d surface = o.surface->size;
+    std::sort(surface.data(), surface.data() + 2);
+    EXPECT_TRUE((surface.array() <= got.array() + 1e-9).all()) << surface.transpose();
+    EXPECT_LT((surface - want).cwiseAbs().maxCoeff(), 0.005)
+        << o.name << ": " << surface.transpose() << " vs " << want.transpose();
+    EXPECT_LT(o.surface->T_frame_primitive.translation().head<2>().norm(), 0.003);
     // z of the object frame along the table normal.
     EXPECT_GT(o.T_world_object.linear().col(2).z(), 0.999);
   }

@@ -260,6 +260,13 @@ void expect_same_model(const WorkspaceModel& a, const WorkspaceModel& b) {
       EXPECT_EQ(g.preshape, h.preshape);
     }
     ASSERT_EQ(x.volume.has_value(), y.volume.has_value());
+    ASSERT_EQ(x.surface.has_value(), y.surface.has_value());
+    if (x.surface) {
+      EXPECT_EQ(x.surface->type, y.surface->type);
+      EXPECT_TRUE(poses_near(x.surface->T_frame_primitive, y.surface->T_frame_primitive, 1e-12));
+      EXPECT_EQ(x.surface->size, y.surface->size);
+      EXPECT_EQ(x.surface->rms_m, y.surface->rms_m);
+    }
     if (x.volume) {
       EXPECT_EQ(x.volume->type, y.volume->type);
       EXPECT_TRUE(poses_near(x.volume->T_frame_primitive, y.volume->T_frame_primitive, 1e-12));
@@ -325,6 +332,10 @@ struct Saved {
       v.rms_m = 0.0012;
       v.points = 812;
       o.volume = v;
+      v.T_frame_primitive.translation() = Eigen::Vector3d(0.001, 0, 0.048);
+      v.size = Eigen::Vector3d(0.064, 0.064, 0.096);
+      v.rms_m = 0.0009;
+      o.surface = v;
       break;
     }
     save_workspace(out.path(), model);
@@ -456,6 +467,13 @@ TEST(WorkspaceFile, SaveRejectsInvalidModelsBeforeWritingAnything) {
   }
   {
     WorkspaceModel m = one_box_model();
+    grasp::Primitive s;
+    s.size = Eigen::Vector3d(0.05, std::nan(""), 0.05);
+    m.objects[0].surface = s;
+    EXPECT_THROW_WITH(save_workspace(out.path(), m), std::invalid_argument, "surface's size must be finite and > 0");
+  }
+  {
+    WorkspaceModel m = one_box_model();
     m.planes.push_back({"table", {}});
     m.planes[0].plane.normal = {0, 0, 0};
     EXPECT_THROW_WITH(save_workspace(out.path(), m), std::invalid_argument,
@@ -546,6 +564,10 @@ TEST(WorkspaceFile, MalformedWorkspaceJsonIsAFileErrorNamingTheProblem) {
   expect_error("objects[0].volume.size_m must be > 0", [](json& j) {
     j["objects"][0]["volume"] = json::parse(R"({"type": "box", "T_object_volume": [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
                                               "size_m": [0.1, 0, 0.1]})");
+  });
+  expect_error("objects[0].surface.T_object_surface is not a rigid transform", [](json& j) {
+    j["objects"][0]["surface"] = json::parse(R"({"type": "box", "T_object_surface": [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]],
+                                               "size_m": [0.1, 0.1, 0.1]})");
   });
   expect_error("planes[0].normal is not a unit vector", [](json& j) {
     j["planes"][0]["normal"] = {0, 0, 3};

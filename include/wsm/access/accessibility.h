@@ -78,7 +78,8 @@ struct AccessParams {
   /// Seed 002 §IV-C at run time: when the target has planned grasps (ModelObject::grasps with a
   /// preshape other than "default", the unscored grasps of old databases) they are tested
   /// instead of sampling; when it has none but a bounding volume (ModelObject::volume, an
-  /// unknown cluster), grasps are planned on the volume first (recognize::grasps_on_primitive
+  /// unknown cluster), grasps are planned on it first — on its fitted surface
+  /// (ModelObject::surface) when it has one — (recognize::grasps_on_primitive
   /// with the fast path's recognize::fast_grasp_params, the hand planning_hand(gripper), the
   /// jaws' clearance clearance_m). Off: always sampled.
   bool planned_grasps = true;

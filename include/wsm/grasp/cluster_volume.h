@@ -43,10 +43,23 @@ struct ClusterVolume {
   /// side points, radius reaching the farthest point. Sphere: centre from a fit to all points,
   /// radius reaching the farthest point.
   std::vector<Primitive> volumes;
+  /// surfaces[k]: volumes[k]'s shape with the same axes, placed on the surface that was seen
+  /// instead of around every point, which is where grasps belong. Holding every point grows a
+  /// volume by the sensor noise's extremes, about 3.5σ per side for a few thousand points (a
+  /// 68 mm can under 1 mm noise gets a 75 mm cylinder). The cylinder's surface has the fitted
+  /// circle's radius, the sphere's the fitted radius, the box's seen sides lie at the median
+  /// of the wall points near them, and a side no wall shows moves in by the noise σ estimated
+  /// from the walls' spread (the few points at a wall's end bound it, which noise pushes out
+  /// less). The top is the median height of a seen top face, or the highest point less σ
+  /// when the view shows none. Bottoms stay on the table. `rms_m` is the visible points' rms
+  /// distance to that surface. On simulated one-sided views under 1 mm noise their sizes are
+  /// within 1.4 mm of the truth, the volumes' 3-9 mm over it (tests/grasp).
+  std::vector<Primitive> surfaces;
   double height_m = 0;         ///< the highest point above the table
   std::size_t non_finite = 0;  ///< points skipped for a NaN or infinite coordinate
 
   [[nodiscard]] const Primitive& best() const { return volumes.front(); }
+  [[nodiscard]] const Primitive& best_surface() const { return surfaces.front(); }
 };
 
 /// Fits the upright box, cylinder and sphere that hold `points` (a cluster standing on `table`,

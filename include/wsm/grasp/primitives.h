@@ -63,5 +63,9 @@ struct PrimitiveFitParams {
 /// The same distance, negative inside the primitive's volume (for containment: a bounding
 /// volume, or a part of a decomposition that another part's root reaches into).
 [[nodiscard]] WSM_GRASP_EXPORT double signed_distance(const Primitive& primitive, const Eigen::Vector3d& p);
+/// The primitive's extent along direction `d` (same frame as the primitive; normalised here):
+/// the distance between its two supporting planes normal to d — what jaws closing along d
+/// must open to clear it. 0 for a zero or non-finite d.
+[[nodiscard]] WSM_GRASP_EXPORT double extent_along(const Primitive& primitive, const Eigen::Vector3d& d);
 
 }  // namespace wsm::grasp

@@ -77,7 +77,7 @@ struct ClusterObjects {
   /// One unknown object per cluster, largest first: known = false, name "cluster_<k>", id
   /// first_id + k, T_world_object the volume's pose (its centre; z along the table normal),
   /// `volume` the best of grasp::fit_cluster_volume in the object frame (identity pose), `mesh`
-  /// its surface, provenance "measured" with the views that saw its points, its point count and
+  /// its surface, `surface` its fitted surface (where grasps are planned), provenance "measured" with the views that saw its points, its point count and
   /// the volume's fit residual (rmse_m).
   std::vector<ModelObject> objects;
   ClusterObjectStats stats;

@@ -16,7 +16,8 @@
 //                                      epsilon, volume, force_closure, preshape}] (planned,
 //                                      best first), volume {type box|cylinder|sphere,
 //                                      T_object_volume, size_m [3], rms_m, points} (an unknown
-//                                      cluster's bounding volume)}],
+//                                      cluster's bounding volume), surface {the same keys,
+//                                      T_object_surface} (its fitted surface)}],
 //                         "locality": {centre [3], radius_m}     (when the model has one),
 //                         "obstacles": "obstacles.bt"            (when the model has one)}
 //   DIR/models/<id>_<name>.ply   each object's mesh, object frame, metres (textures not kept)

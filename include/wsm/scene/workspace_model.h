@@ -69,6 +69,11 @@ struct ModelObject {
   /// by (seed 002 §IV-B), in the object frame; `mesh` is then that volume's surface. Unset for
   /// objects with a solid model.
   std::optional<grasp::Primitive> volume;
+  /// With `volume`: the same shape on the surface that was seen (grasp::ClusterVolume's
+  /// surfaces), in the object frame. Grasps are planned on it: the volume holds every point, so
+  /// the sensor's noise widens it by a few millimetres a side, enough to put a can out of the
+  /// jaws' reach; the volume (and `mesh`) stays what the arm must not hit.
+  std::optional<grasp::Primitive> surface;
   Provenance provenance{};
 };
 
