@@ -111,6 +111,8 @@ void table_scene(const std::filesystem::path& path, int repeat, const core::Clou
     std::printf("  %-3zu %6zu %7.1f %-62s %9.2f %9.2f %9.2f %8.3f\n", k, pts.size(),
                 1000 * v.height_m, describe(v.best()).c_str(), rms[0], rms[1], rms[2],
                 times[times.size() / 2]);
+    std::printf("      %-62s the best volume's fitted surface (grasps go here)\n",
+                describe(v.best_surface()).c_str());
     if (truth != nullptr) {
       std::size_t inside = 0, finite = 0;
       for (const auto& p : truth->positions) {
