@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "wsm/core/plane.h"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include "wsm/core/format.h"
@@ -25,6 +26,12 @@ Plane Plane::oriented_towards(const Eigen::Vector3d& viewpoint) const {
   if (signed_distance(viewpoint) < 0) {
     p.normal = -p.normal;
     p.offset = -p.offset;
+    // The bounds follow the normal: the hull stays counter-clockwise seen from its side (the
+    // half-plane tests of segment::TableRegion rely on it), and the box's z stays along it —
+    // half a turn about the box's x keeps the frame right-handed and the extents as they are.
+    std::reverse(p.bounds.hull.begin(), p.bounds.hull.end());
+    p.bounds.T_frame_box.linear().col(1) *= -1;
+    p.bounds.T_frame_box.linear().col(2) *= -1;
   }
   return p;
 }

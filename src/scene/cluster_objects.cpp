@@ -57,10 +57,9 @@ void check_params(const ClusterObjectParams& p) {
   }
 }
 
-// A plane whose hull runs counter-clockwise seen from its normal's side: the plane's bounds keep
-// the winding of the side it was extracted from, and ModelPlanes are turned to face the
-// cameras afterwards (core::Plane::oriented_towards flips the normal only), which would turn
-// every half-plane test of segment::TableRegion inside out.
+// A plane whose hull runs counter-clockwise seen from its normal's side, as segment::TableRegion's
+// half-plane tests need: planes from wsm's own extraction are (core::Plane::oriented_towards
+// turns the hull with the normal), but a workspace file may hold either order.
 core::Plane counter_clockwise(core::Plane plane) {
   if (!plane.has_bounds || plane.bounds.hull.size() < 3) return plane;
   const planes::PlaneFrame f(plane, plane.bounds.hull.front());

@@ -1,4 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
+#include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
 
@@ -121,6 +122,39 @@ TEST(Plane, SignedDistanceAndProjection) {
   const Plane flipped = p.oriented_towards({0, 0, -10});
   EXPECT_EQ(flipped.normal, -Eigen::Vector3d::UnitZ());
   EXPECT_GT(flipped.signed_distance({0, 0, -10}), 0);
+}
+
+// The bounds turn with the normal: the hull counter-clockwise seen from the new normal's side,
+// the box's z along the new normal, right-handed, with the same centre and extents.
+TEST(Plane, TurningTowardsAViewpointTurnsTheBounds) {
+  Plane p = Plane::from_point_normal({0, 0, 0.75}, {0, 0, 1});
+  p.has_bounds = true;
+  p.bounds.hull = {{0, 0, 0.75}, {1, 0, 0.75}, {1, 2, 0.75}, {0, 2, 0.75}};  // CCW seen from +z
+  p.bounds.T_frame_box.translation() = Eigen::Vector3d(0.5, 1, 0.75);
+  p.bounds.half_extents_m = Eigen::Vector2d(1, 0.5);
+  p.bounds.T_frame_box.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const auto winding = [](const Plane& q) {  // > 0: counter-clockwise seen from the normal
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    const auto& h = q.bounds.hull;
+    for (std::size_t i = 0; i < h.size(); ++i) a += h[i].cross(h[(i + 1) % h.size()]);
+    return a.dot(q.normal);
+  };
+  ASSERT_GT(winding(p), 0);
+  const Plane same = p.oriented_towards({0, 0, 10});
+  EXPECT_EQ(same.bounds.hull, p.bounds.hull);
+  const Plane flipped = p.oriented_towards({0, 0, -10});
+  EXPECT_GT(winding(flipped), 0);
+  EXPECT_EQ(flipped.bounds.hull.size(), 4u);
+  const Eigen::Matrix3d R = flipped.bounds.T_frame_box.linear();
+  EXPECT_TRUE(R.col(2).isApprox(flipped.normal, 1e-12));
+  EXPECT_NEAR(R.determinant(), 1.0, 1e-12);
+  EXPECT_TRUE(R.col(0).isApprox(p.bounds.T_frame_box.linear().col(0), 1e-12));
+  EXPECT_EQ(flipped.bounds.T_frame_box.translation(), p.bounds.T_frame_box.translation());
+  EXPECT_EQ(flipped.bounds.half_extents_m, p.bounds.half_extents_m);
+  // Turned back, the original.
+  const Plane back = flipped.oriented_towards({0, 0, 10});
+  EXPECT_EQ(back.bounds.hull, p.bounds.hull);
+  EXPECT_TRUE(back.bounds.T_frame_box.isApprox(p.bounds.T_frame_box, 1e-12));
 }
 
 TEST(Plane, DegenerateNormalIsRejected) {

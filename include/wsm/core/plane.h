@@ -46,7 +46,9 @@ struct WSM_CORE_EXPORT Plane {
   }
 
   /// The same plane with its normal turned to face `viewpoint` (so that the viewpoint has a
-  /// positive signed distance); resolves the sign ambiguity of fitted planes.
+  /// positive signed distance); resolves the sign ambiguity of fitted planes. When it turns,
+  /// the bounds turn with it: the hull's order is reversed (counter-clockwise seen from the new
+  /// normal's side) and the box frame turned half about its x (z along the new normal).
   [[nodiscard]] Plane oriented_towards(const Eigen::Vector3d& viewpoint) const;
 };
 
