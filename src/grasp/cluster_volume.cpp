@@ -178,7 +178,8 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
   // The height of a surface's top: the median of the top band's points that lie inside the
   // footprint by more than half the band, which are on a top face that was seen (a view from
   // the side puts only the walls' upper ends in the band, all on the footprint's rim, spread
-  // over the band's depth); without 8 such points, the highest point moved in by σ.
+  // over the band's depth); without 8 such points, the highest point moved in by σ (at most
+  // 45 % of the height).
   const auto seen_top = [&](const auto& inside_by, double sigma) {
     std::vector<double> face;
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -187,7 +188,9 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
         face.push_back(heights[i]);
       }
     }
-    return face.size() >= 8 ? std::min(top, median_of(face)) : top - sigma;
+    // σ is capped at 45 % of the height, as the sides' insets are of the extents: a fit that
+    // is poor (a cylinder round a mug's handle, rms 28 mm on stereo) keeps a body.
+    return face.size() >= 8 ? std::min(top, median_of(face)) : top - std::min(sigma, 0.45 * top);
   };
 
   // Box: the footprint's minimum-area rectangle (or one within 10 % of its area that the walls

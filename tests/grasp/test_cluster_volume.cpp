@@ -229,6 +229,23 @@ TEST(ClusterVolume, EveryCandidateHoldsThePoints) {
     EXPECT_TRUE(holds_all(p, pts));
     EXPECT_EQ(p.points, pts.size());
   }
+  ASSERT_EQ(v.surfaces.size(), v.volumes.size());
+  for (const Primitive& p : v.surfaces) {
+    EXPECT_TRUE(p.size.allFinite() && p.size.minCoeff() > 0) << p.size.transpose();
+  }
+  // A sheet on the table (2 mm high, seen from above) and ten points: finite surfaces with a
+  // body, never of zero or negative size.
+  for (const auto& few :
+       {visible_points(box_surface({0.2, 0.15, 0.002}), table, kCameraAbove, 500, kSigma, 6),
+        visible_points(box_surface({0.05, 0.05, 0.05}), table, kCameraAbove, 10, kSigma, 7)}) {
+    const ClusterVolume w = fit_cluster_volume(few, table.plane);
+    ASSERT_EQ(w.surfaces.size(), w.volumes.size());
+    for (const Primitive& p : w.surfaces) {
+      EXPECT_TRUE(p.size.allFinite() && p.size.minCoeff() > 0)
+          << to_string(p.type) << " " << p.size.transpose();
+      EXPECT_TRUE(p.T_frame_primitive.matrix().allFinite());
+    }
+  }
   for (std::size_t k = 1; k < v.volumes.size(); ++k) {
     if (v.volumes[k].type != PrimitiveType::box && v.volumes[0].type != PrimitiveType::box) {
       EXPECT_LE(v.volumes[0].rms_m, v.volumes[k].rms_m);
