@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "footprint.h"
+#include "median.h"
 #include "wsm/core/checks.h"
 #include "wsm/core/convex_hull_2d.h"
 #include "wsm/core/format.h"
@@ -63,12 +64,6 @@ std::vector<T> strided(const std::vector<T>& v, std::size_t limit) {
   out.reserve(limit);
   for (std::size_t k = 0; k < limit; ++k) out.push_back(v[k * v.size() / limit]);
   return out;
-}
-
-double median_of(std::vector<double> v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
 }
 
 // The surface counterpart of an upright volume `v` (table frame axes, z up): moved in by
@@ -143,10 +138,7 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
     footprint[i] = q.head<2>();
     heights[i] = q.z();
   }
-  std::vector<double> sorted = heights;
-  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() / 2),
-                   sorted.end());
-  const double median = sorted[sorted.size() / 2];
+  const double median = detail::median_of(heights);
   const double top = *std::max_element(heights.begin(), heights.end());
   if (median < 0 || !(top > 1e-6)) {  // a micrometre: rounding of points on the plane
     throw std::invalid_argument(core::format_message(
@@ -190,7 +182,7 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
     }
     // σ is capped at 45 % of the height, as the sides' insets are of the extents: a fit that
     // is poor (a cylinder round a mug's handle, rms 28 mm on stereo) keeps a body.
-    return face.size() >= 8 ? std::min(top, median_of(face)) : top - std::min(sigma, 0.45 * top);
+    return face.size() >= 8 ? std::min(top, detail::median_of(face)) : top - std::min(sigma, 0.45 * top);
   };
 
   // Box: the footprint's minimum-area rectangle (or one within 10 % of its area that the walls
@@ -230,12 +222,12 @@ ClusterVolume fit_cluster_volume(const std::vector<Eigen::Vector3d>& input,
     if (depth.size() >= 8) {
       const auto i = static_cast<std::size_t>(k);
       seen[i] = true;
-      inset[i] = std::max(0.0, median_of(depth));
+      inset[i] = std::max(0.0, detail::median_of(depth));
       for (double& d : depth) d = std::abs(d - inset[i]);
-      seen_sigmas.push_back(1.4826 * median_of(depth));
+      seen_sigmas.push_back(1.4826 * detail::median_of(depth));
     }
   }
-  const double box_sigma = seen_sigmas.empty() ? 0.0 : median_of(seen_sigmas);
+  const double box_sigma = seen_sigmas.empty() ? 0.0 : detail::median_of(seen_sigmas);
   for (std::size_t k = 0; k < 4; ++k) {
     if (!seen[k]) inset[k] = box_sigma;
   }

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "median.h"
 #include "point_groups.h"
 #include "volume_split.h"
 #include "wsm/core/checks.h"
@@ -105,12 +106,6 @@ struct Candidate {
   std::size_t interior = 0;  ///< ... deeper inside it than inlier_distance_m
 };
 
-double median_of(std::vector<double> v) {
-  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 // The primitive of one type fitted to `group`, then refitted on its inliers: those within
 // max(inlier_distance_m, 3 × the median distance) of the last fit, a band that shrinks as the
 // fit settles on the dominant shape (the median stays with it while it holds most points).
@@ -126,7 +121,7 @@ Candidate robust_fit(PrimitiveType type, const std::vector<Eigen::Vector3d>& poi
   std::vector<std::uint32_t> current = group;
   for (int it = 0; it < params.robust_iterations; ++it) {
     distances();
-    const double band = std::max(params.inlier_distance_m, 3 * median_of(d));
+    const double band = std::max(params.inlier_distance_m, 3 * detail::median_of(d));
     std::vector<std::uint32_t> inliers;
     inliers.reserve(group.size());
     for (std::size_t k = 0; k < group.size(); ++k) {
